@@ -1,0 +1,22 @@
+//! The command's errors and their exit codes.
+
+/// A failure of a `trustcov` command.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The user's input is wrong (a file, a flag, a value): exit code 2.
+    #[error("{0}")]
+    Input(String),
+    /// Something failed that is not the input's fault (disk full, ...): exit code 1.
+    #[error("{0}")]
+    Internal(String),
+}
+
+impl CliError {
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Input(_) => 2,
+            CliError::Internal(_) => 1,
+        }
+    }
+}

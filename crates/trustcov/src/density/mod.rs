@@ -1,0 +1,63 @@
+//! Importance densities phi over the environment and their moments over convex
+//! polygons: mass `M = int phi`, first moment `int (q - o) phi` and second
+//! moment `int |q - o|^2 phi` about an origin `o` (section 2.1 of the paper;
+//! the costs (2) and (4) need the second moment about the robot's position).
+
+mod uniform;
+
+pub use uniform::Uniform;
+
+use crate::geometry::Vec2;
+
+/// Moments of a density over a region, taken about an origin `o`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Moments {
+    /// Mass `int phi dq`.
+    pub mass: f64,
+    /// First moment about the origin, `int (q - o) phi dq`.
+    pub first: Vec2,
+    /// Second moment about the origin, `int |q - o|^2 phi dq`.
+    pub second: f64,
+}
+
+impl Moments {
+    /// All three moments zero (the moments of an empty region).
+    pub const ZERO: Moments = Moments {
+        mass: 0.0,
+        first: Vec2::ZERO,
+        second: 0.0,
+    };
+
+    /// The centroid `o + first / mass`, or `None` when the mass is zero.
+    pub fn centroid(&self, origin: Vec2) -> Option<Vec2> {
+        (self.mass > 0.0).then(|| origin + self.first / self.mass)
+    }
+}
+
+impl std::ops::Add for Moments {
+    type Output = Moments;
+    fn add(self, o: Moments) -> Moments {
+        Moments {
+            mass: self.mass + o.mass,
+            first: self.first + o.first,
+            second: self.second + o.second,
+        }
+    }
+}
+
+impl std::ops::AddAssign for Moments {
+    fn add_assign(&mut self, o: Moments) {
+        *self = *self + o;
+    }
+}
+
+/// An importance density phi: Q -> R_{>0} and its moments over convex polygons.
+pub trait Density: Send + Sync + std::fmt::Debug {
+    /// The value phi(q).
+    fn value(&self, q: Vec2) -> f64;
+
+    /// The moments of phi over the convex polygon with counter-clockwise
+    /// `vertices`, about `origin`. An empty slice (or fewer than three
+    /// vertices) has zero moments.
+    fn moments(&self, vertices: &[Vec2], origin: Vec2) -> Moments;
+}

@@ -1,0 +1,54 @@
+//! Plane geometry: vectors, convex polygons, half-plane clipping and the power
+//! diagram (weighted Voronoi partition, eq. 1 of the paper).
+
+mod clip;
+mod diagram;
+mod polygon;
+mod power_cell;
+mod spatial_index;
+mod vec2;
+
+pub use clip::{clip_convex, EdgeLabel, HalfPlane};
+pub use diagram::{power_diagram, PowerDiagram};
+pub use polygon::{polygon_signed_area, ConvexPolygon};
+pub use power_cell::{power_cell, NeighborEdge, PowerCell, Site};
+pub use spatial_index::SiteGrid;
+pub use vec2::Vec2;
+
+/// Why a polygon or a set of sites was rejected.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GeometryError {
+    /// Fewer than three vertices.
+    #[error("a polygon needs at least 3 vertices, got {0}")]
+    TooFewVertices(usize),
+    /// A vertex with a NaN or infinite coordinate.
+    #[error("vertex {0} has a non-finite coordinate")]
+    NonFiniteVertex(usize),
+    /// Zero area (all vertices on one line or one point).
+    #[error("the polygon is degenerate: it has (nearly) zero area")]
+    Degenerate,
+    /// Vertices given clockwise.
+    #[error("the polygon's vertices are clockwise; give them counter-clockwise")]
+    Clockwise,
+    /// A right turn at a vertex.
+    #[error("the polygon is not convex at vertex {0}")]
+    NotConvex(usize),
+    /// A vertex on the line through its neighbours (or repeated).
+    #[error("vertex {0} is repeated or collinear with its neighbours; remove it")]
+    CollinearVertex(usize),
+    /// A polygon that winds around more than once.
+    #[error("the polygon intersects itself")]
+    SelfIntersecting,
+    /// A box whose upper corner is not above and right of its lower corner.
+    #[error("the box [{x0}, {x1}] x [{y0}, {y1}] is empty: need x0 < x1 and y0 < y1")]
+    EmptyBox {
+        /// Lower x.
+        x0: f64,
+        /// Lower y.
+        y0: f64,
+        /// Upper x.
+        x1: f64,
+        /// Upper y.
+        y1: f64,
+    },
+}

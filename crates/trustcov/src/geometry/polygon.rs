@@ -1,0 +1,144 @@
+//! Convex polygons: the environment Q and the cells cut from it.
+
+use super::{GeometryError, Vec2};
+
+/// A strictly convex polygon with its vertices in counter-clockwise order.
+///
+/// This is the type of the environment Q. Construction validates the input, so
+/// every `ConvexPolygon` has at least three finite vertices, positive area and
+/// a strictly left turn at every vertex.
+///
+/// ```
+/// use trustcov::ConvexPolygon;
+/// let q = ConvexPolygon::rectangle(0.0, 0.0, 10.0, 5.0).unwrap();
+/// assert_eq!(q.area(), 50.0);
+/// assert!(q.contains([3.0, 4.0].into()));
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConvexPolygon {
+    vertices: Vec<Vec2>,
+}
+
+impl ConvexPolygon {
+    /// Validates `vertices` (counter-clockwise, strictly convex, finite) and
+    /// builds the polygon.
+    pub fn new(vertices: Vec<Vec2>) -> Result<Self, GeometryError> {
+        let n = vertices.len();
+        if n < 3 {
+            return Err(GeometryError::TooFewVertices(n));
+        }
+        if let Some(k) = vertices.iter().position(|v| !v.is_finite()) {
+            return Err(GeometryError::NonFiniteVertex(k));
+        }
+        let signed_area = polygon_signed_area(&vertices);
+        let (lo, hi) = bounds(&vertices);
+        let scale = (hi - lo).norm();
+        if scale == 0.0 || signed_area.abs() <= 1e-14 * scale * scale {
+            return Err(GeometryError::Degenerate);
+        }
+        if signed_area < 0.0 {
+            return Err(GeometryError::Clockwise);
+        }
+        for k in 0..n {
+            let prev = vertices[(k + n - 1) % n];
+            let here = vertices[k];
+            let next = vertices[(k + 1) % n];
+            let turn = (here - prev).cross(next - here);
+            if turn < 0.0 {
+                return Err(GeometryError::NotConvex(k));
+            }
+            if turn <= 1e-14 * scale * scale {
+                return Err(GeometryError::CollinearVertex(k));
+            }
+        }
+        // A star-shaped, self-intersecting polygon can turn left at every vertex
+        // while winding twice; its turning angles then add up to more than 2 pi.
+        let total_turn: f64 = (0..n)
+            .map(|k| {
+                let a = vertices[(k + 1) % n] - vertices[k];
+                let b = vertices[(k + 2) % n] - vertices[(k + 1) % n];
+                a.cross(b).atan2(a.dot(b))
+            })
+            .sum();
+        if total_turn > 2.0 * std::f64::consts::PI + 1e-6 {
+            return Err(GeometryError::SelfIntersecting);
+        }
+        Ok(ConvexPolygon { vertices })
+    }
+
+    /// The axis-aligned box `[x0, x1] x [y0, y1]`.
+    pub fn rectangle(x0: f64, y0: f64, x1: f64, y1: f64) -> Result<Self, GeometryError> {
+        if !(x0.is_finite() && y0.is_finite() && x1.is_finite() && y1.is_finite()) {
+            return Err(GeometryError::NonFiniteVertex(0));
+        }
+        if x1 <= x0 || y1 <= y0 {
+            return Err(GeometryError::EmptyBox { x0, y0, x1, y1 });
+        }
+        ConvexPolygon::new(vec![
+            Vec2::new(x0, y0),
+            Vec2::new(x1, y0),
+            Vec2::new(x1, y1),
+            Vec2::new(x0, y1),
+        ])
+    }
+
+    /// The vertices, counter-clockwise.
+    pub fn vertices(&self) -> &[Vec2] {
+        &self.vertices
+    }
+
+    /// The area.
+    pub fn area(&self) -> f64 {
+        polygon_signed_area(&self.vertices)
+    }
+
+    /// Lower-left and upper-right corners of the bounding box.
+    pub fn bounding_box(&self) -> (Vec2, Vec2) {
+        bounds(&self.vertices)
+    }
+
+    /// The length of the bounding box's diagonal: the length scale used for
+    /// tolerances.
+    pub fn diameter(&self) -> f64 {
+        let (lo, hi) = self.bounding_box();
+        (hi - lo).norm()
+    }
+
+    /// True when `p` lies in the closed polygon, up to a tolerance of
+    /// `1e-12` times the diameter.
+    pub fn contains(&self, p: Vec2) -> bool {
+        let tol = 1e-12 * self.diameter();
+        let n = self.vertices.len();
+        (0..n).all(|k| {
+            let a = self.vertices[k];
+            let b = self.vertices[(k + 1) % n];
+            let edge = b - a;
+            edge.cross(p - a) >= -tol * edge.norm()
+        })
+    }
+}
+
+/// Signed area of a polygon (positive when counter-clockwise), by the shoelace
+/// formula, computed about the first vertex to limit cancellation.
+pub fn polygon_signed_area(vertices: &[Vec2]) -> f64 {
+    let Some(&origin) = vertices.first() else {
+        return 0.0;
+    };
+    let mut twice = 0.0;
+    for k in 1..vertices.len().saturating_sub(1) {
+        twice += (vertices[k] - origin).cross(vertices[k + 1] - origin);
+    }
+    0.5 * twice
+}
+
+fn bounds(vertices: &[Vec2]) -> (Vec2, Vec2) {
+    let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+    let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for v in vertices {
+        lo.x = lo.x.min(v.x);
+        lo.y = lo.y.min(v.y);
+        hi.x = hi.x.max(v.x);
+        hi.y = hi.y.max(v.y);
+    }
+    (lo, hi)
+}

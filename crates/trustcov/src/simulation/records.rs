@@ -1,0 +1,125 @@
+//! The records a run writes to its output folder, and reads back for plotting:
+//! `summary.json`, `trajectory.csv` (a row per robot per recorded step) and
+//! `metrics.csv` (a row per recorded step).
+//!
+//! Field names are part of the file formats: add fields, never rename them.
+
+use serde::{Deserialize, Serialize};
+
+/// The state of the swarm at one instant, as written in `summary.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    /// Time, seconds.
+    pub t: f64,
+    /// Positions `[[x, y], ...]`.
+    pub p: Vec<[f64; 2]>,
+    /// Trust weights.
+    pub w: Vec<f64>,
+    /// Sensor health values.
+    pub h: Vec<f64>,
+    /// `w - h` per robot.
+    pub w_minus_h: Vec<f64>,
+    /// Mass `M_Wi` of each power cell.
+    pub mass: Vec<f64>,
+    /// Area of each power cell.
+    pub area: Vec<f64>,
+    /// Centroid `C_Wi` of each power cell, `null` when the cell is empty.
+    pub centroid: Vec<Option<[f64; 2]>>,
+}
+
+/// The end-of-run figures written under `metrics` in `summary.json`.
+#[allow(non_snake_case)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SummaryMetrics {
+    /// Cost W (eq. 4) at t = 0.
+    pub cost_W_initial: f64,
+    /// Cost W (eq. 4) at the end.
+    pub cost_W_final: f64,
+    /// The largest single-step increase of W over the run (0 when W never
+    /// increased).
+    pub cost_W_max_increase: f64,
+    /// Cost H (eq. 2, ordinary Voronoi cells) at the end.
+    pub cost_H_final: f64,
+    /// Sensing cost `S = sum_i int_{W_i} 1/2 (|q - p_i|^2 - h_i) phi dq` at the end.
+    pub sensing_cost_final: f64,
+    /// `max(w - h) - min(w - h)` at the end.
+    pub w_minus_h_spread_final: f64,
+    /// `max_i |p_i - C_Wi|` over the non-empty cells at the end.
+    pub max_centroid_distance_final: f64,
+    /// Number of steps at which at least one cell was empty.
+    pub empty_cell_steps: u64,
+    /// Whether the run met its convergence tolerance at the end.
+    pub converged: bool,
+}
+
+/// The whole of `summary.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Number of robots.
+    pub n: usize,
+    /// Trust law name (`point`, `boundary`, `fixed`, `oracle`).
+    pub law: String,
+    /// Time step, seconds.
+    pub dt: f64,
+    /// End time, seconds.
+    pub t_end: f64,
+    /// Number of steps taken.
+    pub steps: u64,
+    /// The state at t = 0.
+    pub initial: Snapshot,
+    /// The state at the end.
+    #[serde(rename = "final")]
+    pub final_state: Snapshot,
+    /// End-of-run metrics.
+    pub metrics: SummaryMetrics,
+    /// The complete scenario that was run, as a TOML document, so that any
+    /// output folder can be re-run and re-plotted on its own.
+    pub scenario_toml: String,
+}
+
+/// One row of `trajectory.csv`: one robot at one recorded step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrajectoryRow {
+    /// Time, seconds.
+    pub t: f64,
+    /// Robot index (0-based).
+    pub robot: usize,
+    /// Position x.
+    pub x: f64,
+    /// Position y.
+    pub y: f64,
+    /// Trust weight.
+    pub w: f64,
+    /// Sensor health.
+    pub h: f64,
+    /// Mass of the robot's power cell.
+    pub mass: f64,
+    /// Centroid x (empty field when the cell is empty).
+    pub cx: Option<f64>,
+    /// Centroid y (empty field when the cell is empty).
+    pub cy: Option<f64>,
+}
+
+/// One row of `metrics.csv`: the swarm at one recorded step.
+#[allow(non_snake_case)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MetricsRow {
+    /// Time, seconds.
+    pub t: f64,
+    /// Step index.
+    pub step: u64,
+    /// Cost W (eq. 4).
+    pub cost_W: f64,
+    /// Cost H (eq. 2) on the ordinary Voronoi cells.
+    pub cost_H: f64,
+    /// Sensing cost S with the robots' true health.
+    pub sensing_cost: f64,
+    /// `max(w - h) - min(w - h)`.
+    pub w_minus_h_spread: f64,
+    /// `max_i |p_i - C_Wi|`.
+    pub max_centroid_distance: f64,
+    /// Number of empty cells.
+    pub empty_cells: usize,
+}
