@@ -3,9 +3,11 @@
 //! moment `int |q - o|^2 phi` about an origin `o` (section 2.1 of the paper;
 //! the costs (2) and (4) need the second moment about the robot's position).
 
+mod spec;
 mod uniform;
 
-pub use uniform::Uniform;
+pub use spec::{DensitySpec, GaussianSpec};
+pub use uniform::{polygon_area_moments, Uniform};
 
 use crate::geometry::Vec2;
 

@@ -74,6 +74,8 @@ pub struct Summary {
     pub final_state: Snapshot,
     /// End-of-run metrics.
     pub metrics: SummaryMetrics,
+    /// The environment Q's vertices, counter-clockwise.
+    pub environment: Vec<[f64; 2]>,
     /// The complete scenario that was run, as a TOML document, so that any
     /// output folder can be re-run and re-plotted on its own.
     pub scenario_toml: String,
@@ -122,4 +124,29 @@ pub struct MetricsRow {
     pub max_centroid_distance: f64,
     /// Number of empty cells.
     pub empty_cells: usize,
+}
+
+/// One law's line of `compare.json`.
+#[allow(non_snake_case)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CompareEntry {
+    /// Trust law name.
+    pub law: String,
+    /// The run's subfolder, relative to the compare folder.
+    pub dir: String,
+    /// Final sensing cost S.
+    pub sensing_cost_final: f64,
+    /// Final cost W (eq. 4).
+    pub cost_W_final: f64,
+    /// Final spread of w - h.
+    pub w_minus_h_spread_final: f64,
+}
+
+/// The whole of `compare.json`, written by `trustcov compare`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CompareSummary {
+    /// Scenario name.
+    pub scenario: String,
+    /// One entry per law, in the order they were run.
+    pub runs: Vec<CompareEntry>,
 }
