@@ -1,4 +1,23 @@
 //! Scenarios, the swarm state, the time step, the integrators, the metrics and
 //! the records a run writes.
+//!
+//! | module | holds |
+//! |---|---|
+//! | [`scenario`] | the TOML scenario format, its validation and the built-in scenarios `paper-a`, `paper-b`, `paper-c` |
+//! | [`engine`] | the swarm state, one evaluation of the controller over the whole power diagram, and the integrators (Euler, Heun, RK4) |
+//! | [`run`] | a whole run: the time loop, the metrics, the records, `compare` |
+//! | [`output`] | writing a run's folder atomically |
+//! | [`records`] | the file formats |
+//!
+//! Robot indices are 0-based everywhere in files (the paper counts from 1: its
+//! "robot 2" is our robot 1).
 
+pub mod engine;
+pub mod output;
 pub mod records;
+pub mod run;
+pub mod scenario;
+
+pub use engine::{Evaluation, Method, Simulator, SwarmState};
+pub use run::{compare, run, CompareOutput, RunOutput, COMPARE_LAWS};
+pub use scenario::{Overrides, Positions, Scenario, ScenarioError, Setup};

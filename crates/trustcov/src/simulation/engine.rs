@@ -1,0 +1,318 @@
+//! The swarm state, one evaluation of every robot's controller over the power
+//! diagram, and the time integrators.
+
+use crate::density::Density;
+use crate::geometry::{power_diagram, ConvexPolygon, PowerDiagram, Site, Vec2};
+use crate::model::{robot_update, ControlParams, Neighbourhood, RobotUpdate, SensorContext, SensorModel};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// Below this many robots the per-robot updates run sequentially (the rayon
+/// overhead would dominate); the results are identical either way.
+const PARALLEL_THRESHOLD: usize = 64;
+
+/// The time integrator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Forward Euler, as in the paper (first order). With the point or
+    /// boundary law and `k_p dt <= 1`, each step provably never increases W
+    /// (W is a pointwise minimum of functions affine in the weights, and each
+    /// robot's step moves it toward its cell's centroid).
+    #[default]
+    Euler,
+    /// Heun's method (explicit trapezoid, second order).
+    Heun,
+    /// The classical fourth-order Runge-Kutta method.
+    Rk4,
+}
+
+impl Method {
+    /// The method's name as written in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Euler => "euler",
+            Method::Heun => "heun",
+            Method::Rk4 => "rk4",
+        }
+    }
+}
+
+/// The state of the swarm: positions, trust weights, health, time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SwarmState {
+    /// Time, seconds.
+    pub t: f64,
+    /// Step index.
+    pub step: u64,
+    /// Positions p_i.
+    pub positions: Vec<Vec2>,
+    /// Trust weights w_i.
+    pub weights: Vec<f64>,
+    /// Sensor health h_i: read by the sensor model and by the reports, never by
+    /// the controller.
+    pub health: Vec<f64>,
+}
+
+impl SwarmState {
+    /// Number of robots.
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// True when there are no robots.
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+
+    /// The power-diagram sites `(p_i, w_i)`.
+    pub fn sites(&self) -> Vec<Site> {
+        self.positions
+            .iter()
+            .zip(&self.weights)
+            .map(|(&p, &w)| Site::new(p, w))
+            .collect()
+    }
+
+    /// The sensor context of robot i.
+    pub fn sensor_context(&self, i: usize) -> SensorContext {
+        SensorContext {
+            robot: i,
+            position: self.positions[i],
+            health: self.health[i],
+            time: self.t,
+            step: self.step,
+        }
+    }
+
+    /// `max(w - h) - min(w - h)`.
+    pub fn w_minus_h_spread(&self) -> f64 {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for (w, h) in self.weights.iter().zip(&self.health) {
+            let x = w - h;
+            lo = lo.min(x);
+            hi = hi.max(x);
+        }
+        if self.is_empty() {
+            0.0
+        } else {
+            hi - lo
+        }
+    }
+}
+
+/// The simulator's [`Neighbourhood`]: neighbour j's readings come from its own
+/// sensor model at its own position and health.
+struct SwarmNeighbourhood<'a> {
+    state: &'a SwarmState,
+    sensor: &'a dyn SensorModel,
+}
+
+impl Neighbourhood for SwarmNeighbourhood<'_> {
+    fn reading(&self, j: usize, q: Vec2) -> f64 {
+        self.sensor.reading(&self.state.sensor_context(j), q)
+    }
+    fn edge_integral(&self, j: usize, a: Vec2, b: Vec2) -> f64 {
+        self.sensor.edge_integral(&self.state.sensor_context(j), a, b)
+    }
+}
+
+/// The controller evaluated at one state: the power diagram and every robot's
+/// update.
+#[derive(Clone, Debug)]
+pub struct Evaluation {
+    /// The power diagram of the state's sites.
+    pub diagram: PowerDiagram,
+    /// Robot i's update, in index order.
+    pub updates: Vec<RobotUpdate>,
+}
+
+impl Evaluation {
+    /// Cost W (eq. 4) at this state.
+    pub fn cost_w(&self, weights: &[f64]) -> f64 {
+        self.updates
+            .iter()
+            .zip(weights)
+            .map(|(u, w)| 0.5 * (u.moments.second - w * u.moments.mass))
+            .sum()
+    }
+
+    /// The sensing cost S (the cost W with the true health for weights).
+    pub fn sensing_cost(&self, health: &[f64]) -> f64 {
+        self.cost_w(health)
+    }
+
+    /// Number of empty cells (no area or no mass).
+    pub fn empty_cells(&self) -> usize {
+        self.updates.iter().filter(|u| u.centroid.is_none()).count()
+    }
+
+    /// `max_i |p_i - C_Wi|` over the non-empty cells (0 when all are empty).
+    pub fn max_centroid_distance(&self, positions: &[Vec2]) -> f64 {
+        self.updates
+            .iter()
+            .zip(positions)
+            .filter_map(|(u, &p)| u.centroid.map(|c| c.distance(p)))
+            .fold(0.0, f64::max)
+    }
+
+    /// Number of robots whose weight rate the vanishing-cell limiter changed.
+    pub fn limited(&self) -> usize {
+        self.updates.iter().filter(|u| u.limited).count()
+    }
+}
+
+/// The adaptive-trust coverage simulator: environment, density, sensor model,
+/// controller parameters and integrator.
+#[derive(Clone, Debug)]
+pub struct Simulator {
+    /// The environment Q.
+    pub environment: ConvexPolygon,
+    /// The importance density phi.
+    pub density: Arc<dyn Density>,
+    /// The sensor model gamma (eq. 7 by default).
+    pub sensor: Arc<dyn SensorModel>,
+    /// Gains, law, speed limit, limiter switch.
+    pub control: ControlParams,
+    /// The time integrator.
+    pub method: Method,
+    /// The nominal time step; it also sizes the vanishing-cell limiter.
+    pub dt: f64,
+}
+
+impl Simulator {
+    /// Evaluates every robot's controller at `state`: the power diagram, then
+    /// [`robot_update`] for each robot (in parallel for large swarms; the
+    /// results do not depend on the number of threads).
+    pub fn evaluate(&self, state: &SwarmState) -> Evaluation {
+        let sites = state.sites();
+        let diagram = power_diagram(&sites, &self.environment);
+        let updates = self.updates(state, &diagram);
+        Evaluation { diagram, updates }
+    }
+
+    /// Every robot's update on a given diagram of the state's sites.
+    pub fn updates(&self, state: &SwarmState, diagram: &PowerDiagram) -> Vec<RobotUpdate> {
+        let hood = SwarmNeighbourhood {
+            state,
+            sensor: self.sensor.as_ref(),
+        };
+        let one = |i: usize| {
+            robot_update(
+                &state.sensor_context(i),
+                &diagram.cells[i],
+                self.density.as_ref(),
+                self.sensor.as_ref(),
+                &hood,
+                &self.control,
+                self.dt,
+            )
+        };
+        let n = state.len();
+        if n >= PARALLEL_THRESHOLD {
+            (0..n).into_par_iter().map(one).collect()
+        } else {
+            (0..n).map(one).collect()
+        }
+    }
+
+    /// Advances `state` by one step of length `h`, with `base` the evaluation
+    /// at `state` (the first stage of every method); `state.t` grows by `h`
+    /// and `state.step` by one. Positions that an
+    /// intermediate or final stage would put outside Q (possible only with the
+    /// higher-order methods or round-off) are projected back onto Q.
+    pub fn advance(&self, state: &mut SwarmState, base: &Evaluation, h: f64) {
+        match self.method {
+            Method::Euler => {
+                apply(state, &rates(base), h, &self.environment);
+            }
+            Method::Heun => {
+                let k1 = rates(base);
+                let mut s2 = state.clone();
+                apply(&mut s2, &k1, h, &self.environment);
+                s2.t = state.t + h;
+                let k2 = rates(&self.evaluate(&s2));
+                let k = combine(&[(&k1, 0.5), (&k2, 0.5)]);
+                apply(state, &k, h, &self.environment);
+            }
+            Method::Rk4 => {
+                let k1 = rates(base);
+                let stage = |k: &Rates, c: f64| {
+                    let mut s = state.clone();
+                    apply(&mut s, k, c * h, &self.environment);
+                    s.t = state.t + c * h;
+                    rates(&self.evaluate(&s))
+                };
+                let k2 = stage(&k1, 0.5);
+                let k3 = stage(&k2, 0.5);
+                let k4 = stage(&k3, 1.0);
+                let k = combine(&[
+                    (&k1, 1.0 / 6.0),
+                    (&k2, 2.0 / 6.0),
+                    (&k3, 2.0 / 6.0),
+                    (&k4, 1.0 / 6.0),
+                ]);
+                apply(state, &k, h, &self.environment);
+            }
+        }
+        state.step += 1;
+        state.t += h;
+    }
+}
+
+/// The rates `(p_dot, w_dot)` of every robot.
+type Rates = Vec<(Vec2, f64)>;
+
+fn rates(e: &Evaluation) -> Rates {
+    e.updates.iter().map(|u| (u.p_dot, u.w_dot)).collect()
+}
+
+fn combine(parts: &[(&Rates, f64)]) -> Rates {
+    let n = parts[0].0.len();
+    (0..n)
+        .map(|i| {
+            let mut v = Vec2::ZERO;
+            let mut w = 0.0;
+            for (k, c) in parts {
+                v += k[i].0 * *c;
+                w += k[i].1 * c;
+            }
+            (v, w)
+        })
+        .collect()
+}
+
+fn apply(state: &mut SwarmState, k: &Rates, h: f64, env: &ConvexPolygon) {
+    for (i, &(v, wd)) in k.iter().enumerate() {
+        let p = state.positions[i] + v * h;
+        state.positions[i] = project_into(env, p);
+        state.weights[i] += wd * h;
+    }
+}
+
+/// The point of the closed convex polygon `env` nearest to `p` (`p` itself
+/// when it is inside).
+pub fn project_into(env: &ConvexPolygon, p: Vec2) -> Vec2 {
+    if env.contains(p) {
+        return p;
+    }
+    let v = env.vertices();
+    let n = v.len();
+    let mut best = v[0];
+    let mut best_d = f64::INFINITY;
+    for k in 0..n {
+        let a = v[k];
+        let b = v[(k + 1) % n];
+        let e = b - a;
+        let t = ((p - a).dot(e) / e.norm_squared()).clamp(0.0, 1.0);
+        let q = a + e * t;
+        let d = (q - p).norm_squared();
+        if d < best_d {
+            best_d = d;
+            best = q;
+        }
+    }
+    best
+}

@@ -1,0 +1,208 @@
+//! A whole run: the time loop, the metrics and the records; and `compare`,
+//! the same scenario under several laws from the same initial state.
+
+use super::engine::{Evaluation, SwarmState};
+use super::records::{
+    CompareEntry, CompareSummary, MetricsRow, Snapshot, Summary, SummaryMetrics, TrajectoryRow,
+};
+use super::scenario::{Overrides, Scenario, ScenarioError, Setup};
+use crate::model::{cost_h, TrustLaw};
+
+/// Everything a run produces: the three records of its output folder.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOutput {
+    /// `summary.json`.
+    pub summary: Summary,
+    /// `trajectory.csv`, a row per robot per recorded step.
+    pub trajectory: Vec<TrajectoryRow>,
+    /// `metrics.csv`, a row per recorded step.
+    pub metrics: Vec<MetricsRow>,
+}
+
+fn snapshot(state: &SwarmState, e: &Evaluation) -> Snapshot {
+    Snapshot {
+        t: state.t,
+        p: state.positions.iter().map(|p| p.to_array()).collect(),
+        w: state.weights.clone(),
+        h: state.health.clone(),
+        w_minus_h: state
+            .weights
+            .iter()
+            .zip(&state.health)
+            .map(|(w, h)| w - h)
+            .collect(),
+        mass: e.updates.iter().map(|u| u.moments.mass).collect(),
+        area: e.diagram.cells.iter().map(|c| c.area().max(0.0)).collect(),
+        centroid: e.updates.iter().map(|u| u.centroid.map(|c| c.to_array())).collect(),
+    }
+}
+
+/// Whether a state meets the tolerance: every robot within `tol` of its
+/// centroid and, for the adaptive laws, the spread of `w - h` within `tol`.
+fn is_converged(setup: &Setup, state: &SwarmState, e: &Evaluation) -> bool {
+    let tol = setup.scenario.integration.tolerance;
+    let law = setup.simulator.control.law;
+    e.max_centroid_distance(&state.positions) <= tol
+        && (!law.is_adaptive() || state.w_minus_h_spread() <= tol)
+}
+
+/// Runs a prepared scenario. `progress(step, total)` is called after every
+/// step.
+///
+/// The loop: evaluate the controller at the current state (power diagram,
+/// every robot's update, W), record when due, take one step of the
+/// integrator, repeat. Times are `k dt` (the last step is shortened to end
+/// exactly at `t_end`). States are recorded at t = 0, every `record_stride`
+/// steps and at the end. W is computed at every step (for
+/// `cost_W_max_increase`), H only at recorded steps. `empty_cell_steps`
+/// counts the evaluated states (t = 0 included) with at least one empty cell.
+pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
+    let sim = &setup.simulator;
+    let dt = sim.dt;
+    let t_end = setup.scenario.integration.t_end;
+    let total = setup.steps;
+    let mut state = setup.initial.clone();
+    let mut eval = sim.evaluate(&state);
+    let initial = snapshot(&state, &eval);
+    let cost_w_initial = eval.cost_w(&state.weights);
+    let mut w_prev = cost_w_initial;
+    let mut max_increase = 0.0f64;
+    let mut empty_steps = u64::from(eval.empty_cells() > 0);
+    let mut trajectory = Vec::new();
+    let mut metrics = Vec::new();
+    let mut record = |state: &SwarmState, e: &Evaluation, w: f64| {
+        for (i, p) in state.positions.iter().enumerate() {
+            let u = &e.updates[i];
+            trajectory.push(TrajectoryRow {
+                t: state.t,
+                robot: i,
+                x: p.x,
+                y: p.y,
+                w: state.weights[i],
+                h: state.health[i],
+                mass: u.moments.mass,
+                cx: u.centroid.map(|c| c.x),
+                cy: u.centroid.map(|c| c.y),
+            });
+        }
+        metrics.push(MetricsRow {
+            t: state.t,
+            step: state.step,
+            cost_W: w,
+            cost_H: cost_h(&state.positions, &sim.environment, sim.density.as_ref()),
+            sensing_cost: e.sensing_cost(&state.health),
+            w_minus_h_spread: state.w_minus_h_spread(),
+            max_centroid_distance: e.max_centroid_distance(&state.positions),
+            empty_cells: e.empty_cells(),
+        });
+    };
+    record(&state, &eval, cost_w_initial);
+    let stop_early = setup.scenario.integration.stop_at_convergence;
+    let mut converged = is_converged(setup, &state, &eval);
+    let mut w_now = cost_w_initial;
+    if !(stop_early && converged) {
+        for k in 0..total {
+            let t_next = if k + 1 == total {
+                t_end
+            } else {
+                ((k + 1) as f64 * dt).min(t_end)
+            };
+            let h = t_next - state.t;
+            sim.advance(&mut state, &eval, h);
+            state.t = t_next;
+            eval = sim.evaluate(&state);
+            w_now = eval.cost_w(&state.weights);
+            max_increase = max_increase.max(w_now - w_prev);
+            w_prev = w_now;
+            if eval.empty_cells() > 0 {
+                empty_steps += 1;
+            }
+            converged = is_converged(setup, &state, &eval);
+            let last = k + 1 == total || (stop_early && converged);
+            if last || (k + 1) % setup.record_stride == 0 {
+                record(&state, &eval, w_now);
+            }
+            progress(k + 1, total);
+            if last {
+                break;
+            }
+        }
+    }
+    let final_state = snapshot(&state, &eval);
+    let summary = Summary {
+        scenario: setup.scenario.name.clone(),
+        n: state.len(),
+        law: setup.simulator.control.law.name().to_string(),
+        dt,
+        t_end,
+        steps: state.step,
+        initial,
+        final_state,
+        metrics: SummaryMetrics {
+            cost_W_initial: cost_w_initial,
+            cost_W_final: w_now,
+            cost_W_max_increase: max_increase,
+            cost_H_final: cost_h(&state.positions, &sim.environment, sim.density.as_ref()),
+            sensing_cost_final: eval.sensing_cost(&state.health),
+            w_minus_h_spread_final: state.w_minus_h_spread(),
+            max_centroid_distance_final: eval.max_centroid_distance(&state.positions),
+            empty_cell_steps: empty_steps,
+            converged,
+        },
+        environment: sim.environment.vertices().iter().map(|v| v.to_array()).collect(),
+        scenario_toml: setup.scenario.to_toml(),
+    };
+    RunOutput {
+        summary,
+        trajectory,
+        metrics,
+    }
+}
+
+/// The laws `trustcov compare` runs, in order.
+pub const COMPARE_LAWS: [TrustLaw; 3] = [TrustLaw::Point, TrustLaw::Fixed, TrustLaw::Oracle];
+
+/// The runs of a comparison and its table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CompareOutput {
+    /// One run per law, in the order of [`COMPARE_LAWS`].
+    pub runs: Vec<(TrustLaw, RunOutput)>,
+    /// `compare.json`.
+    pub summary: CompareSummary,
+}
+
+/// Runs `scenario` under each of `laws` (the seed and every other value
+/// unchanged, so every run starts from the same positions; `oracle` starts
+/// from `w = h`). `progress(law_index, step, total)` reports progress.
+pub fn compare(
+    scenario: &Scenario,
+    laws: &[TrustLaw],
+    progress: &mut dyn FnMut(usize, u64, u64),
+) -> Result<CompareOutput, ScenarioError> {
+    let mut runs = Vec::new();
+    let mut entries = Vec::new();
+    for (k, &law) in laws.iter().enumerate() {
+        let mut s = scenario.clone();
+        s.apply_overrides(&Overrides {
+            law: Some(law),
+            ..Overrides::default()
+        })?;
+        let setup = s.prepare()?;
+        let out = run(&setup, &mut |step, total| progress(k, step, total));
+        entries.push(CompareEntry {
+            law: law.name().to_string(),
+            dir: law.name().to_string(),
+            sensing_cost_final: out.summary.metrics.sensing_cost_final,
+            cost_W_final: out.summary.metrics.cost_W_final,
+            w_minus_h_spread_final: out.summary.metrics.w_minus_h_spread_final,
+        });
+        runs.push((law, out));
+    }
+    Ok(CompareOutput {
+        runs,
+        summary: CompareSummary {
+            scenario: scenario.name.clone(),
+            runs: entries,
+        },
+    })
+}
