@@ -1,7 +1,10 @@
-//! The whole power diagram: a parallel map of [`power_cell`] over the sites,
-//! with candidates from a spatial index and a provable stopping rule.
+//! The whole power diagram: a parallel map of the per-cell clipper over the
+//! sites, with candidates from a spatial index and a provable stopping rule.
 
-use super::{ConvexPolygon, PowerCell, Site};
+use rayon::prelude::*;
+
+use super::power_cell::CellClipper;
+use super::{ConvexPolygon, PowerCell, Site, SiteGrid, Vec2};
 
 /// The power diagram of a set of sites in an environment: one cell per site,
 /// in input order.
@@ -11,8 +14,178 @@ pub struct PowerDiagram {
     pub cells: Vec<PowerCell>,
 }
 
-/// Computes the power diagram (eq. 1) of `sites` inside `environment`.
+impl PowerDiagram {
+    /// The number of empty cells.
+    pub fn empty_cells(&self) -> usize {
+        self.cells.iter().filter(|c| c.is_empty()).count()
+    }
+
+    /// The sum of the cells' areas (the area of Q, up to round-off).
+    pub fn total_area(&self) -> f64 {
+        self.cells.iter().map(PowerCell::area).sum()
+    }
+}
+
+/// Why a set of sites was rejected by [`validate_sites`].
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SiteError {
+    /// A position with a NaN or infinite coordinate.
+    #[error("site {index}: position ({x}, {y}) is not finite")]
+    NonFinitePosition {
+        /// The site's index.
+        index: usize,
+        /// Its x.
+        x: f64,
+        /// Its y.
+        y: f64,
+    },
+    /// A NaN or infinite weight.
+    #[error("site {index}: weight {weight} is not finite")]
+    NonFiniteWeight {
+        /// The site's index.
+        index: usize,
+        /// Its weight.
+        weight: f64,
+    },
+    /// A site outside the environment.
+    #[error("site {index}: position ({x}, {y}) lies outside the environment")]
+    OutsideEnvironment {
+        /// The site's index.
+        index: usize,
+        /// Its x.
+        x: f64,
+        /// Its y.
+        y: f64,
+    },
+}
+
+/// Checks that every site has a finite position inside `environment` and a
+/// finite weight, naming the first offending site.
+pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(), SiteError> {
+    for (index, site) in sites.iter().enumerate() {
+        let Vec2 { x, y } = site.position;
+        if !site.position.is_finite() {
+            return Err(SiteError::NonFinitePosition { index, x, y });
+        }
+        if !site.weight.is_finite() {
+            return Err(SiteError::NonFiniteWeight {
+                index,
+                weight: site.weight,
+            });
+        }
+        if !environment.contains(site.position) {
+            return Err(SiteError::OutsideEnvironment { index, x, y });
+        }
+    }
+    Ok(())
+}
+
+/// Computes the power diagram (eq. 1) of `sites` inside `environment`, one
+/// cell per site in parallel (rayon); the result does not depend on the
+/// number of threads.
+///
+/// Candidates for cell i come from a [`SiteGrid`], ring by ring outwards.
+/// The search stops by this rule: if `R` is the largest distance from `p_i` to
+/// a vertex of the current cell and `w_max` the largest weight, a site at
+/// distance `d` can cut the cell only if `2 d R > d^2 + w_i - w_max`, that is
+/// `d < R + sqrt(R^2 + w_max - w_i)`; once every site nearer than that bound
+/// has been clipped, the cell is final. With weights small next to the squared
+/// spacing of the sites, each cell needs O(1) candidates and the diagram costs
+/// O(n) after an O(n) bucketing.
+///
+/// Shared edges shorter than the clipping tolerance (`1e-12` times the
+/// diameter of Q) are dropped, and an edge that only one of its two cells
+/// found is dropped too, so that the neighbour relation is symmetric.
+///
+/// Sites are expected to be finite (see [`validate_sites`]); non-finite input
+/// gives meaningless cells but never a panic.
 pub fn power_diagram(sites: &[Site], environment: &ConvexPolygon) -> PowerDiagram {
-    let _ = (sites, environment);
-    todo!()
+    let positions: Vec<Vec2> = sites.iter().map(|s| s.position).collect();
+    let grid = SiteGrid::new(&positions);
+    let max_weight = sites
+        .iter()
+        .map(|s| s.weight)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let mut cells: Vec<PowerCell> = (0..sites.len())
+        .into_par_iter()
+        .map_init(
+            || (CellClipper::new(environment), Vec::with_capacity(64)),
+            |(clipper, candidates), i| grid_cell(i, sites, &grid, max_weight, clipper, candidates),
+        )
+        .collect();
+    symmetrize_neighbors(&mut cells);
+    PowerDiagram { cells }
+}
+
+/// Cell `i`, clipping by candidates from the grid ring by ring until the
+/// stopping rule of [`power_diagram`] says no farther site can cut.
+fn grid_cell(
+    i: usize,
+    sites: &[Site],
+    grid: &SiteGrid,
+    max_weight: f64,
+    clipper: &mut CellClipper<'_>,
+    candidates: &mut Vec<(f64, usize)>,
+) -> PowerCell {
+    let site = sites[i];
+    clipper.start(i, site);
+    let bucket = grid.bucket_of(site.position);
+    let last_ring = grid.last_ring(bucket);
+    let mut ring = 0;
+    loop {
+        // The first pass takes rings 0 and 1 together: the nearest neighbours
+        // of a site are seldom all in its own bucket.
+        let through = if ring == 0 { 1.min(last_ring) } else { ring };
+        candidates.clear();
+        for r in ring..=through {
+            grid.visit_ring(bucket, r, |j| {
+                if j != i {
+                    candidates.push(((sites[j].position - site.position).norm_squared(), j));
+                }
+            });
+        }
+        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for &(_, j) in candidates.iter() {
+            if !clipper.clip(j, sites[j]) {
+                return clipper.finish();
+            }
+        }
+        if through >= last_ring {
+            break;
+        }
+        // Every site not yet seen lies in a ring beyond `through`, hence
+        // farther than `through * bucket_size`.
+        let radius = clipper.radius();
+        let slack = radius * radius + max_weight - site.weight;
+        if slack < 0.0 {
+            break;
+        }
+        let reach = radius + slack.sqrt();
+        if through as f64 * grid.bucket_size() >= reach {
+            break;
+        }
+        ring = through + 1;
+    }
+    clipper.finish()
+}
+
+/// Drops every shared edge that the cell on its other side did not find.
+fn symmetrize_neighbors(cells: &mut [PowerCell]) {
+    let keep: Vec<Vec<bool>> = cells
+        .par_iter()
+        .map(|cell| {
+            cell.neighbors
+                .iter()
+                .map(|edge| {
+                    cells
+                        .get(edge.site)
+                        .is_some_and(|other| other.neighbors.iter().any(|e| e.site == cell.site))
+                })
+                .collect()
+        })
+        .collect();
+    for (cell, keep) in cells.iter_mut().zip(keep) {
+        let mut flags = keep.into_iter();
+        cell.neighbors.retain(|_| flags.next().unwrap_or(false));
+    }
 }

@@ -9,7 +9,7 @@ mod spatial_index;
 mod vec2;
 
 pub use clip::{clip_convex, EdgeLabel, HalfPlane};
-pub use diagram::{power_diagram, PowerDiagram};
+pub use diagram::{power_diagram, validate_sites, PowerDiagram, SiteError};
 pub use polygon::{polygon_signed_area, ConvexPolygon};
 pub use power_cell::{power_cell, NeighborEdge, PowerCell, Site};
 pub use spatial_index::SiteGrid;

@@ -1,6 +1,7 @@
 //! One power cell (eq. 1), computed from its site and a set of candidate
 //! neighbours: the function every robot can call with what it knows.
 
+use super::clip::{clip_convex, EdgeLabel, HalfPlane};
 use super::{ConvexPolygon, Vec2};
 
 /// A site of the power diagram: a robot's position and trust weight.
@@ -73,13 +74,188 @@ impl PowerCell {
 /// Computes the power cell (eq. 1)
 /// `W_i = { q in Q : |q - p_i|^2 - w_i <= |q - p_j|^2 - w_j for all candidates j }`
 /// of site `index` from the candidate sites `(j, site_j)`, clipping Q by one
-/// half-plane per candidate.
+/// half-plane per candidate (an entry with `j == index` is skipped).
+///
+/// This is the function a robot calls with what it knows of its neighbours;
+/// [`power_diagram`](super::power_diagram) calls it for every site with
+/// candidates from a spatial index. The cell is exact up to floating-point
+/// round-off: vertices closer than `1e-12` times the diameter of Q to a
+/// bisector count as lying on it, so four cells meeting at one point give no
+/// zero-length edges.
+///
+/// Coincident sites (exactly equal positions): the one with the larger weight
+/// owns the common cell; with equal weights too, the lower index owns it and
+/// the other's cell is empty.
+///
+/// ```
+/// use trustcov::geometry::{power_cell, Site};
+/// use trustcov::{ConvexPolygon, Vec2};
+/// let q = ConvexPolygon::rectangle(0.0, 0.0, 2.0, 1.0).unwrap();
+/// let left = Site::new(Vec2::new(0.5, 0.5), 0.0);
+/// let right = Site::new(Vec2::new(1.5, 0.5), 0.0);
+/// let cell = power_cell(0, left, &[(1, right)], &q);
+/// assert!((cell.area() - 1.0).abs() < 1e-12);
+/// assert_eq!(cell.neighbors.len(), 1);
+/// assert!((cell.neighbors[0].length() - 1.0).abs() < 1e-12);
+/// ```
 pub fn power_cell(
     index: usize,
     site: Site,
     candidates: &[(usize, Site)],
     environment: &ConvexPolygon,
 ) -> PowerCell {
-    let _ = (index, site, candidates, environment);
-    todo!()
+    let mut clipper = CellClipper::new(environment);
+    clipper.start(index, site);
+    for &(j, other) in candidates {
+        if !clipper.clip(j, other) {
+            break;
+        }
+    }
+    clipper.finish()
+}
+
+/// Clips Q into one power cell, half-plane by half-plane, in coordinates
+/// centred on the site (which keeps the arithmetic well conditioned far from
+/// the origin). The buffers are reused from cell to cell.
+#[derive(Debug)]
+pub(crate) struct CellClipper<'a> {
+    environment: &'a ConvexPolygon,
+    tolerance: f64,
+    index: usize,
+    site: Site,
+    polygon: Vec<(Vec2, EdgeLabel)>,
+    scratch: Vec<(Vec2, EdgeLabel)>,
+}
+
+impl<'a> CellClipper<'a> {
+    /// A clipper for cells of `environment`.
+    pub(crate) fn new(environment: &'a ConvexPolygon) -> Self {
+        CellClipper {
+            environment,
+            tolerance: 1e-12 * environment.diameter(),
+            index: 0,
+            site: Site::new(Vec2::ZERO, 0.0),
+            polygon: Vec::with_capacity(16),
+            scratch: Vec::with_capacity(16),
+        }
+    }
+
+    /// Starts the cell of site `index`: the whole of Q.
+    pub(crate) fn start(&mut self, index: usize, site: Site) {
+        self.index = index;
+        self.site = site;
+        self.polygon.clear();
+        self.polygon.extend(
+            self.environment
+                .vertices()
+                .iter()
+                .enumerate()
+                .map(|(k, &v)| (v - site.position, EdgeLabel::Boundary(k))),
+        );
+    }
+
+    /// True when the cell is empty.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.polygon.len() < 3
+    }
+
+    /// The largest distance from the site to a vertex of the current cell.
+    pub(crate) fn radius(&self) -> f64 {
+        self.polygon
+            .iter()
+            .map(|(v, _)| v.norm_squared())
+            .fold(0.0, f64::max)
+            .sqrt()
+    }
+
+    /// Clips by the bisector with site `j`; returns false once the cell is
+    /// empty (no further clip can change it).
+    pub(crate) fn clip(&mut self, j: usize, other: Site) -> bool {
+        if j == self.index || self.is_empty() {
+            return !self.is_empty();
+        }
+        let d = other.position - self.site.position;
+        let distance = d.norm();
+        if distance == 0.0 {
+            let other_wins = other.weight > self.site.weight
+                || (other.weight == self.site.weight && j < self.index);
+            if other_wins {
+                self.polygon.clear();
+            }
+            return !self.is_empty();
+        }
+        // |x|^2 - w_i <= |x - d|^2 - w_j  <=>  2 d.x <= |d|^2 + w_i - w_j.
+        let half_plane = HalfPlane {
+            normal: d / distance,
+            offset: 0.5 * (distance + (self.site.weight - other.weight) / distance),
+        };
+        clip_convex(
+            &self.polygon,
+            half_plane,
+            EdgeLabel::Site(j),
+            self.tolerance,
+            &mut self.scratch,
+        );
+        std::mem::swap(&mut self.polygon, &mut self.scratch);
+        if self.polygon.len() < 3 {
+            self.polygon.clear();
+        }
+        !self.is_empty()
+    }
+
+    /// The finished cell in global coordinates, with its neighbour edges.
+    pub(crate) fn finish(&mut self) -> PowerCell {
+        merge_close_vertices(&mut self.polygon, self.tolerance);
+        let origin = self.site.position;
+        let mut cell = PowerCell {
+            site: self.index,
+            vertices: Vec::new(),
+            neighbors: Vec::new(),
+        };
+        if self.polygon.len() < 3 {
+            return cell;
+        }
+        cell.vertices = self.polygon.iter().map(|&(v, _)| origin + v).collect();
+        if cell.area() <= 0.0 {
+            cell.vertices.clear();
+            return cell;
+        }
+        let m = self.polygon.len();
+        for k in 0..m {
+            if let EdgeLabel::Site(j) = self.polygon[k].1 {
+                let start = self.polygon[k].0;
+                let end = self.polygon[(k + 1) % m].0;
+                if start.distance(end) > self.tolerance {
+                    cell.neighbors.push(NeighborEdge {
+                        site: j,
+                        start: origin + start,
+                        end: origin + end,
+                    });
+                }
+            }
+        }
+        cell
+    }
+}
+
+/// Removes vertices closer than `tolerance` to their predecessor; the edge
+/// leaving the kept vertex takes the label of the edge leaving the removed
+/// one, so every surviving edge keeps its true origin.
+fn merge_close_vertices(polygon: &mut Vec<(Vec2, EdgeLabel)>, tolerance: f64) {
+    let mut k = 0;
+    while polygon.len() >= 3 && k < polygon.len() {
+        let next = (k + 1) % polygon.len();
+        if polygon[k].0.distance(polygon[next].0) <= tolerance {
+            polygon[k].1 = polygon[next].1;
+            polygon.remove(next);
+            if next < k {
+                k -= 1;
+            }
+        } else {
+            k += 1;
+        }
+    }
+    if polygon.len() < 3 {
+        polygon.clear();
+    }
 }

@@ -1,17 +1,189 @@
-//! A uniform bucket grid over the sites, for nearest-first candidate search.
+//! A uniform bucket grid over the sites, searched ring by ring outwards from a
+//! site so that candidates come nearest-first with a distance bound for all
+//! that have not come yet.
 
 use super::Vec2;
 
-/// Sites bucketed on a uniform grid.
+/// Sites bucketed on a uniform grid of square buckets (about two sites per
+/// bucket), stored in compressed rows: the sites of bucket `b` are
+/// `items[starts[b]..starts[b + 1]]`, in increasing index order.
 #[derive(Clone, Debug)]
 pub struct SiteGrid {
-    _private: (),
+    origin: Vec2,
+    bucket_size: f64,
+    columns: usize,
+    rows: usize,
+    starts: Vec<u32>,
+    items: Vec<u32>,
 }
 
+/// The number of sites per bucket the grid aims for.
+const SITES_PER_BUCKET: f64 = 2.0;
+
 impl SiteGrid {
-    /// Buckets the given positions.
+    /// Buckets `positions` (finite coordinates) in O(n).
     pub fn new(positions: &[Vec2]) -> Self {
-        let _ = positions;
-        todo!()
+        let n = positions.len().max(1);
+        let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+        let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for p in positions {
+            lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
+            hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
+        }
+        if positions.is_empty() {
+            lo = Vec2::ZERO;
+            hi = Vec2::ZERO;
+        }
+        let (width, height) = (hi.x - lo.x, hi.y - lo.y);
+        let longest = width.max(height);
+        let bucket_size = if longest > 0.0 {
+            // Square buckets holding about SITES_PER_BUCKET sites each; for
+            // sites on a line, buckets along the line.
+            (width * height * SITES_PER_BUCKET / n as f64)
+                .sqrt()
+                .max(longest * SITES_PER_BUCKET / n as f64)
+        } else {
+            1.0
+        };
+        let columns = ((width / bucket_size) as usize + 1).max(1);
+        let rows = ((height / bucket_size) as usize + 1).max(1);
+        let mut grid = SiteGrid {
+            origin: lo,
+            bucket_size,
+            columns,
+            rows,
+            starts: vec![0; columns * rows + 1],
+            items: vec![0; positions.len()],
+        };
+        let buckets: Vec<usize> = positions
+            .iter()
+            .map(|&p| {
+                let (cx, cy) = grid.bucket_of(p);
+                cy * columns + cx
+            })
+            .collect();
+        for &b in &buckets {
+            grid.starts[b + 1] += 1;
+        }
+        for b in 0..columns * rows {
+            grid.starts[b + 1] += grid.starts[b];
+        }
+        let mut fill = grid.starts.clone();
+        for (i, &b) in buckets.iter().enumerate() {
+            grid.items[fill[b] as usize] = i as u32;
+            fill[b] += 1;
+        }
+        grid
+    }
+
+    /// The side length of a bucket.
+    pub fn bucket_size(&self) -> f64 {
+        self.bucket_size
+    }
+
+    /// The bucket (column, row) holding `p`, clamped to the grid.
+    pub fn bucket_of(&self, p: Vec2) -> (usize, usize) {
+        let clamp = |v: f64, count: usize| {
+            if v.is_nan() {
+                0
+            } else {
+                (v.max(0.0) as usize).min(count - 1)
+            }
+        };
+        (
+            clamp((p.x - self.origin.x) / self.bucket_size, self.columns),
+            clamp((p.y - self.origin.y) / self.bucket_size, self.rows),
+        )
+    }
+
+    /// The largest ring index that still holds buckets, seen from `bucket`.
+    pub fn last_ring(&self, bucket: (usize, usize)) -> usize {
+        let (cx, cy) = bucket;
+        cx.max(self.columns - 1 - cx)
+            .max(cy)
+            .max(self.rows - 1 - cy)
+    }
+
+    /// Calls `visit` with every site index in the buckets at Chebyshev
+    /// distance exactly `ring` from `bucket`. Every site within distance
+    /// `ring * bucket_size` of a point in `bucket` lies in rings `0..=ring + 1`;
+    /// every site in ring `ring` is farther than `(ring - 1) * bucket_size`.
+    pub fn visit_ring(&self, bucket: (usize, usize), ring: usize, mut visit: impl FnMut(usize)) {
+        let (cx, cy) = (bucket.0 as isize, bucket.1 as isize);
+        let r = ring as isize;
+        let mut visit_bucket = |x: isize, y: isize| {
+            if x >= 0 && y >= 0 && (x as usize) < self.columns && (y as usize) < self.rows {
+                let b = y as usize * self.columns + x as usize;
+                for &i in &self.items[self.starts[b] as usize..self.starts[b + 1] as usize] {
+                    visit(i as usize);
+                }
+            }
+        };
+        if r == 0 {
+            visit_bucket(cx, cy);
+            return;
+        }
+        for x in cx - r..=cx + r {
+            visit_bucket(x, cy - r);
+            visit_bucket(x, cy + r);
+        }
+        for y in cy - r + 1..cy + r {
+            visit_bucket(cx - r, y);
+            visit_bucket(cx + r, y);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rings_visit_every_site_exactly_once() {
+        let positions: Vec<Vec2> = (0..200)
+            .map(|k| {
+                let t = k as f64;
+                Vec2::new((t * 0.618).fract() * 7.0, (t * 0.377).fract() * 3.0)
+            })
+            .collect();
+        let grid = SiteGrid::new(&positions);
+        let bucket = grid.bucket_of(positions[17]);
+        let mut seen = vec![0; positions.len()];
+        for ring in 0..=grid.last_ring(bucket) {
+            grid.visit_ring(bucket, ring, |i| seen[i] += 1);
+        }
+        assert!(seen.iter().all(|&c| c == 1));
+    }
+
+    #[test]
+    fn sites_in_a_ring_are_farther_than_its_bound() {
+        let positions: Vec<Vec2> = (0..500)
+            .map(|k| {
+                let t = k as f64;
+                Vec2::new((t * 0.7548).fract(), (t * 0.5698).fract())
+            })
+            .collect();
+        let grid = SiteGrid::new(&positions);
+        for (i, &p) in positions.iter().enumerate().step_by(37) {
+            let bucket = grid.bucket_of(p);
+            for ring in 0..=grid.last_ring(bucket) {
+                let bound = ring.saturating_sub(1) as f64 * grid.bucket_size();
+                grid.visit_ring(bucket, ring, |j| {
+                    assert!(p.distance(positions[j]) >= bound, "site {i} ring {ring}");
+                });
+            }
+        }
+    }
+
+    #[test]
+    fn collinear_and_coincident_sites_are_bucketed() {
+        let line: Vec<Vec2> = (0..10).map(|k| Vec2::new(k as f64, 2.0)).collect();
+        let grid = SiteGrid::new(&line);
+        assert!(grid.bucket_size() > 0.0);
+        let same = vec![Vec2::new(1.0, 1.0); 5];
+        let grid = SiteGrid::new(&same);
+        let mut count = 0;
+        grid.visit_ring(grid.bucket_of(same[0]), 0, |_| count += 1);
+        assert_eq!(count, 5);
     }
 }
