@@ -1,0 +1,93 @@
+//! The vanishing-cell hazard: on Q = [0,1]^2 with scenario A's health, the
+//! low-health robot's cell collapses (its weight gap exceeds the squared cell
+//! size). With the limiter (module docs of `trustcov::model::robot`) the run
+//! stays bounded by the discrete maximum principle; without it, the same run
+//! overshoots far outside the initial range of `w - h`.
+
+use trustcov::simulation::{Scenario, SwarmState};
+
+fn small(mass_floor: bool) -> Scenario {
+    let text = format!(
+        r#"name = "vanishing"
+seed = 2017
+[environment]
+box = [0.0, 0.0, 1.0, 1.0]
+[robots]
+n = 10
+w0 = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+h = [1.0, 0.2, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+[control]
+mass_floor = {mass_floor}
+[integration]
+dt = 0.001
+t_end = 0.5
+"#
+    );
+    Scenario::from_toml_str(&text, "vanishing", None).unwrap()
+}
+
+struct Trace {
+    x_min: f64,
+    x_max: f64,
+    limited_steps: usize,
+    empty_steps: usize,
+    all_finite: bool,
+    worst_area_error: f64,
+    final_state: SwarmState,
+}
+
+fn trace(mass_floor: bool) -> Trace {
+    let setup = small(mass_floor).prepare().unwrap();
+    let sim = &setup.simulator;
+    let mut state = setup.initial.clone();
+    let mut t = Trace {
+        x_min: f64::INFINITY,
+        x_max: f64::NEG_INFINITY,
+        limited_steps: 0,
+        empty_steps: 0,
+        all_finite: true,
+        worst_area_error: 0.0,
+        final_state: state.clone(),
+    };
+    for _ in 0..setup.steps {
+        let e = sim.evaluate(&state);
+        t.limited_steps += usize::from(e.limited() > 0);
+        t.empty_steps += usize::from(e.empty_cells() > 0);
+        let w = e.cost_w(&state.weights);
+        t.all_finite &= w.is_finite()
+            && state.weights.iter().all(|w| w.is_finite())
+            && state.positions.iter().all(|p| p.is_finite());
+        t.worst_area_error = t.worst_area_error.max((e.diagram.total_area() - 1.0).abs());
+        for (w, h) in state.weights.iter().zip(&state.health) {
+            t.x_min = t.x_min.min(w - h);
+            t.x_max = t.x_max.max(w - h);
+        }
+        sim.advance(&mut state, &e, sim.dt);
+    }
+    t.final_state = state;
+    t
+}
+
+#[test]
+fn with_the_limiter_a_collapsing_cell_stays_bounded() {
+    let t = trace(true);
+    // The hazard really occurs: the low-health robot's cell collapses and the
+    // limiter engages on the way.
+    assert!(t.empty_steps > 0, "no cell collapsed");
+    assert!(t.limited_steps > 0, "the limiter never engaged");
+    assert!(t.all_finite);
+    assert!(t.worst_area_error < 1e-12, "areas do not add up to |Q|: {}", t.worst_area_error);
+    // Discrete maximum principle: x = w - h stays within its initial range [0, 0.8].
+    assert!(t.x_min >= -1e-12 && t.x_max <= 0.8 + 1e-12, "x left [0, 0.8]: [{}, {}]", t.x_min, t.x_max);
+    let s = &t.final_state;
+    assert!(s.positions.iter().all(|p| p.x >= 0.0 && p.x <= 1.0 && p.y >= 0.0 && p.y <= 1.0));
+}
+
+#[test]
+fn without_the_limiter_the_same_run_overshoots() {
+    let t = trace(false);
+    assert!(t.empty_steps > 0);
+    assert_eq!(t.limited_steps, 0);
+    let overshoot = (-t.x_min).max(t.x_max - 0.8);
+    assert!(overshoot > 1.0, "expected a blow-up, x stayed in [{}, {}]", t.x_min, t.x_max);
+}
