@@ -102,71 +102,127 @@ pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(),
 pub fn power_diagram(sites: &[Site], environment: &ConvexPolygon) -> PowerDiagram {
     let positions: Vec<Vec2> = sites.iter().map(|s| s.position).collect();
     let grid = SiteGrid::new(&positions);
+    // Sites copied in bucket order, so that a ring's sites sit together in
+    // memory; cells are computed in that order too and put back in place.
+    let ordered: Vec<(usize, Site)> = (0..grid.len())
+        .map(|slot| {
+            let i = grid.site_at(slot);
+            (i, sites[i])
+        })
+        .collect();
     let max_weight = sites
         .iter()
         .map(|s| s.weight)
         .fold(f64::NEG_INFINITY, f64::max);
-    let mut cells: Vec<PowerCell> = (0..sites.len())
-        .into_par_iter()
+    let search = Search {
+        grid: &grid,
+        ordered: &ordered,
+        max_weight,
+    };
+    let computed: Vec<PowerCell> = ordered
+        .par_iter()
         .map_init(
             || (CellClipper::new(environment), Vec::with_capacity(64)),
-            |(clipper, candidates), i| grid_cell(i, sites, &grid, max_weight, clipper, candidates),
+            |(clipper, candidates), &(i, site)| search.cell(i, site, clipper, candidates),
         )
         .collect();
+    let mut cells = vec![PowerCell::default(); sites.len()];
+    for cell in computed {
+        let i = cell.site;
+        cells[i] = cell;
+    }
     symmetrize_neighbors(&mut cells);
     PowerDiagram { cells }
 }
 
-/// Cell `i`, clipping by candidates from the grid ring by ring until the
-/// stopping rule of [`power_diagram`] says no farther site can cut.
-fn grid_cell(
-    i: usize,
-    sites: &[Site],
-    grid: &SiteGrid,
+/// What the candidate search of every cell shares.
+struct Search<'a> {
+    grid: &'a SiteGrid,
+    ordered: &'a [(usize, Site)],
     max_weight: f64,
-    clipper: &mut CellClipper<'_>,
-    candidates: &mut Vec<(f64, usize)>,
-) -> PowerCell {
-    let site = sites[i];
-    clipper.start(i, site);
-    let bucket = grid.bucket_of(site.position);
-    let last_ring = grid.last_ring(bucket);
-    let mut ring = 0;
-    loop {
-        // The first pass takes rings 0 and 1 together: the nearest neighbours
-        // of a site are seldom all in its own bucket.
-        let through = if ring == 0 { 1.min(last_ring) } else { ring };
+}
+
+impl Search<'_> {
+    /// Cell `i`, clipped by candidates from the grid ring by ring until the
+    /// stopping rule of [`power_diagram`] says no farther site can cut.
+    fn cell(
+        &self,
+        i: usize,
+        site: Site,
+        clipper: &mut CellClipper<'_>,
+        candidates: &mut Vec<(f64, usize)>,
+    ) -> PowerCell {
+        let grid = self.grid;
+        clipper.start(i, site);
+        let bucket = grid.bucket_of(site.position);
+        let last_ring = grid.last_ring(bucket);
+        // Rings 0 and 1 first, nearest first: they hold the nearest
+        // neighbours, which cut the cell down to nearly its final size.
         candidates.clear();
-        for r in ring..=through {
-            grid.visit_ring(bucket, r, |j| {
-                if j != i {
-                    candidates.push(((sites[j].position - site.position).norm_squared(), j));
+        for ring in 0..=1.min(last_ring) {
+            grid.visit_ring(bucket, ring, |slots| {
+                for slot in slots {
+                    let (j, other) = self.ordered[slot];
+                    if j != i {
+                        let d2 = (other.position - site.position).norm_squared();
+                        candidates.push((d2, slot));
+                    }
                 }
             });
         }
         candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        for &(_, j) in candidates.iter() {
-            if !clipper.clip(j, sites[j]) {
+        for &(d2, slot) in candidates.iter() {
+            if !self.try_clip(clipper, d2, slot) {
                 return clipper.finish();
             }
         }
-        if through >= last_ring {
-            break;
+        let mut ring = 1;
+        while ring < last_ring && !self.search_is_complete(clipper, site, bucket, ring) {
+            ring += 1;
+            let mut alive = true;
+            grid.visit_ring(bucket, ring, |slots| {
+                for slot in slots {
+                    if alive {
+                        let d2 = (self.ordered[slot].1.position - site.position).norm_squared();
+                        alive = self.try_clip(clipper, d2, slot);
+                    }
+                }
+            });
+            if !alive {
+                break;
+            }
         }
-        // Every site not yet seen lies in a ring beyond `through`, hence
-        // farther than `through * bucket_size`.
+        clipper.finish()
+    }
+
+    /// Clips by the site in `slot` (at squared distance `d2`) unless it
+    /// provably cannot cut; false once the cell is empty.
+    #[inline]
+    fn try_clip(&self, clipper: &mut CellClipper<'_>, d2: f64, slot: usize) -> bool {
+        let (j, other) = self.ordered[slot];
+        if d2 > 0.0 && !clipper.may_cut(d2.sqrt(), other.weight) {
+            return true;
+        }
+        clipper.clip(j, other)
+    }
+
+    /// The stopping rule: every site outside rings `0..=ring` is at least
+    /// `grid.distance_beyond(..)` away, and none that far can cut.
+    fn search_is_complete(
+        &self,
+        clipper: &CellClipper<'_>,
+        site: Site,
+        bucket: (usize, usize),
+        ring: usize,
+    ) -> bool {
         let radius = clipper.radius();
-        let slack = radius * radius + max_weight - site.weight;
+        let slack = radius * radius + self.max_weight - site.weight;
         if slack < 0.0 {
-            break;
+            return true;
         }
         let reach = radius + slack.sqrt();
-        if through as f64 * grid.bucket_size() >= reach {
-            break;
-        }
-        ring = through + 1;
+        self.grid.distance_beyond(site.position, bucket, ring) >= reach
     }
-    clipper.finish()
 }
 
 /// Drops every shared edge that the cell on its other side did not find.

@@ -125,6 +125,7 @@ pub(crate) struct CellClipper<'a> {
     site: Site,
     polygon: Vec<(Vec2, EdgeLabel)>,
     scratch: Vec<(Vec2, EdgeLabel)>,
+    radius: f64,
 }
 
 impl<'a> CellClipper<'a> {
@@ -137,6 +138,7 @@ impl<'a> CellClipper<'a> {
             site: Site::new(Vec2::ZERO, 0.0),
             polygon: Vec::with_capacity(16),
             scratch: Vec::with_capacity(16),
+            radius: 0.0,
         }
     }
 
@@ -152,6 +154,16 @@ impl<'a> CellClipper<'a> {
                 .enumerate()
                 .map(|(k, &v)| (v - site.position, EdgeLabel::Boundary(k))),
         );
+        self.update_radius();
+    }
+
+    fn update_radius(&mut self) {
+        self.radius = self
+            .polygon
+            .iter()
+            .map(|(v, _)| v.norm_squared())
+            .fold(0.0, f64::max)
+            .sqrt();
     }
 
     /// True when the cell is empty.
@@ -159,13 +171,18 @@ impl<'a> CellClipper<'a> {
         self.polygon.len() < 3
     }
 
-    /// The largest distance from the site to a vertex of the current cell.
+    /// The largest distance R from the site to a vertex of the current cell.
     pub(crate) fn radius(&self) -> f64 {
-        self.polygon
-            .iter()
-            .map(|(v, _)| v.norm_squared())
-            .fold(0.0, f64::max)
-            .sqrt()
+        self.radius
+    }
+
+    /// False when a site at `distance` with weight `weight` provably cannot
+    /// cut the current cell: it cuts only if `2 distance R > distance^2 +
+    /// w_i - w_j` (the bisector's offset exceeds the cell's reach).
+    #[inline]
+    pub(crate) fn may_cut(&self, distance: f64, weight: f64) -> bool {
+        2.0 * distance * self.radius + self.tolerance * distance
+            >= distance * distance + self.site.weight - weight
     }
 
     /// Clips by the bisector with site `j`; returns false once the cell is
@@ -200,6 +217,7 @@ impl<'a> CellClipper<'a> {
         if self.polygon.len() < 3 {
             self.polygon.clear();
         }
+        self.update_radius();
         !self.is_empty()
     }
 

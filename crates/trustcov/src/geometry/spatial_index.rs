@@ -104,18 +104,37 @@ impl SiteGrid {
             .max(self.rows - 1 - cy)
     }
 
-    /// Calls `visit` with every site index in the buckets at Chebyshev
-    /// distance exactly `ring` from `bucket`. Every site within distance
-    /// `ring * bucket_size` of a point in `bucket` lies in rings `0..=ring + 1`;
-    /// every site in ring `ring` is farther than `(ring - 1) * bucket_size`.
-    pub fn visit_ring(&self, bucket: (usize, usize), ring: usize, mut visit: impl FnMut(usize)) {
+    /// The site index stored in `slot` (slots are bucket-ordered).
+    pub fn site_at(&self, slot: usize) -> usize {
+        self.items[slot] as usize
+    }
+
+    /// The number of slots (sites).
+    pub fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    /// True when the grid holds no site.
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+
+    /// Calls `visit` with the slot range of every non-empty bucket at
+    /// Chebyshev distance exactly `ring` from `bucket`.
+    pub fn visit_ring(
+        &self,
+        bucket: (usize, usize),
+        ring: usize,
+        mut visit: impl FnMut(std::ops::Range<usize>),
+    ) {
         let (cx, cy) = (bucket.0 as isize, bucket.1 as isize);
         let r = ring as isize;
         let mut visit_bucket = |x: isize, y: isize| {
             if x >= 0 && y >= 0 && (x as usize) < self.columns && (y as usize) < self.rows {
                 let b = y as usize * self.columns + x as usize;
-                for &i in &self.items[self.starts[b] as usize..self.starts[b + 1] as usize] {
-                    visit(i as usize);
+                let range = self.starts[b] as usize..self.starts[b + 1] as usize;
+                if !range.is_empty() {
+                    visit(range);
                 }
             }
         };
@@ -131,6 +150,32 @@ impl SiteGrid {
             visit_bucket(cx - r, y);
             visit_bucket(cx + r, y);
         }
+    }
+
+    /// A lower bound on the distance from `p`, which lies in `bucket`, to any
+    /// site outside rings `0..=ring`: the distance from `p` to the nearest side
+    /// of the square those rings cover that still has buckets beyond it
+    /// (infinite when the rings cover the whole grid).
+    pub fn distance_beyond(&self, p: Vec2, bucket: (usize, usize), ring: usize) -> f64 {
+        let s = self.bucket_size;
+        let mut bound = f64::INFINITY;
+        if bucket.0 >= ring + 1 {
+            let left = self.origin.x + (bucket.0 - ring) as f64 * s;
+            bound = bound.min(p.x - left);
+        }
+        if bucket.0 + ring + 1 < self.columns {
+            let right = self.origin.x + (bucket.0 + ring + 1) as f64 * s;
+            bound = bound.min(right - p.x);
+        }
+        if bucket.1 >= ring + 1 {
+            let bottom = self.origin.y + (bucket.1 - ring) as f64 * s;
+            bound = bound.min(p.y - bottom);
+        }
+        if bucket.1 + ring + 1 < self.rows {
+            let top = self.origin.y + (bucket.1 + ring + 1) as f64 * s;
+            bound = bound.min(top - p.y);
+        }
+        bound.max(0.0)
     }
 }
 
@@ -150,13 +195,17 @@ mod tests {
         let bucket = grid.bucket_of(positions[17]);
         let mut seen = vec![0; positions.len()];
         for ring in 0..=grid.last_ring(bucket) {
-            grid.visit_ring(bucket, ring, |i| seen[i] += 1);
+            grid.visit_ring(bucket, ring, |slots| {
+                for slot in slots {
+                    seen[grid.site_at(slot)] += 1;
+                }
+            });
         }
         assert!(seen.iter().all(|&c| c == 1));
     }
 
     #[test]
-    fn sites_in_a_ring_are_farther_than_its_bound() {
+    fn sites_beyond_a_ring_are_farther_than_its_bound() {
         let positions: Vec<Vec2> = (0..500)
             .map(|k| {
                 let t = k as f64;
@@ -166,11 +215,19 @@ mod tests {
         let grid = SiteGrid::new(&positions);
         for (i, &p) in positions.iter().enumerate().step_by(37) {
             let bucket = grid.bucket_of(p);
-            for ring in 0..=grid.last_ring(bucket) {
-                let bound = ring.saturating_sub(1) as f64 * grid.bucket_size();
-                grid.visit_ring(bucket, ring, |j| {
-                    assert!(p.distance(positions[j]) >= bound, "site {i} ring {ring}");
-                });
+            let last = grid.last_ring(bucket);
+            assert_eq!(grid.distance_beyond(p, bucket, last), f64::INFINITY);
+            for ring in 0..last {
+                let bound = grid.distance_beyond(p, bucket, ring);
+                assert!(bound >= ring as f64 * grid.bucket_size() - 1e-12);
+                for later in ring + 1..=last {
+                    grid.visit_ring(bucket, later, |slots| {
+                        for slot in slots {
+                            let j = grid.site_at(slot);
+                            assert!(p.distance(positions[j]) >= bound, "site {i} ring {ring}");
+                        }
+                    });
+                }
             }
         }
     }
@@ -183,7 +240,7 @@ mod tests {
         let same = vec![Vec2::new(1.0, 1.0); 5];
         let grid = SiteGrid::new(&same);
         let mut count = 0;
-        grid.visit_ring(grid.bucket_of(same[0]), 0, |_| count += 1);
+        grid.visit_ring(grid.bucket_of(same[0]), 0, |slots| count += slots.len());
         assert_eq!(count, 5);
     }
 }
