@@ -37,18 +37,22 @@ fn pipeline(c: &mut Criterion) {
         if n >= 100_000 {
             group.sample_size(20);
         }
-        group.bench_with_input(BenchmarkId::new("diagram+moments", n), &sites, |b, sites| {
-            b.iter(|| {
-                let diagram = power_diagram(sites, &q);
-                let moments: Vec<_> = diagram
-                    .cells
-                    .par_iter()
-                    .zip(sites.par_iter())
-                    .map(|(cell, site)| density.moments(&cell.vertices, site.position))
-                    .collect();
-                (diagram, moments)
-            })
-        });
+        group.bench_with_input(
+            BenchmarkId::new("diagram+moments", n),
+            &sites,
+            |b, sites| {
+                b.iter(|| {
+                    let diagram = power_diagram(sites, &q);
+                    let moments: Vec<_> = diagram
+                        .cells
+                        .par_iter()
+                        .zip(sites.par_iter())
+                        .map(|(cell, site)| density.moments(&cell.vertices, site.position))
+                        .collect();
+                    (diagram, moments)
+                })
+            },
+        );
         group.bench_with_input(BenchmarkId::new("diagram", n), &sites, |b, sites| {
             b.iter(|| power_diagram(sites, &q))
         });

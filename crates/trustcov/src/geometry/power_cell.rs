@@ -206,6 +206,15 @@ impl<'a> CellClipper<'a> {
             normal: d / distance,
             offset: 0.5 * (distance + (self.site.weight - other.weight) / distance),
         };
+        // Most candidates that pass `may_cut` still miss the cell: check the
+        // vertices before building a new polygon.
+        let cuts = self
+            .polygon
+            .iter()
+            .any(|(v, _)| half_plane.normal.dot(*v) - half_plane.offset > self.tolerance);
+        if !cuts {
+            return true;
+        }
         clip_convex(
             &self.polygon,
             half_plane,

@@ -4,7 +4,7 @@
 
 use super::Vec2;
 
-/// Sites bucketed on a uniform grid of square buckets (about two sites per
+/// Sites bucketed on a uniform grid of square buckets (about one site per
 /// bucket), stored in compressed rows: the sites of bucket `b` are
 /// `items[starts[b]..starts[b + 1]]`, in increasing index order.
 #[derive(Clone, Debug)]
@@ -18,7 +18,7 @@ pub struct SiteGrid {
 }
 
 /// The number of sites per bucket the grid aims for.
-const SITES_PER_BUCKET: f64 = 2.0;
+const SITES_PER_BUCKET: f64 = 1.0;
 
 impl SiteGrid {
     /// Buckets `positions` (finite coordinates) in O(n).

@@ -41,10 +41,11 @@ impl Vec2 {
         self.dot(self)
     }
 
-    /// Euclidean norm.
+    /// Euclidean norm (as `sqrt(x^2 + y^2)`: coordinates beyond 1e150 would
+    /// overflow, far outside any environment this crate is meant for).
     #[inline]
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        self.norm_squared().sqrt()
     }
 
     /// Euclidean distance to `other`.

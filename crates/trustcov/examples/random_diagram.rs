@@ -1,0 +1,50 @@
+//! Power diagram of n random weighted sites in the unit square, with the
+//! statistics of its cells and the time per diagram.
+//!
+//! `cargo run --release -p trustcov --example random_diagram -- 100000 10`
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::time::Instant;
+use trustcov::density::{Density, Uniform};
+use trustcov::geometry::{power_diagram, Site};
+use trustcov::{ConvexPolygon, Vec2};
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(100_000);
+    let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5);
+    let q = ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).expect("unit square");
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let sites: Vec<Site> = (0..n)
+        .map(|_| {
+            Site::new(
+                Vec2::new(rng.gen(), rng.gen()),
+                rng.gen::<f64>() * 0.5 / n as f64,
+            )
+        })
+        .collect();
+    let density = Uniform::default();
+    let start = Instant::now();
+    let mut diagram = power_diagram(&sites, &q);
+    let mut mass = 0.0;
+    for _ in 0..repeats {
+        diagram = power_diagram(&sites, &q);
+        mass = diagram
+            .cells
+            .iter()
+            .zip(&sites)
+            .map(|(c, s)| density.moments(&c.vertices, s.position).mass)
+            .sum::<f64>();
+    }
+    let per = start.elapsed().as_secs_f64() / (repeats + 1) as f64;
+    let vertices: usize = diagram.cells.iter().map(|c| c.vertices.len()).sum();
+    let edges: usize = diagram.cells.iter().map(|c| c.neighbors.len()).sum();
+    println!(
+        "n = {n}: {:.4} s per diagram; {} empty cells; {:.2} vertices and {:.2} neighbours per cell; total mass {mass:.15}",
+        per,
+        diagram.empty_cells(),
+        vertices as f64 / n as f64,
+        edges as f64 / n as f64,
+    );
+}
