@@ -159,7 +159,7 @@ impl SiteGrid {
     pub fn distance_beyond(&self, p: Vec2, bucket: (usize, usize), ring: usize) -> f64 {
         let s = self.bucket_size;
         let mut bound = f64::INFINITY;
-        if bucket.0 >= ring + 1 {
+        if bucket.0 > ring {
             let left = self.origin.x + (bucket.0 - ring) as f64 * s;
             bound = bound.min(p.x - left);
         }
@@ -167,7 +167,7 @@ impl SiteGrid {
             let right = self.origin.x + (bucket.0 + ring + 1) as f64 * s;
             bound = bound.min(right - p.x);
         }
-        if bucket.1 >= ring + 1 {
+        if bucket.1 > ring {
             let bottom = self.origin.y + (bucket.1 - ring) as f64 * s;
             bound = bound.min(p.y - bottom);
         }
