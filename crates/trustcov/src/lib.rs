@@ -11,6 +11,7 @@
 //! | [`geometry`] | 2-D vectors, convex polygons, half-plane clipping, power cells (eq. 1), the spatial index and the whole power diagram |
 //! | [`density`] | importance densities phi (uniform, Gaussian mixture, raster) and their exact moments over convex polygons |
 //! | [`model`] | sensor models gamma (eq. 7), the position law (eq. 8), the trust laws (eqs. 9 and 14) and the costs (eqs. 2 and 4) |
+//! | [`io`] | sites from CSV, diagrams as JSON and GeoJSON, atomic file writes |
 //! | [`simulation`] | scenarios, swarm state, the time step, integrators, metrics and the records a run writes |
 //!
 //! Every function that implements an equation of the paper names it in its
@@ -18,6 +19,7 @@
 
 pub mod density;
 pub mod geometry;
+pub mod io;
 pub mod model;
 pub mod simulation;
 
