@@ -3,9 +3,18 @@
 //! moment `int |q - o|^2 phi` about an origin `o` (section 2.1 of the paper;
 //! the costs (2) and (4) need the second moment about the robot's position).
 
+mod error;
+mod gaussian;
+mod quadrature;
+mod raster;
+mod riemann;
 mod spec;
 mod uniform;
 
+pub use error::DensityError;
+pub use gaussian::{FloorError, GaussianComponent, GaussianError, GaussianMixture};
+pub use raster::{parse_csv, parse_pgm, parse_png, read_raster_file, Raster, RasterGrid};
+pub use riemann::{riemann_diagram_moments, riemann_moments};
 pub use spec::{DensitySpec, GaussianSpec};
 pub use uniform::{polygon_area_moments, Uniform};
 

@@ -1,7 +1,14 @@
 //! Densities as they are written in scenario files (`[density]` tables).
 
+use super::{
+    read_raster_file, DensityError, GaussianComponent, GaussianError, GaussianMixture, Raster,
+    Uniform,
+};
+use super::Density;
+use crate::geometry::{ConvexPolygon, Vec2};
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 fn one() -> f64 {
     1.0
@@ -16,7 +23,9 @@ fn one() -> f64 {
 /// components = [ { mean = [7.5, 7.5], sigma = 1.5, amplitude = 1.0 } ]
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+///
+/// Unknown keys inside `[density]` (and inside a component) are rejected.
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum DensitySpec {
     /// `phi(q) = value` everywhere.
     Uniform {
@@ -66,5 +75,130 @@ pub struct GaussianSpec {
 impl Default for DensitySpec {
     fn default() -> Self {
         DensitySpec::Uniform { value: 1.0 }
+    }
+}
+
+impl DensitySpec {
+    /// Validates the specification and builds the density over `environment`
+    /// (a raster is stretched over the environment's bounding box). Relative
+    /// raster paths are resolved against `base_dir` (the scenario file's
+    /// directory) when given.
+    ///
+    /// Checks: uniform `value` positive and finite; mixture `floor` positive
+    /// and finite; each component's `mean` finite, exactly one of `sigma`
+    /// (positive, finite) or `covariance` (symmetric positive definite),
+    /// `amplitude` non-negative and finite; raster `scale` and `floor`
+    /// non-negative and finite, the file readable and valid, and the density
+    /// positive somewhere. Errors name the field, e.g.
+    /// `density.components[1].sigma: must be positive, got -1`.
+    pub fn build(
+        &self,
+        environment: &ConvexPolygon,
+        base_dir: Option<&Path>,
+    ) -> Result<Arc<dyn Density>, DensityError> {
+        match self {
+            DensitySpec::Uniform { value } => {
+                if !(value.is_finite() && *value > 0.0) {
+                    return Err(DensityError::field(
+                        "density.value",
+                        format!("must be positive and finite, got {value}"),
+                    ));
+                }
+                Ok(Arc::new(Uniform { value: *value }))
+            }
+            DensitySpec::GaussianMixture { floor, components } => {
+                if !(floor.is_finite() && *floor > 0.0) {
+                    return Err(DensityError::field(
+                        "density.floor",
+                        format!("must be positive and finite, got {floor}"),
+                    ));
+                }
+                let built = components
+                    .iter()
+                    .enumerate()
+                    .map(|(k, c)| c.build(k))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let mixture = GaussianMixture::new(*floor, built)
+                    .map_err(|e| DensityError::field("density.floor", e.to_string()))?;
+                Ok(Arc::new(mixture))
+            }
+            DensitySpec::Raster { path, scale, floor } => {
+                if !(scale.is_finite() && *scale >= 0.0) {
+                    return Err(DensityError::field(
+                        "density.scale",
+                        format!("must be non-negative and finite, got {scale}"),
+                    ));
+                }
+                if !(floor.is_finite() && *floor >= 0.0) {
+                    return Err(DensityError::field(
+                        "density.floor",
+                        format!("must be non-negative and finite, got {floor}"),
+                    ));
+                }
+                let resolved = match base_dir {
+                    Some(dir) if path.is_relative() => dir.join(path),
+                    _ => path.clone(),
+                };
+                let grid = read_raster_file(&resolved)?;
+                let (lo, hi) = environment.bounding_box();
+                let raster = Raster::from_grid(&grid, *scale, *floor, lo, hi)?;
+                if raster.max_value() <= 0.0 {
+                    return Err(DensityError::field(
+                        "density",
+                        format!(
+                            "the raster density from {} is zero everywhere (scale {scale}, floor {floor}); it must be positive somewhere",
+                            resolved.display()
+                        ),
+                    ));
+                }
+                Ok(Arc::new(raster))
+            }
+        }
+    }
+}
+
+impl GaussianSpec {
+    /// Validates this component (number `index` in the list, for messages)
+    /// and builds it.
+    pub fn build(&self, index: usize) -> Result<GaussianComponent, DensityError> {
+        let field = |name: &str| format!("density.components[{index}].{name}");
+        let mean = Vec2::from(self.mean);
+        let built = match (self.sigma, self.covariance) {
+            (Some(_), Some(_)) => {
+                return Err(DensityError::field(
+                    format!("density.components[{index}]"),
+                    "give either sigma or covariance, not both",
+                ))
+            }
+            (None, None) => {
+                return Err(DensityError::field(
+                    format!("density.components[{index}]"),
+                    "missing sigma (isotropic) or covariance (general)",
+                ))
+            }
+            (Some(sigma), None) => GaussianComponent::isotropic(mean, sigma, self.amplitude),
+            (None, Some(cov)) => GaussianComponent::with_covariance(mean, cov, self.amplitude),
+        };
+        built.map_err(|e| match e {
+            GaussianError::Mean(x, y) => {
+                DensityError::field(field("mean"), format!("must be finite, got [{x}, {y}]"))
+            }
+            GaussianError::Sigma(s) => {
+                let msg = if s.is_finite() {
+                    format!("must be positive, got {s}")
+                } else {
+                    format!("must be finite, got {s}")
+                };
+                DensityError::field(field("sigma"), msg)
+            }
+            GaussianError::Covariance(c, why) => DensityError::field(
+                field("covariance"),
+                format!("{why}, got [[{}, {}], [{}, {}]]", c[0][0], c[0][1], c[1][0], c[1][1]),
+            ),
+            GaussianError::Amplitude(a) => DensityError::field(
+                field("amplitude"),
+                format!("must be non-negative and finite, got {a}"),
+            ),
+        })
     }
 }
