@@ -1,13 +1,203 @@
-//! `trustcov diagram`: the power diagram of sites read from CSV, as JSON.
+//! `trustcov diagram`: the power diagram of sites read from CSV, as JSON or
+//! GeoJSON.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use clap::ValueEnum;
+use trustcov::density::{Density, DensitySpec, Uniform};
+use trustcov::geometry::{power_diagram, validate_sites, SiteError};
+use trustcov::io::{diagram_geojson, diagram_json, parse_sites_csv_with_lines, write_atomically};
+use trustcov::{ConvexPolygon, Vec2};
 
 use crate::error::CliError;
 
+/// Output formats of `trustcov diagram`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum DiagramFormat {
+    /// `{"cells": [...]}`, one entry per site.
+    Json,
+    /// A GeoJSON FeatureCollection, one Feature per site.
+    Geojson,
+}
+
 /// Arguments of `trustcov diagram`.
 #[derive(clap::Args, Debug)]
-pub struct DiagramArgs {}
+pub struct DiagramArgs {
+    /// Sites as CSV with a header `x,y,w` (or `x,y` for equal weights); `-`
+    /// reads standard input.
+    pub sites: PathBuf,
+    /// The environment as a box `x0,y0,x1,y1`.
+    #[arg(long = "box", value_name = "X0,Y0,X1,Y1", conflicts_with = "polygon")]
+    pub bbox: Option<String>,
+    /// The environment as a convex polygon `x,y;x,y;...`, counter-clockwise.
+    #[arg(long, value_name = "X,Y;X,Y;...")]
+    pub polygon: Option<String>,
+    /// A TOML file with a `[density]` table, as in scenario files (default:
+    /// uniform density 1, so that mass = area).
+    #[arg(long, value_name = "FILE.toml", conflicts_with = "raster")]
+    pub density: Option<PathBuf>,
+    /// A raster density (CSV, PGM or PNG) laid over the environment's
+    /// bounding box; shorthand for a `kind = "raster"` density.
+    #[arg(long, value_name = "FILE")]
+    pub raster: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = DiagramFormat::Json)]
+    pub format: DiagramFormat,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Write JSON on one line instead of indented.
+    #[arg(long)]
+    pub compact: bool,
+}
 
 /// Runs `trustcov diagram`.
 pub fn execute(args: DiagramArgs) -> Result<(), CliError> {
-    let _ = args;
-    Err(CliError::Internal("not yet implemented".into()))
+    let environment = parse_environment(args.bbox.as_deref(), args.polygon.as_deref())?;
+    let text = read_input(&args.sites)?;
+    let (sites, lines) = parse_sites_csv_with_lines(&text)
+        .map_err(|e| CliError::Input(format!("{}: {e}", args.sites.display())))?;
+    validate_sites(&sites, &environment).map_err(|e| {
+        let line = lines[site_of(&e)];
+        CliError::Input(format!("{}: line {line}: {e}", args.sites.display()))
+    })?;
+    let density = load_density(
+        args.density.as_deref(),
+        args.raster.as_deref(),
+        &environment,
+    )?;
+    let diagram = power_diagram(&sites, &environment);
+    let value = match args.format {
+        DiagramFormat::Json => diagram_json(&diagram, &sites, density.as_ref()),
+        DiagramFormat::Geojson => diagram_geojson(&diagram, &sites, density.as_ref()),
+    };
+    let mut bytes = if args.compact {
+        serde_json::to_vec(&value)
+    } else {
+        serde_json::to_vec_pretty(&value)
+    }
+    .map_err(|e| CliError::Internal(format!("could not encode JSON: {e}")))?;
+    bytes.push(b'\n');
+    match &args.out {
+        Some(path) => write_atomically(path, &bytes)
+            .map_err(|e| CliError::Input(format!("cannot write {}: {e}", path.display()))),
+        None => {
+            use std::io::Write;
+            let mut stdout = std::io::stdout().lock();
+            stdout
+                .write_all(&bytes)
+                .and_then(|_| stdout.flush())
+                .map_err(|e| CliError::Internal(format!("cannot write standard output: {e}")))
+        }
+    }
+}
+
+fn site_of(error: &SiteError) -> usize {
+    match *error {
+        SiteError::NonFinitePosition { index, .. }
+        | SiteError::NonFiniteWeight { index, .. }
+        | SiteError::OutsideEnvironment { index, .. } => index,
+    }
+}
+
+fn read_input(path: &Path) -> Result<String, CliError> {
+    if path.as_os_str() == "-" {
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
+            .map_err(|e| CliError::Input(format!("cannot read standard input: {e}")))?;
+        Ok(text)
+    } else {
+        std::fs::read_to_string(path)
+            .map_err(|e| CliError::Input(format!("cannot read {}: {e}", path.display())))
+    }
+}
+
+/// The environment from `--box x0,y0,x1,y1` or `--polygon "x,y;x,y;..."`.
+pub fn parse_environment(
+    bbox: Option<&str>,
+    polygon: Option<&str>,
+) -> Result<ConvexPolygon, CliError> {
+    match (bbox, polygon) {
+        (Some(text), None) => {
+            let v = parse_numbers(text, "--box")?;
+            if v.len() != 4 {
+                return Err(CliError::Input(format!(
+                    "--box: expected 4 numbers x0,y0,x1,y1, got {} in `{text}`",
+                    v.len()
+                )));
+            }
+            ConvexPolygon::rectangle(v[0], v[1], v[2], v[3])
+                .map_err(|e| CliError::Input(format!("--box {text}: {e}")))
+        }
+        (None, Some(text)) => {
+            let mut vertices = Vec::new();
+            for (k, pair) in text
+                .split(';')
+                .map(str::trim)
+                .filter(|p| !p.is_empty())
+                .enumerate()
+            {
+                let v = parse_numbers(pair, "--polygon")?;
+                if v.len() != 2 {
+                    return Err(CliError::Input(format!(
+                        "--polygon: vertex {k} is `{pair}`; expected `x,y`"
+                    )));
+                }
+                vertices.push(Vec2::new(v[0], v[1]));
+            }
+            ConvexPolygon::new(vertices).map_err(|e| CliError::Input(format!("--polygon: {e}")))
+        }
+        (None, None) => Err(CliError::Input(
+            "give the environment with --box x0,y0,x1,y1 or --polygon \"x,y;x,y;...\"".into(),
+        )),
+        (Some(_), Some(_)) => Err(CliError::Input(
+            "give either --box or --polygon, not both".into(),
+        )),
+    }
+}
+
+fn parse_numbers(text: &str, flag: &str) -> Result<Vec<f64>, CliError> {
+    text.split(',')
+        .map(|t| {
+            let t = t.trim();
+            match t.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                Ok(v) => Err(CliError::Input(format!("{flag}: {v} is not finite"))),
+                Err(_) => Err(CliError::Input(format!("{flag}: `{t}` is not a number"))),
+            }
+        })
+        .collect()
+}
+
+fn load_density(
+    toml_path: Option<&Path>,
+    raster: Option<&Path>,
+    environment: &ConvexPolygon,
+) -> Result<Arc<dyn Density>, CliError> {
+    let (spec, base_dir) = match (toml_path, raster) {
+        (Some(path), _) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| CliError::Input(format!("cannot read {}: {e}", path.display())))?;
+            #[derive(serde::Deserialize)]
+            #[serde(deny_unknown_fields)]
+            struct DensityFile {
+                density: DensitySpec,
+            }
+            let file: DensityFile = toml::from_str(&text)
+                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            (file.density, path.parent().map(Path::to_path_buf))
+        }
+        (None, Some(path)) => (
+            DensitySpec::Raster {
+                path: path.to_path_buf(),
+                scale: 1.0,
+                floor: 0.0,
+            },
+            None,
+        ),
+        (None, None) => return Ok(Arc::new(Uniform::default())),
+    };
+    spec.build(environment, base_dir.as_deref())
+        .map_err(|e| CliError::Input(format!("density: {e}")))
 }

@@ -96,7 +96,10 @@ impl GaussianComponent {
     ) -> Result<Self, GaussianError> {
         let [[s11, s12], [s21, s22]] = covariance;
         if ![s11, s12, s21, s22].iter().all(|v| v.is_finite()) {
-            return Err(GaussianError::Covariance(covariance, "entries must be finite"));
+            return Err(GaussianError::Covariance(
+                covariance,
+                "entries must be finite",
+            ));
         }
         if s12 != s21 {
             let scale = s12.abs().max(s21.abs());

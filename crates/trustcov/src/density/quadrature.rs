@@ -186,7 +186,11 @@ mod tests {
 
     #[test]
     fn triangle_rule_moments() {
-        let (a, b, c) = (Vec2::new(0.0, 0.0), Vec2::new(2.0, 0.0), Vec2::new(0.0, 3.0));
+        let (a, b, c) = (
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(0.0, 3.0),
+        );
         let mut m = [0.0; 3];
         triangle_rule(a, b, c, |p, w| {
             m[0] += w;

@@ -7,4 +7,4 @@ mod sites_csv;
 
 pub use atomic::write_atomically;
 pub use diagram_json::{cell_reports, diagram_geojson, diagram_json, CellReport, NeighborReport};
-pub use sites_csv::{parse_sites_csv, SitesCsvError};
+pub use sites_csv::{parse_sites_csv, parse_sites_csv_with_lines, SitesCsvError};

@@ -51,6 +51,12 @@ pub enum SitesCsvError {
 /// Parses sites from CSV text. Blank lines are skipped; fields may carry
 /// surrounding spaces. With a header `x,y` every weight is 0.
 pub fn parse_sites_csv(text: &str) -> Result<Vec<Site>, SitesCsvError> {
+    parse_sites_csv_with_lines(text).map(|(sites, _)| sites)
+}
+
+/// As [`parse_sites_csv`], with the line number (from 1) of every site, for
+/// error messages about a site found later.
+pub fn parse_sites_csv_with_lines(text: &str) -> Result<(Vec<Site>, Vec<usize>), SitesCsvError> {
     let mut lines = text
         .lines()
         .enumerate()
@@ -65,6 +71,7 @@ pub fn parse_sites_csv(text: &str) -> Result<Vec<Site>, SitesCsvError> {
         _ => return Err(SitesCsvError::BadHeader(header.to_string())),
     };
     let mut sites = Vec::new();
+    let mut line_numbers = Vec::new();
     for (line, text) in lines {
         let fields: Vec<&str> = text.split(',').map(str::trim).collect();
         if fields.len() != columns {
@@ -91,11 +98,12 @@ pub fn parse_sites_csv(text: &str) -> Result<Vec<Site>, SitesCsvError> {
             values[k] = value;
         }
         sites.push(Site::new(Vec2::new(values[0], values[1]), values[2]));
+        line_numbers.push(line);
     }
     if sites.is_empty() {
         return Err(SitesCsvError::NoSites);
     }
-    Ok(sites)
+    Ok((sites, line_numbers))
 }
 
 #[cfg(test)]
