@@ -125,12 +125,11 @@ fn a_gaussian_density_file_changes_mass_but_not_cells() {
     let v: Value = serde_json::from_slice(&out).unwrap();
     let m0 = v["cells"][0]["mass"].as_f64().unwrap();
     let m1 = v["cells"][1]["mass"].as_f64().unwrap();
-    // The Gaussian sits well inside cell 0: nearly all its 2 pi lands there.
-    assert!(
-        (m0 - (2.0 * std::f64::consts::PI + 0.5)).abs() < 1e-3,
-        "m0 = {m0}"
-    );
-    assert!((m1 - 0.5).abs() < 1e-3, "m1 = {m1}");
+    // The Gaussian sits 5 sigma inside cell 0: all but ~1e-6 of its mass
+    // 2 pi sigma^2 lands there; the floor adds 0.01 * 50 to each cell.
+    let gauss = 2.0 * std::f64::consts::PI * 0.25;
+    assert!((m0 - (gauss + 0.5)).abs() < 1e-5, "m0 = {m0}");
+    assert!((m1 - 0.5).abs() < 1e-5, "m1 = {m1}");
     assert!(close(v["cells"][0]["area"].as_f64().unwrap(), 50.0));
 }
 
