@@ -119,3 +119,19 @@ fn paper_a_adaptive_beats_fixed_and_matches_oracle() {
     assert!((o.metrics.cost_W_final - o.metrics.sensing_cost_final).abs() < 1e-9);
     assert_eq!(o.final_state.w, o.final_state.h);
 }
+
+#[test]
+fn paper_c_offsets_agree_under_the_two_gaussians() {
+    let out = run_builtin("paper-c", None);
+    let x = &out.summary.final_state.w_minus_h;
+    assert!(spread(x) < 0.01, "spread {}", spread(x));
+    // The common value lies inside the initial range of w - h (maximum
+    // principle of the consensus) and is negative like the paper's -0.15
+    // (most robots start with w below h).
+    let x0 = &out.summary.initial.w_minus_h;
+    let common = mean(x);
+    let (lo, hi) = (x0.iter().copied().fold(f64::INFINITY, f64::min), x0.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+    assert!(common > lo && common < hi);
+    assert!(common < 0.0 && common > -0.4, "common w - h = {common} (paper: -0.15)");
+    check_theorem_1(&out);
+}

@@ -38,7 +38,7 @@
 //! drawn uniformly in Q's bounding box and kept when they fall inside Q.
 
 use super::engine::{Method, Simulator, SwarmState};
-use crate::density::{Density, DensitySpec, Uniform};
+use crate::density::{DensityError, DensitySpec};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::model::{ControlParams, Quadratic, TrustLaw};
 use rand::{Rng, SeedableRng};
@@ -688,13 +688,28 @@ impl Scenario {
                 format!("gives {steps:.3e} steps for t_end = {}; at most 1e9", i.t_end),
             ));
         }
-        self.check_density(&env)
-            .map_err(|m| err("density", "kind", m))?;
+        if let Err(e) = self.density.build(&env, None) {
+            return Err(match e {
+                DensityError::Field { field, message } => {
+                    // `density.components[1].sigma` is written on the line of
+                    // `components`; `density.value` on the line of `value`.
+                    let key = field
+                        .strip_prefix("density.")
+                        .unwrap_or("kind")
+                        .split(['.', '['])
+                        .next()
+                        .unwrap_or("kind")
+                        .to_string();
+                    let mut e = err("density", &key, message);
+                    if let ScenarioError::Invalid { field: f, .. } = &mut e {
+                        *f = field;
+                    }
+                    e
+                }
+                other => err("density", "path", other.to_string()),
+            });
+        }
         Ok(())
-    }
-
-    fn check_density(&self, env: &ConvexPolygon) -> Result<(), String> {
-        build_density(&self.density, env).map(|_| ())
     }
 
     /// The environment polygon Q; the error names the key at fault.
@@ -720,14 +735,15 @@ impl Scenario {
                 field: format!("environment.{key}"),
                 message,
             })?;
-        let density = build_density(&self.density, &environment).map_err(|message| {
-            ScenarioError::Invalid {
+        let density = self
+            .density
+            .build(&environment, None)
+            .map_err(|e| ScenarioError::Invalid {
                 origin: self.name.clone(),
                 line: None,
                 field: "density".into(),
-                message,
-            }
-        })?;
+                message: e.to_string(),
+            })?;
         let positions = match &self.robots.positions {
             Positions::Explicit(ps) => ps.iter().map(|&p| Vec2::from(p)).collect(),
             Positions::Random => random_positions(&environment, self.robots.n, self.seed),
@@ -789,21 +805,6 @@ pub fn random_positions(env: &ConvexPolygon, n: usize, seed: u64) -> Vec<Vec2> {
         }
     }
     out
-}
-
-/// Builds the density of a `[density]` table.
-// TODO(after merge of `density`): replace by `DensitySpec::build`.
-fn build_density(spec: &DensitySpec, _env: &ConvexPolygon) -> Result<Arc<dyn Density>, String> {
-    match spec {
-        DensitySpec::Uniform { value } => {
-            if value.is_finite() && *value > 0.0 {
-                Ok(Arc::new(Uniform { value: *value }))
-            } else {
-                Err(format!("uniform value must be positive, got {value}"))
-            }
-        }
-        other => Err(format!("density {other:?} is not available yet")),
-    }
 }
 
 /// The default output folder of a scenario: `out/NAME`.
