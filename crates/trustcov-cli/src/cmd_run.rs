@@ -5,7 +5,9 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use trustcov::model::TrustLaw;
-use trustcov::simulation::output::{write_atomically, write_compare_file, write_run_files, OutputError};
+use trustcov::simulation::output::{
+    write_atomically, write_compare_file, write_run_files, OutputError,
+};
 use trustcov::simulation::records::Summary;
 use trustcov::simulation::scenario::default_out_dir;
 use trustcov::simulation::{compare, run, Overrides, Scenario, ScenarioError, COMPARE_LAWS};
@@ -131,7 +133,10 @@ fn print_summary(s: &Summary, dir: &Path) {
         "{}: {} law, {} robots, {} steps of {} s, t = {} s",
         s.scenario, s.law, s.n, s.steps, s.dt, s.final_state.t
     );
-    println!("  w - h         {lo:.4} .. {hi:.4} (spread {:.2e})", m.w_minus_h_spread_final);
+    println!(
+        "  w - h         {lo:.4} .. {hi:.4} (spread {:.2e})",
+        m.w_minus_h_spread_final
+    );
     println!(
         "  cost W        {:.6} -> {:.6} (largest one-step increase {:.2e})",
         m.cost_W_initial, m.cost_W_final, m.cost_W_max_increase
@@ -228,7 +233,11 @@ pub fn execute_compare(args: CompareArgs) -> Result<(), CliError> {
         Ok(())
     })?;
     if !args.quiet {
-        println!("{} compared under {} laws:", result.summary.scenario, result.runs.len());
+        println!(
+            "{} compared under {} laws:",
+            result.summary.scenario,
+            result.runs.len()
+        );
         println!(
             "  {:<9} {:>16} {:>16} {:>12}",
             "law", "sensing cost S", "cost W", "spread w-h"

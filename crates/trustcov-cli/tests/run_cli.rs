@@ -38,10 +38,25 @@ fn run_writes_the_three_records() {
         .assert()
         .success();
     let stdout = String::from_utf8_lossy(&assert.get_output().stdout).to_string();
-    assert!(stdout.contains("paper-a") && stdout.contains("cost W"), "{stdout}");
+    assert!(
+        stdout.contains("paper-a") && stdout.contains("cost W"),
+        "{stdout}"
+    );
 
     let s = read_json(&out.join("summary.json"));
-    for key in ["scenario", "n", "law", "dt", "t_end", "steps", "initial", "final", "metrics", "environment", "scenario_toml"] {
+    for key in [
+        "scenario",
+        "n",
+        "law",
+        "dt",
+        "t_end",
+        "steps",
+        "initial",
+        "final",
+        "metrics",
+        "environment",
+        "scenario_toml",
+    ] {
         assert!(s.get(key).is_some(), "summary.json lacks {key}");
     }
     assert_eq!(s["scenario"], "paper-a");
@@ -53,13 +68,25 @@ fn run_writes_the_three_records() {
             assert!(s[snap].get(key).is_some(), "{snap} lacks {key}");
         }
         assert_eq!(s[snap]["p"].as_array().unwrap().len(), 10);
-        let area: f64 = s[snap]["area"].as_array().unwrap().iter().map(|a| a.as_f64().unwrap()).sum();
+        let area: f64 = s[snap]["area"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|a| a.as_f64().unwrap())
+            .sum();
         assert!((area - 100.0).abs() < 1e-9);
     }
     assert_eq!(s["final"]["t"], 2.0);
     for key in [
-        "cost_W_initial", "cost_W_final", "cost_W_max_increase", "cost_H_final", "sensing_cost_final",
-        "w_minus_h_spread_final", "max_centroid_distance_final", "empty_cell_steps", "converged",
+        "cost_W_initial",
+        "cost_W_final",
+        "cost_W_max_increase",
+        "cost_H_final",
+        "sensing_cost_final",
+        "w_minus_h_spread_final",
+        "max_centroid_distance_final",
+        "empty_cell_steps",
+        "converged",
     ] {
         assert!(s["metrics"].get(key).is_some(), "metrics lacks {key}");
     }
@@ -71,16 +98,27 @@ fn run_writes_the_three_records() {
     // 21 recorded steps (t = 0, 0.1, ..., 2).
     let mut traj = csv::Reader::from_path(out.join("trajectory.csv")).unwrap();
     let header: Vec<String> = traj.headers().unwrap().iter().map(String::from).collect();
-    assert_eq!(header, ["t", "robot", "x", "y", "w", "h", "mass", "cx", "cy"]);
+    assert_eq!(
+        header,
+        ["t", "robot", "x", "y", "w", "h", "mass", "cx", "cy"]
+    );
     let rows = traj.records().count();
     assert_eq!(rows, 21 * 10);
     let mut metrics = csv::Reader::from_path(out.join("metrics.csv")).unwrap();
-    let header: Vec<String> = metrics.headers().unwrap().iter().map(String::from).collect();
+    let header: Vec<String> = metrics
+        .headers()
+        .unwrap()
+        .iter()
+        .map(String::from)
+        .collect();
     assert_eq!(header[0], "t");
     assert!(header.contains(&"cost_W".to_string()) && header.contains(&"sensing_cost".to_string()));
     assert_eq!(metrics.records().count(), 21);
     // No temporary folder left behind.
-    let leftovers: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(tmp.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(leftovers.len(), 1, "{leftovers:?}");
 }
 
@@ -127,7 +165,10 @@ fn same_seed_same_bytes_whatever_the_thread_count() {
             std::fs::read(out.join("metrics.csv")).unwrap(),
         ]);
     }
-    assert!(outputs[0] == outputs[1], "outputs differ between 1 and 2 threads");
+    assert!(
+        outputs[0] == outputs[1],
+        "outputs differ between 1 and 2 threads"
+    );
 }
 
 /// Runs `trustcov run ARGS --out DIR`; checks exit code 2, that stderr names
@@ -145,12 +186,23 @@ fn rejects(setup: impl FnOnce(&Path) -> Vec<String>, needles: &[&str]) {
         .code(2);
     let stderr = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
     for n in needles {
-        assert!(stderr.contains(n), "{args:?}: stderr lacks {n:?}:\n{stderr}");
+        assert!(
+            stderr.contains(n),
+            "{args:?}: stderr lacks {n:?}:\n{stderr}"
+        );
     }
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(!out.exists(), "{args:?}: the output folder was created");
-    let entries: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
-    assert!(entries.iter().all(|e| e.to_string_lossy().ends_with(".toml")), "{entries:?}");
+    let entries: Vec<_> = std::fs::read_dir(tmp.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(
+        entries
+            .iter()
+            .all(|e| e.to_string_lossy().ends_with(".toml")),
+        "{entries:?}"
+    );
 }
 
 fn with_file(text: String) -> impl FnOnce(&Path) -> Vec<String> {
@@ -163,24 +215,69 @@ fn with_file(text: String) -> impl FnOnce(&Path) -> Vec<String> {
 
 #[test]
 fn bad_input_exits_2_and_writes_nothing() {
-    rejects(|_| vec!["paper-z".into()], &["unknown scenario", "paper-z", "paper-a"]);
-    rejects(|d| vec![d.join("missing.toml").display().to_string()], &["missing.toml"]);
-    rejects(with_file(SMALL.replace("n = 4", "n = = 4")), &["line 6"]);
-    rejects(with_file(SMALL.replace("dt = 0.05", "dt = 0.05\nspeed = 2")), &["speed", "line 12"]);
-    rejects(with_file(SMALL.replace("n = 4", "n = 0")), &["robots.n", "line 6"]);
     rejects(
-        with_file(SMALL.replace("positions = \"random\"", "positions = [[1.0, 1.0], [2.0, 1.0], [7.0, 1.0], [3.0, 3.0]]")),
+        |_| vec!["paper-z".into()],
+        &["unknown scenario", "paper-z", "paper-a"],
+    );
+    rejects(
+        |d| vec![d.join("missing.toml").display().to_string()],
+        &["missing.toml"],
+    );
+    rejects(with_file(SMALL.replace("n = 4", "n = = 4")), &["line 6"]);
+    rejects(
+        with_file(SMALL.replace("dt = 0.05", "dt = 0.05\nspeed = 2")),
+        &["speed", "line 12"],
+    );
+    rejects(
+        with_file(SMALL.replace("n = 4", "n = 0")),
+        &["robots.n", "line 6"],
+    );
+    rejects(
+        with_file(SMALL.replace(
+            "positions = \"random\"",
+            "positions = [[1.0, 1.0], [2.0, 1.0], [7.0, 1.0], [3.0, 3.0]]",
+        )),
         &["robots.positions", "outside", "line 7"],
     );
-    rejects(with_file(SMALL.replace("dt = 0.05", "dt = 0.0")), &["integration.dt", "line 11"]);
-    rejects(with_file(SMALL.replace("dt = 0.05", "dt = -0.05")), &["integration.dt", "positive"]);
-    rejects(with_file(SMALL.replace("h = [1.0, 0.5, 1.0, 1.0]", "h = [1.0, 0.5]")), &["robots.h", "2 values", "line 9"]);
-    rejects(with_file(SMALL.replace("w0 = [1.0, 1.0, 1.0, 1.0]", "w0 = [1.0, 1.0, 1.0, 1.0, 1.0]")), &["robots.w0", "line 8"]);
-    rejects(|_| vec!["paper-a".into(), "--dt".into(), "0".into()], &["integration.dt", "positive"]);
-    rejects(|_| vec!["paper-a".into(), "--dt".into(), "-1".into()], &["integration.dt"]);
-    rejects(|_| vec!["paper-a".into(), "--dt".into(), "2".into()], &["k_p * dt"]);
-    rejects(|_| vec!["paper-a".into(), "--law".into(), "best".into()], &["best"]);
-    rejects(|_| vec!["paper-a".into(), "--t-end".into(), "0".into()], &["integration.t_end"]);
+    rejects(
+        with_file(SMALL.replace("dt = 0.05", "dt = 0.0")),
+        &["integration.dt", "line 11"],
+    );
+    rejects(
+        with_file(SMALL.replace("dt = 0.05", "dt = -0.05")),
+        &["integration.dt", "positive"],
+    );
+    rejects(
+        with_file(SMALL.replace("h = [1.0, 0.5, 1.0, 1.0]", "h = [1.0, 0.5]")),
+        &["robots.h", "2 values", "line 9"],
+    );
+    rejects(
+        with_file(SMALL.replace(
+            "w0 = [1.0, 1.0, 1.0, 1.0]",
+            "w0 = [1.0, 1.0, 1.0, 1.0, 1.0]",
+        )),
+        &["robots.w0", "line 8"],
+    );
+    rejects(
+        |_| vec!["paper-a".into(), "--dt".into(), "0".into()],
+        &["integration.dt", "positive"],
+    );
+    rejects(
+        |_| vec!["paper-a".into(), "--dt".into(), "-1".into()],
+        &["integration.dt"],
+    );
+    rejects(
+        |_| vec!["paper-a".into(), "--dt".into(), "2".into()],
+        &["k_p * dt"],
+    );
+    rejects(
+        |_| vec!["paper-a".into(), "--law".into(), "best".into()],
+        &["best"],
+    );
+    rejects(
+        |_| vec!["paper-a".into(), "--t-end".into(), "0".into()],
+        &["integration.t_end"],
+    );
 }
 
 #[test]
@@ -190,7 +287,15 @@ fn an_existing_folder_is_replaced_only_on_success() {
     std::fs::create_dir(&out).unwrap();
     std::fs::write(out.join("marker"), "old").unwrap();
     trustcov()
-        .args(["run", "paper-a", "--dt", "0", "--quiet", "--no-plots", "--out"])
+        .args([
+            "run",
+            "paper-a",
+            "--dt",
+            "0",
+            "--quiet",
+            "--no-plots",
+            "--out",
+        ])
         .arg(&out)
         .assert()
         .code(2);
@@ -222,7 +327,10 @@ fn compare_writes_one_folder_per_law_and_the_table() {
         .assert()
         .success();
     let stdout = String::from_utf8_lossy(&assert.get_output().stdout).to_string();
-    assert!(stdout.contains("point") && stdout.contains("oracle") && stdout.contains("sensing"), "{stdout}");
+    assert!(
+        stdout.contains("point") && stdout.contains("oracle") && stdout.contains("sensing"),
+        "{stdout}"
+    );
     let c = read_json(&out.join("compare.json"));
     assert_eq!(c["scenario"], "small");
     let runs = c["runs"].as_array().unwrap();
@@ -238,7 +346,10 @@ fn compare_writes_one_folder_per_law_and_the_table() {
         assert!(dir.join("trajectory.csv").exists() && dir.join("metrics.csv").exists());
         initial.push(s["initial"]["p"].clone());
     }
-    assert!(initial.iter().all(|p| *p == initial[0]), "the laws started from different positions");
+    assert!(
+        initial.iter().all(|p| *p == initial[0]),
+        "the laws started from different positions"
+    );
 }
 
 #[test]
@@ -249,7 +360,10 @@ fn scenarios_are_listed_and_shown_as_runnable_toml() {
         assert!(stdout.contains(name), "{stdout}");
     }
     let tmp = tempfile::tempdir().unwrap();
-    let shown = trustcov().args(["scenario", "show", "paper-c"]).assert().success();
+    let shown = trustcov()
+        .args(["scenario", "show", "paper-c"])
+        .assert()
+        .success();
     let text = String::from_utf8_lossy(&shown.get_output().stdout).to_string();
     assert!(text.contains("gaussian-mixture"));
     let file = tmp.path().join("mine.toml");
@@ -263,5 +377,8 @@ fn scenarios_are_listed_and_shown_as_runnable_toml() {
         .assert()
         .success();
     assert_eq!(read_json(&out.join("summary.json"))["scenario"], "paper-c");
-    trustcov().args(["scenario", "show", "nope"]).assert().code(2);
+    trustcov()
+        .args(["scenario", "show", "nope"])
+        .assert()
+        .code(2);
 }

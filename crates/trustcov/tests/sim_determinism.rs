@@ -21,13 +21,19 @@ t_end = 0.4
 record_interval = 0.1
 "#,
         w0 = vec!["1.0"; n].join(", "),
-        h = (0..n).map(|i| format!("{}", (i % 7) as f64 / 7.0)).collect::<Vec<_>>().join(", "),
+        h = (0..n)
+            .map(|i| format!("{}", (i % 7) as f64 / 7.0))
+            .collect::<Vec<_>>()
+            .join(", "),
     );
     Scenario::from_toml_str(&text, "threads", None).unwrap()
 }
 
 fn bytes(threads: usize) -> (String, String) {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     pool.install(|| {
         let setup = big().prepare().unwrap();
         let out = run(&setup, &mut |_, _| {});
@@ -47,7 +53,13 @@ fn records_do_not_depend_on_the_thread_count() {
     let one = bytes(1);
     let two = bytes(2);
     let three = bytes(3);
-    assert!(one.0 == two.0 && one.0 == three.0, "summary.json differs across thread counts");
-    assert!(one.1 == two.1 && one.1 == three.1, "trajectory.csv differs across thread counts");
+    assert!(
+        one.0 == two.0 && one.0 == three.0,
+        "summary.json differs across thread counts"
+    );
+    assert!(
+        one.1 == two.1 && one.1 == three.1,
+        "trajectory.csv differs across thread counts"
+    );
     assert!(!one.0.contains("NaN"));
 }

@@ -34,11 +34,17 @@ fn final_state(method: Method, dt: f64) -> Vec<f64> {
     let out = run(&setup, &mut |_, _| {});
     let f = &out.summary.final_state;
     assert!((f.t - 0.4).abs() < 1e-12);
-    f.p.iter().flat_map(|p| [p[0], p[1]]).chain(f.w.iter().copied()).collect()
+    f.p.iter()
+        .flat_map(|p| [p[0], p[1]])
+        .chain(f.w.iter().copied())
+        .collect()
 }
 
 fn error(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -55,7 +61,10 @@ fn higher_order_methods_converge_faster() {
     let (_, h_coarse, _, heun) = ratios[1];
     let (_, r_coarse, _, rk4) = ratios[2];
     assert!(e_fine < e_coarse, "{ratios:?}");
-    assert!((1.6..2.6).contains(&euler), "Euler is not first order: {ratios:?}");
+    assert!(
+        (1.6..2.6).contains(&euler),
+        "Euler is not first order: {ratios:?}"
+    );
     assert!(heun > 3.0, "Heun is not second order: {ratios:?}");
     assert!(rk4 > 8.0, "RK4 is not of high order: {ratios:?}");
     assert!(h_coarse < e_coarse && r_coarse < h_coarse, "{ratios:?}");

@@ -23,7 +23,11 @@ fn run_builtin(name: &str, t_end: Option<f64>) -> RunOutput {
 }
 
 fn rows_at(out: &RunOutput, t: f64) -> Vec<&TrajectoryRow> {
-    let rows: Vec<_> = out.trajectory.iter().filter(|r| (r.t - t).abs() < 1e-9).collect();
+    let rows: Vec<_> = out
+        .trajectory
+        .iter()
+        .filter(|r| (r.t - t).abs() < 1e-9)
+        .collect();
     assert_eq!(rows.len(), out.summary.n, "no record at t = {t}");
     rows
 }
@@ -33,7 +37,8 @@ fn offsets(rows: &[&TrajectoryRow]) -> Vec<f64> {
 }
 
 fn spread(x: &[f64]) -> f64 {
-    x.iter().copied().fold(f64::NEG_INFINITY, f64::max) - x.iter().copied().fold(f64::INFINITY, f64::min)
+    x.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - x.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
 fn mean(x: &[f64]) -> f64 {
@@ -56,7 +61,10 @@ fn check_theorem_1(out: &RunOutput) {
     }
     let d0 = out.metrics[0].max_centroid_distance;
     let d = m.max_centroid_distance_final;
-    assert!(d < 0.01 && d < 0.01 * d0, "max |p - C| = {d} (initially {d0})");
+    assert!(
+        d < 0.01 && d < 0.01 * d0,
+        "max |p - C| = {d} (initially {d0})"
+    );
     assert_eq!(m.empty_cell_steps, 0);
 }
 
@@ -68,7 +76,10 @@ fn paper_a_offsets_agree_and_keep_shrinking() {
     // Equal to two decimals after 100 s, as the paper prints.
     assert!(spread(&x100) < 0.01, "spread at 100 s: {}", spread(&x100));
     let common = mean(&x100);
-    assert!(common > 0.03 && common < 0.15, "common w - h = {common} (paper: 0.07)");
+    assert!(
+        common > 0.03 && common < 0.15,
+        "common w - h = {common} (paper: 0.07)"
+    );
     // Robot 2 of the paper (index 1) is the only low weight.
     for r in &at_100 {
         if r.robot == 1 {
@@ -79,7 +90,12 @@ fn paper_a_offsets_agree_and_keep_shrinking() {
     }
     // Longer runs: the spread keeps shrinking toward 0.
     let x200 = offsets(&rows_at(&out, 200.0));
-    assert!(spread(&x200) < 0.1 * spread(&x100), "{} then {}", spread(&x100), spread(&x200));
+    assert!(
+        spread(&x200) < 0.1 * spread(&x100),
+        "{} then {}",
+        spread(&x100),
+        spread(&x200)
+    );
     assert!((mean(&x200) - common).abs() < 0.01);
     assert!(out.summary.metrics.converged);
     check_theorem_1(&out);
@@ -91,7 +107,10 @@ fn paper_b_common_offset_is_negative() {
     let x = &out.summary.final_state.w_minus_h;
     assert!(spread(x) < 0.01, "spread {}", spread(x));
     let common = mean(x);
-    assert!(common < -0.03 && common > -0.15, "common w - h = {common} (paper: -0.08)");
+    assert!(
+        common < -0.03 && common > -0.15,
+        "common w - h = {common} (paper: -0.08)"
+    );
     check_theorem_1(&out);
 }
 
@@ -111,9 +130,16 @@ fn paper_a_adaptive_beats_fixed_and_matches_oracle() {
             .map(|(_, r)| r.summary.metrics.sensing_cost_final)
             .unwrap()
     };
-    let (point, fixed, oracle) = (cost(TrustLaw::Point), cost(TrustLaw::Fixed), cost(TrustLaw::Oracle));
+    let (point, fixed, oracle) = (
+        cost(TrustLaw::Point),
+        cost(TrustLaw::Fixed),
+        cost(TrustLaw::Oracle),
+    );
     assert!(point < fixed, "adaptive {point} vs fixed {fixed}");
-    assert!((point - oracle).abs() < 0.03 * oracle.abs(), "adaptive {point} vs oracle {oracle}");
+    assert!(
+        (point - oracle).abs() < 0.03 * oracle.abs(),
+        "adaptive {point} vs oracle {oracle}"
+    );
     // The oracle's weights are the health: its W is its sensing cost.
     let o = &cmp.runs[2].1.summary;
     assert!((o.metrics.cost_W_final - o.metrics.sensing_cost_final).abs() < 1e-9);
@@ -130,8 +156,14 @@ fn paper_c_offsets_agree_under_the_two_gaussians() {
     // (most robots start with w below h).
     let x0 = &out.summary.initial.w_minus_h;
     let common = mean(x);
-    let (lo, hi) = (x0.iter().copied().fold(f64::INFINITY, f64::min), x0.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+    let (lo, hi) = (
+        x0.iter().copied().fold(f64::INFINITY, f64::min),
+        x0.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
     assert!(common > lo && common < hi);
-    assert!(common < 0.0 && common > -0.4, "common w - h = {common} (paper: -0.15)");
+    assert!(
+        common < 0.0 && common > -0.4,
+        "common w - h = {common} (paper: -0.15)"
+    );
     check_theorem_1(&out);
 }

@@ -160,7 +160,11 @@ fn fixed_and_oracle_never_change_weights_and_move_to_centroids() {
     let state = SwarmState {
         t: 0.0,
         step: 0,
-        positions: vec![Vec2::new(1.0, 1.0), Vec2::new(8.0, 2.0), Vec2::new(5.0, 9.0)],
+        positions: vec![
+            Vec2::new(1.0, 1.0),
+            Vec2::new(8.0, 2.0),
+            Vec2::new(5.0, 9.0),
+        ],
         weights: vec![0.3, 1.0, 2.0],
         health: vec![1.0, 0.0, 0.5],
     };

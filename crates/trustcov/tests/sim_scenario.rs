@@ -56,7 +56,10 @@ fn to_toml_round_trips() {
         assert_eq!(s, back);
     }
     let s = Scenario::from_toml_str(GOOD, "good", None).unwrap();
-    assert_eq!(s.robots.positions, Positions::Explicit(vec![[1.0, 1.0], [2.0, 1.5], [3.0, 0.5]]));
+    assert_eq!(
+        s.robots.positions,
+        Positions::Explicit(vec![[1.0, 1.0], [2.0, 1.5], [3.0, 0.5]])
+    );
     let back = Scenario::from_toml_str(&s.to_toml(), "round trip", None).unwrap();
     assert_eq!(s, back);
 }
@@ -114,15 +117,35 @@ fn syntax_errors_have_a_line() {
 fn semantic_errors_name_field_and_line() {
     let cases: &[(&str, &str, &str, &str)] = &[
         ("n = 3", "n = 0", "robots.n", "line 6"),
-        ("w0 = [1.0, 1.0, 1.0]", "w0 = [1.0, 1.0]", "robots.w0", "line 8"),
-        ("h = [1.0, 0.5, 1.0]", "h = [1.0, 0.5, 1.0, 2.0]", "robots.h", "line 9"),
+        (
+            "w0 = [1.0, 1.0, 1.0]",
+            "w0 = [1.0, 1.0]",
+            "robots.w0",
+            "line 8",
+        ),
+        (
+            "h = [1.0, 0.5, 1.0]",
+            "h = [1.0, 0.5, 1.0, 2.0]",
+            "robots.h",
+            "line 9",
+        ),
         ("[3.0, 0.5]]", "[4.5, 0.5]]", "robots.positions", "line 7"),
-        ("[3.0, 0.5]]", "[3.0, 0.5], [1.0, 1.0]]", "robots.positions", "line 7"),
+        (
+            "[3.0, 0.5]]",
+            "[3.0, 0.5], [1.0, 1.0]]",
+            "robots.positions",
+            "line 7",
+        ),
         ("dt = 0.05", "dt = 0.0", "integration.dt", "line 13"),
         ("dt = 0.05", "dt = -0.1", "integration.dt", "line 13"),
         ("dt = 0.05", "dt = 1.5", "integration.dt", "line 13"),
         ("t_end = 1.0", "t_end = 0.0", "integration.t_end", "line 14"),
-        ("box = [0.0, 0.0, 4.0, 2.0]", "box = [0.0, 0.0, -4.0, 2.0]", "environment.box", "line 4"),
+        (
+            "box = [0.0, 0.0, 4.0, 2.0]",
+            "box = [0.0, 0.0, -4.0, 2.0]",
+            "environment.box",
+            "line 4",
+        ),
         ("law = \"boundary\"", "k_p = -1.0", "control.k_p", "line 11"),
     ];
     for (from, to, field, line) in cases {
@@ -138,7 +161,10 @@ fn polygons_must_be_convex_and_counter_clockwise() {
         "polygon = [[0.0, 0.0], [0.0, 2.0], [4.0, 2.0], [4.0, 0.0]]",
     );
     let e = err(&text);
-    assert!(e.contains("environment.polygon") && e.contains("clockwise"), "{e}");
+    assert!(
+        e.contains("environment.polygon") && e.contains("clockwise"),
+        "{e}"
+    );
     let ok = GOOD.replace(
         "box = [0.0, 0.0, 4.0, 2.0]",
         "polygon = [[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [0.0, 2.0]]",
@@ -155,7 +181,9 @@ fn loading_unknown_names_and_missing_files() {
         }
         other => panic!("{other:?}"),
     }
-    let e = Scenario::load("/nonexistent/x.toml").unwrap_err().to_string();
+    let e = Scenario::load("/nonexistent/x.toml")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("x.toml"), "{e}");
 }
 

@@ -76,11 +76,23 @@ fn with_the_limiter_a_collapsing_cell_stays_bounded() {
     assert!(t.empty_steps > 0, "no cell collapsed");
     assert!(t.limited_steps > 0, "the limiter never engaged");
     assert!(t.all_finite);
-    assert!(t.worst_area_error < 1e-12, "areas do not add up to |Q|: {}", t.worst_area_error);
+    assert!(
+        t.worst_area_error < 1e-12,
+        "areas do not add up to |Q|: {}",
+        t.worst_area_error
+    );
     // Discrete maximum principle: x = w - h stays within its initial range [0, 0.8].
-    assert!(t.x_min >= -1e-12 && t.x_max <= 0.8 + 1e-12, "x left [0, 0.8]: [{}, {}]", t.x_min, t.x_max);
+    assert!(
+        t.x_min >= -1e-12 && t.x_max <= 0.8 + 1e-12,
+        "x left [0, 0.8]: [{}, {}]",
+        t.x_min,
+        t.x_max
+    );
     let s = &t.final_state;
-    assert!(s.positions.iter().all(|p| p.x >= 0.0 && p.x <= 1.0 && p.y >= 0.0 && p.y <= 1.0));
+    assert!(s
+        .positions
+        .iter()
+        .all(|p| p.x >= 0.0 && p.x <= 1.0 && p.y >= 0.0 && p.y <= 1.0));
 }
 
 #[test]
@@ -89,5 +101,10 @@ fn without_the_limiter_the_same_run_overshoots() {
     assert!(t.empty_steps > 0);
     assert_eq!(t.limited_steps, 0);
     let overshoot = (-t.x_min).max(t.x_max - 0.8);
-    assert!(overshoot > 1.0, "expected a blow-up, x stayed in [{}, {}]", t.x_min, t.x_max);
+    assert!(
+        overshoot > 1.0,
+        "expected a blow-up, x stayed in [{}, {}]",
+        t.x_min,
+        t.x_max
+    );
 }

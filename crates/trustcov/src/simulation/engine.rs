@@ -3,7 +3,9 @@
 
 use crate::density::Density;
 use crate::geometry::{power_diagram, ConvexPolygon, PowerDiagram, Site, Vec2};
-use crate::model::{robot_update, ControlParams, Neighbourhood, RobotUpdate, SensorContext, SensorModel};
+use crate::model::{
+    robot_update, ControlParams, Neighbourhood, RobotUpdate, SensorContext, SensorModel,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -115,7 +117,8 @@ impl Neighbourhood for SwarmNeighbourhood<'_> {
         self.sensor.reading(&self.state.sensor_context(j), q)
     }
     fn edge_integral(&self, j: usize, a: Vec2, b: Vec2) -> f64 {
-        self.sensor.edge_integral(&self.state.sensor_context(j), a, b)
+        self.sensor
+            .edge_integral(&self.state.sensor_context(j), a, b)
     }
 }
 

@@ -95,8 +95,14 @@ fn replace_dir(tmp: &Path, dest: &Path) -> Result<(), OutputError> {
         if !dest.is_dir() {
             return Err(OutputError::new(dest, "exists and is not a folder"));
         }
-        let parent = dest.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let name = dest.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let parent = dest
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let name = dest
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let old = unique_sibling(parent, &name, "old");
         std::fs::rename(dest, &old).map_err(|e| OutputError::new(dest, e))?;
         if let Err(e) = std::fs::rename(tmp, dest) {

@@ -33,7 +33,11 @@ fn snapshot(state: &SwarmState, e: &Evaluation) -> Snapshot {
             .collect(),
         mass: e.updates.iter().map(|u| u.moments.mass).collect(),
         area: e.diagram.cells.iter().map(|c| c.area().max(0.0)).collect(),
-        centroid: e.updates.iter().map(|u| u.centroid.map(|c| c.to_array())).collect(),
+        centroid: e
+            .updates
+            .iter()
+            .map(|u| u.centroid.map(|c| c.to_array()))
+            .collect(),
     }
 }
 
@@ -149,7 +153,12 @@ pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
             empty_cell_steps: empty_steps,
             converged,
         },
-        environment: sim.environment.vertices().iter().map(|v| v.to_array()).collect(),
+        environment: sim
+            .environment
+            .vertices()
+            .iter()
+            .map(|v| v.to_array())
+            .collect(),
         scenario_toml: setup.scenario.to_toml(),
     };
     RunOutput {

@@ -124,7 +124,10 @@ impl<'de> Deserialize<'de> for Positions {
                     )))
                 }
             }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Positions, A::Error> {
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<Positions, A::Error> {
                 let mut out = Vec::new();
                 while let Some(p) = seq.next_element::<[f64; 2]>()? {
                     out.push(p);
@@ -519,7 +522,13 @@ impl Scenario {
         })?;
         let base = path
             .parent()
-            .map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p })
+            .map(|p| {
+                if p.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    p
+                }
+            })
             .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf()));
         Scenario::from_toml_str(&text, &path.display().to_string(), base.as_deref())
     }
@@ -594,7 +603,9 @@ impl Scenario {
         if self.seed > i64::MAX as u64 {
             return Err(err("", "seed", format!("must be at most {}", i64::MAX)));
         }
-        let env = self.environment_polygon().map_err(|(key, m)| err("environment", key, m))?;
+        let env = self
+            .environment_polygon()
+            .map_err(|(key, m)| err("environment", key, m))?;
 
         let r = &self.robots;
         if r.n == 0 {
@@ -626,7 +637,10 @@ impl Scenario {
                     return Err(err(
                         "robots",
                         "positions",
-                        format!("position {k} = [{}, {}] is outside the environment Q", p[0], p[1]),
+                        format!(
+                            "position {k} = [{}, {}] is outside the environment Q",
+                            p[0], p[1]
+                        ),
                     ));
                 }
             }
@@ -635,26 +649,50 @@ impl Scenario {
         let c = &self.control;
         let positive = |x: f64| x.is_finite() && x > 0.0;
         if !positive(c.k_p) {
-            return Err(err("control", "k_p", format!("must be positive, got {}", c.k_p)));
+            return Err(err(
+                "control",
+                "k_p",
+                format!("must be positive, got {}", c.k_p),
+            ));
         }
         if !(c.k_w.is_finite() && c.k_w >= 0.0) {
-            return Err(err("control", "k_w", format!("must be non-negative, got {}", c.k_w)));
+            return Err(err(
+                "control",
+                "k_w",
+                format!("must be non-negative, got {}", c.k_w),
+            ));
         }
         if !positive(c.alpha) {
-            return Err(err("control", "alpha", format!("must be positive, got {}", c.alpha)));
+            return Err(err(
+                "control",
+                "alpha",
+                format!("must be positive, got {}", c.alpha),
+            ));
         }
         if let Some(s) = c.max_speed {
             if !positive(s) {
-                return Err(err("control", "max_speed", format!("must be positive, got {s}")));
+                return Err(err(
+                    "control",
+                    "max_speed",
+                    format!("must be positive, got {s}"),
+                ));
             }
         }
 
         let i = &self.integration;
         if !positive(i.dt) {
-            return Err(err("integration", "dt", format!("must be positive, got {}", i.dt)));
+            return Err(err(
+                "integration",
+                "dt",
+                format!("must be positive, got {}", i.dt),
+            ));
         }
         if !positive(i.t_end) {
-            return Err(err("integration", "t_end", format!("must be positive, got {}", i.t_end)));
+            return Err(err(
+                "integration",
+                "t_end",
+                format!("must be positive, got {}", i.t_end),
+            ));
         }
         if !positive(i.record_interval) {
             return Err(err(
@@ -685,7 +723,10 @@ impl Scenario {
             return Err(err(
                 "integration",
                 "dt",
-                format!("gives {steps:.3e} steps for t_end = {}; at most 1e9", i.t_end),
+                format!(
+                    "gives {steps:.3e} steps for t_end = {}; at most 1e9",
+                    i.t_end
+                ),
             ));
         }
         if let Err(e) = self.density.build(&env, None) {
@@ -715,8 +756,9 @@ impl Scenario {
     /// The environment polygon Q; the error names the key at fault.
     pub fn environment_polygon(&self) -> Result<ConvexPolygon, (&'static str, String)> {
         match (&self.environment.bbox, &self.environment.polygon) {
-            (Some(b), None) => ConvexPolygon::rectangle(b[0], b[1], b[2], b[3])
-                .map_err(|e| ("box", e.to_string())),
+            (Some(b), None) => {
+                ConvexPolygon::rectangle(b[0], b[1], b[2], b[3]).map_err(|e| ("box", e.to_string()))
+            }
             (None, Some(p)) => ConvexPolygon::new(p.iter().map(|&v| Vec2::from(v)).collect())
                 .map_err(|e| ("polygon", e.to_string())),
             (Some(_), Some(_)) => Err(("box", "and `polygon` are both given; give one".into())),
@@ -727,23 +769,23 @@ impl Scenario {
     /// Builds everything a run needs. The scenario must be valid.
     pub fn prepare(&self) -> Result<Setup, ScenarioError> {
         self.validate()?;
-        let environment = self
-            .environment_polygon()
-            .map_err(|(key, message)| ScenarioError::Invalid {
-                origin: self.name.clone(),
-                line: None,
-                field: format!("environment.{key}"),
-                message,
-            })?;
-        let density = self
-            .density
-            .build(&environment, None)
-            .map_err(|e| ScenarioError::Invalid {
-                origin: self.name.clone(),
-                line: None,
-                field: "density".into(),
-                message: e.to_string(),
-            })?;
+        let environment =
+            self.environment_polygon()
+                .map_err(|(key, message)| ScenarioError::Invalid {
+                    origin: self.name.clone(),
+                    line: None,
+                    field: format!("environment.{key}"),
+                    message,
+                })?;
+        let density =
+            self.density
+                .build(&environment, None)
+                .map_err(|e| ScenarioError::Invalid {
+                    origin: self.name.clone(),
+                    line: None,
+                    field: "density".into(),
+                    message: e.to_string(),
+                })?;
         let positions = match &self.robots.positions {
             Positions::Explicit(ps) => ps.iter().map(|&p| Vec2::from(p)).collect(),
             Positions::Random => random_positions(&environment, self.robots.n, self.seed),
