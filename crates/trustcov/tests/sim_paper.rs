@@ -167,3 +167,22 @@ fn paper_c_offsets_agree_under_the_two_gaussians() {
     );
     check_theorem_1(&out);
 }
+
+#[test]
+fn boundary_law_reaches_the_same_agreement_faster() {
+    // Eq. (9) weights each neighbour by its edge length d_ij (about 3 here,
+    // against 1 for eq. 14), so after 30 s it is already well agreed.
+    let mut s = Scenario::builtin("paper-a").unwrap();
+    s.apply_overrides(&Overrides {
+        law: Some(TrustLaw::Boundary),
+        t_end: Some(30.0),
+        ..Default::default()
+    })
+    .unwrap();
+    let out = run(&s.prepare().unwrap(), &mut |_, _| {});
+    let x = &out.summary.final_state.w_minus_h;
+    assert!(spread(x) < 0.01, "spread {}", spread(x));
+    assert!(mean(x) > 0.0);
+    let m = &out.summary.metrics;
+    assert!(m.cost_W_max_increase <= 1e-12 * m.cost_W_initial.abs());
+}

@@ -179,3 +179,19 @@ fn fixed_and_oracle_never_change_weights_and_move_to_centroids() {
         }
     }
 }
+
+#[test]
+fn the_speed_limit_caps_the_velocity_toward_the_centroid() {
+    use trustcov::model::position_rate;
+    let p = Vec2::new(1.0, 1.0);
+    let c = Vec2::new(4.0, 5.0); // 5 away
+    assert_eq!(position_rate(2.0, None, p, Some(c)), Vec2::new(6.0, 8.0));
+    let v = position_rate(2.0, Some(0.5), p, Some(c));
+    assert!((v.norm() - 0.5).abs() < 1e-15);
+    assert!((v.x / v.y - 0.75).abs() < 1e-12);
+    assert_eq!(
+        position_rate(2.0, Some(100.0), p, Some(c)),
+        Vec2::new(6.0, 8.0)
+    );
+    assert_eq!(position_rate(2.0, Some(0.5), p, None), Vec2::ZERO);
+}
