@@ -382,3 +382,38 @@ fn scenarios_are_listed_and_shown_as_runnable_toml() {
         .assert()
         .code(2);
 }
+
+#[test]
+fn raster_paths_are_resolved_against_the_scenario_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sub = tmp.path().join("scen");
+    std::fs::create_dir(&sub).unwrap();
+    std::fs::write(sub.join("phi.csv"), "1,2\n3,4\n").unwrap();
+    let text = SMALL.replace(
+        "[robots]",
+        "[density]\nkind = \"raster\"\npath = \"phi.csv\"\n[robots]",
+    );
+    std::fs::write(sub.join("r.toml"), text).unwrap();
+    let out = tmp.path().join("o");
+    // Run from another folder: the relative raster path must still be found.
+    trustcov()
+        .current_dir(tmp.path())
+        .args(["run", "scen/r.toml", "--quiet", "--no-plots", "--out", "o"])
+        .assert()
+        .success();
+    let s = read_json(&out.join("summary.json"));
+    let toml_text = s["scenario_toml"].as_str().unwrap();
+    let abs = std::fs::canonicalize(sub.join("phi.csv")).unwrap();
+    assert!(
+        toml_text.contains(&abs.display().to_string()),
+        "{toml_text}"
+    );
+    // Total mass of the raster over Q: its mean value 2.5 times |Q| = 24.
+    let mass: f64 = s["initial"]["mass"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m.as_f64().unwrap())
+        .sum();
+    assert!((mass - 60.0).abs() < 1e-9, "{mass}");
+}
