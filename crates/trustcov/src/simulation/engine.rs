@@ -18,10 +18,14 @@ const PARALLEL_THRESHOLD: usize = 64;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
-    /// Forward Euler, as in the paper (first order). With the point or
-    /// boundary law and `k_p dt <= 1`, each step provably never increases W
-    /// (W is a pointwise minimum of functions affine in the weights, and each
-    /// robot's step moves it toward its cell's centroid).
+    /// Forward Euler, as in the paper (first order). With `k_p dt <= 1`, each
+    /// step never increases W beyond round-off while the vanishing-cell limiter
+    /// is inactive, for any density and any sensor model: W is at most the
+    /// cost of the old partition at the new state, in which each robot is
+    /// nearer its old centroid (`|p' - C| = (1 - k_p dt) |p - C|`), and the
+    /// weight term changes by `-1/2 sum_i M_i dw_i = 0` because the trust
+    /// laws are antisymmetric across each shared edge. `fixed` and `oracle`
+    /// satisfy this trivially.
     #[default]
     Euler,
     /// Heun's method (explicit trapezoid, second order).
