@@ -1,7 +1,6 @@
 //! The run loop: when states are recorded, the shortened last step, stopping
 //! at convergence, and the metrics rows against independent recomputation.
 
-use trustcov::density::Density;
 use trustcov::geometry::{power_diagram, Site};
 use trustcov::simulation::{run, Scenario};
 use trustcov::Vec2;
