@@ -11,6 +11,16 @@
 //!
 //! Robot indices are 0-based everywhere in files (the paper counts from 1: its
 //! "robot 2" is our robot 1).
+//!
+//! ```
+//! use trustcov::simulation::{run, Overrides, Scenario};
+//! let mut s = Scenario::builtin("paper-a").unwrap();
+//! s.apply_overrides(&Overrides { t_end: Some(1.0), ..Default::default() }).unwrap();
+//! let out = run(&s.prepare().unwrap(), &mut |_step, _total| {});
+//! assert_eq!(out.summary.steps, 100);
+//! // Theorem 1: the cost W (eq. 4) never increases.
+//! assert!(out.summary.metrics.cost_W_final < out.summary.metrics.cost_W_initial);
+//! ```
 
 pub mod engine;
 pub mod output;
