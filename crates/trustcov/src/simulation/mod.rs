@@ -5,7 +5,7 @@
 //! |---|---|
 //! | [`scenario`] | the TOML scenario format, its validation and the built-in scenarios `paper-a`, `paper-b`, `paper-c` |
 //! | [`engine`] | the swarm state, one evaluation of the controller over the whole power diagram, and the integrators (Euler, Heun, RK4) |
-//! | [`run`] | a whole run: the time loop, the metrics, the records, `compare` |
+//! | [`mod@run`] | a whole run: the time loop, the metrics, the records, `compare` |
 //! | [`output`] | writing a run's folder atomically |
 //! | [`records`] | the file formats |
 //!
