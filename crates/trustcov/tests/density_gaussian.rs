@@ -88,9 +88,19 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 fn check(got: Moments, want: Moments, tol: f64, what: &str) {
-    assert!(rel(got.mass, want.mass) < tol, "{what}: mass {} vs {}", got.mass, want.mass);
+    assert!(
+        rel(got.mass, want.mass) < tol,
+        "{what}: mass {} vs {}",
+        got.mass,
+        want.mass
+    );
     let fe = (got.first - want.first).norm() / want.first.norm();
-    assert!(fe < tol, "{what}: first {:?} vs {:?} ({fe:e})", got.first, want.first);
+    assert!(
+        fe < tol,
+        "{what}: first {:?} vs {:?} ({fe:e})",
+        got.first,
+        want.first
+    );
     assert!(
         rel(got.second, want.second) < tol,
         "{what}: second {} vs {} ({:e})",
@@ -105,18 +115,67 @@ fn axis_aligned_gaussian_on_rectangles_matches_erf_products() {
     let floor = 1e-12;
     // (mean, sx, sy, amplitude, rectangle, origin)
     let cases = [
-        ((0.0, 0.0), 1.0, 1.0, 1.0, (-1.0, -1.0, 1.0, 1.0), (0.3, -0.2)),
+        (
+            (0.0, 0.0),
+            1.0,
+            1.0,
+            1.0,
+            (-1.0, -1.0, 1.0, 1.0),
+            (0.3, -0.2),
+        ),
         ((0.0, 0.0), 1.0, 2.0, 2.5, (-0.5, 0.1, 3.0, 4.0), (5.0, 5.0)),
-        ((2.0, 1.0), 0.01, 0.02, 1.0, (0.0, 0.0, 10.0, 10.0), (2.0, 1.0)), // narrow
-        ((2.0, 1.0), 0.001, 0.001, 1.0, (0.0, 0.0, 10.0, 10.0), (7.0, 3.0)), // very narrow
-        ((0.0, 0.0), 1000.0, 500.0, 1.0, (1.0, 2.0, 2.0, 2.5), (0.0, 2.2)), // wide
-        ((0.0, 0.0), 1.0, 1.0, 1.0, (6.0, -1.0, 9.0, 2.0), (7.0, 0.0)),   // far
-        ((0.0, 0.0), 1.0, 1.0, 1.0, (12.0, 12.0, 14.0, 13.0), (0.0, 0.0)), // very far
-        ((0.0, 0.0), 1.0, 1.5, 1.0, (-0.01, -0.02, 0.0, 0.01), (0.0, 0.0)), // tiny, at the mean
-        ((0.0, 0.0), 1.0, 1.0, 1.0, (0.5, 0.5, 4.0, 0.7), (1.0, 0.3)),    // sliver-ish
-        ((3.0, 3.0), 2.0, 0.5, 1.0, (0.0, 0.0, 15.0, 15.0), (1.0, 14.0)), // environment
-        ((0.0, 0.0), 1.0, 1.0, 1.0, (-3.0, 0.0, 3.0, 5.0), (0.0, 0.0)),   // mean on an edge
-        ((0.0, 0.0), 1.0, 1.0, 1.0, (0.0, 0.0, 5.0, 5.0), (2.0, 2.0)),    // mean at a vertex
+        (
+            (2.0, 1.0),
+            0.01,
+            0.02,
+            1.0,
+            (0.0, 0.0, 10.0, 10.0),
+            (2.0, 1.0),
+        ), // narrow
+        (
+            (2.0, 1.0),
+            0.001,
+            0.001,
+            1.0,
+            (0.0, 0.0, 10.0, 10.0),
+            (7.0, 3.0),
+        ), // very narrow
+        (
+            (0.0, 0.0),
+            1000.0,
+            500.0,
+            1.0,
+            (1.0, 2.0, 2.0, 2.5),
+            (0.0, 2.2),
+        ), // wide
+        ((0.0, 0.0), 1.0, 1.0, 1.0, (6.0, -1.0, 9.0, 2.0), (7.0, 0.0)), // far
+        (
+            (0.0, 0.0),
+            1.0,
+            1.0,
+            1.0,
+            (12.0, 12.0, 14.0, 13.0),
+            (0.0, 0.0),
+        ), // very far
+        (
+            (0.0, 0.0),
+            1.0,
+            1.5,
+            1.0,
+            (-0.01, -0.02, 0.0, 0.01),
+            (0.0, 0.0),
+        ), // tiny, at the mean
+        ((0.0, 0.0), 1.0, 1.0, 1.0, (0.5, 0.5, 4.0, 0.7), (1.0, 0.3)),  // sliver-ish
+        (
+            (3.0, 3.0),
+            2.0,
+            0.5,
+            1.0,
+            (0.0, 0.0, 15.0, 15.0),
+            (1.0, 14.0),
+        ), // environment
+        ((0.0, 0.0), 1.0, 1.0, 1.0, (-3.0, 0.0, 3.0, 5.0), (0.0, 0.0)), // mean on an edge
+        ((0.0, 0.0), 1.0, 1.0, 1.0, (0.0, 0.0, 5.0, 5.0), (2.0, 2.0)),  // mean at a vertex
     ];
     for (k, &((mx, my), sx, sy, a, (x0, y0, x1, y1), (ox, oy))) in cases.iter().enumerate() {
         let c = GaussianComponent::with_covariance(
@@ -132,10 +191,14 @@ fn axis_aligned_gaussian_on_rectangles_matches_erf_products() {
         // The floor's exact contribution.
         let area = (x1 - x0) * (y1 - y0);
         let (cx, cy) = (0.5 * (x0 + x1) - ox, 0.5 * (y0 + y1) - oy);
-        let fl_second = area * ((x1 - x0).powi(2) + (y1 - y0).powi(2)) / 12.0 + area * (cx * cx + cy * cy);
+        let fl_second =
+            area * ((x1 - x0).powi(2) + (y1 - y0).powi(2)) / 12.0 + area * (cx * cx + cy * cy);
         let want = Moments {
             mass: a * ex0 * ey0 + floor * area,
-            first: Vec2::new(a * ex1 * ey0 + floor * area * cx, a * ex0 * ey1 + floor * area * cy),
+            first: Vec2::new(
+                a * ex1 * ey0 + floor * area * cx,
+                a * ex0 * ey1 + floor * area * cy,
+            ),
             second: a * (ex2 * ey0 + ex0 * ey2) + floor * fl_second,
         };
         check(got, want, 1e-10, &format!("case {k}"));
@@ -145,9 +208,14 @@ fn axis_aligned_gaussian_on_rectangles_matches_erf_products() {
 #[test]
 fn isotropic_and_covariance_forms_agree() {
     let iso = GaussianComponent::isotropic(Vec2::new(1.0, 2.0), 0.7, 1.3).unwrap();
-    let cov = GaussianComponent::with_covariance(Vec2::new(1.0, 2.0), [[0.49, 0.0], [0.0, 0.49]], 1.3)
-        .unwrap();
-    let tri = [Vec2::new(0.0, 0.0), Vec2::new(3.0, 1.0), Vec2::new(1.0, 3.0)];
+    let cov =
+        GaussianComponent::with_covariance(Vec2::new(1.0, 2.0), [[0.49, 0.0], [0.0, 0.49]], 1.3)
+            .unwrap();
+    let tri = [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(3.0, 1.0),
+        Vec2::new(1.0, 3.0),
+    ];
     let a = iso.moments(&tri, Vec2::new(0.5, 0.5));
     let b = cov.moments(&tri, Vec2::new(0.5, 0.5));
     check(a, b, 1e-13, "iso vs cov");
@@ -209,7 +277,8 @@ fn reference_triangle(
                 acc[0] += w * outer * g0;
                 acc[1] += w * outer * dx * g0;
                 acc[2] += w * outer * (dy * g0 + s * g1);
-                acc[3] += w * outer * (dx * dx * g0 + dy * dy * g0 + 2.0 * dy * s * g1 + s * s * g2);
+                acc[3] +=
+                    w * outer * (dx * dx * g0 + dy * dy * g0 + 2.0 * dy * s * g1 + s * s * g2);
             }
         }
     }
@@ -226,11 +295,31 @@ fn rotated_covariance_on_triangles_matches_reference() {
     let mean = Vec2::new(1.0, 0.5);
     let c = GaussianComponent::with_covariance(mean, cov, 0.8).unwrap();
     let tris = [
-        [Vec2::new(0.0, 0.0), Vec2::new(3.0, 0.5), Vec2::new(1.0, 2.5)],  // contains mean
-        [Vec2::new(3.0, -1.0), Vec2::new(6.0, 1.0), Vec2::new(4.0, 3.0)], // outside
-        [Vec2::new(0.9, 0.4), Vec2::new(1.1, 0.45), Vec2::new(1.0, 0.6)], // small
-        [Vec2::new(-8.0, -6.0), Vec2::new(9.0, -5.0), Vec2::new(0.0, 9.0)], // large
-        [Vec2::new(5.0, 5.0), Vec2::new(8.0, 4.0), Vec2::new(7.0, 7.0)],  // far
+        [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(3.0, 0.5),
+            Vec2::new(1.0, 2.5),
+        ], // contains mean
+        [
+            Vec2::new(3.0, -1.0),
+            Vec2::new(6.0, 1.0),
+            Vec2::new(4.0, 3.0),
+        ], // outside
+        [
+            Vec2::new(0.9, 0.4),
+            Vec2::new(1.1, 0.45),
+            Vec2::new(1.0, 0.6),
+        ], // small
+        [
+            Vec2::new(-8.0, -6.0),
+            Vec2::new(9.0, -5.0),
+            Vec2::new(0.0, 9.0),
+        ], // large
+        [
+            Vec2::new(5.0, 5.0),
+            Vec2::new(8.0, 4.0),
+            Vec2::new(7.0, 7.0),
+        ], // far
     ];
     for (k, tri) in tris.iter().enumerate() {
         for o in [Vec2::new(0.0, 0.0), Vec2::new(2.0, -3.0), tri[1]] {
@@ -270,7 +359,10 @@ fn mass_over_a_huge_polygon_is_the_full_gaussian_mass() {
     let want = floor * area + gauss;
     assert!(rel(m.mass, want) < 1e-10, "{} vs {want}", m.mass);
     // The Gaussian part alone (floor subtracted exactly).
-    let g_only: f64 = comps.iter().map(|c| c.moments(&poly, Vec2::ZERO).mass).sum();
+    let g_only: f64 = comps
+        .iter()
+        .map(|c| c.moments(&poly, Vec2::ZERO).mass)
+        .sum();
     assert!(rel(g_only, gauss) < 1e-12, "{g_only} vs {gauss}");
     // Its first moment is sum of masses times means.
     let first: Vec2 = comps

@@ -14,7 +14,11 @@ fn rel(a: f64, b: f64) -> f64 {
 
 #[test]
 fn rectangle_moments_about_any_origin() {
-    for &(x0, y0, a, b) in &[(0.0, 0.0, 1.0, 1.0), (-3.0, 2.0, 5.0, 0.5), (1e3, -2e3, 7.0, 3.0)] {
+    for &(x0, y0, a, b) in &[
+        (0.0, 0.0, 1.0, 1.0),
+        (-3.0, 2.0, 5.0, 0.5),
+        (1e3, -2e3, 7.0, 3.0),
+    ] {
         let v = [
             Vec2::new(x0, y0),
             Vec2::new(x0 + a, y0),
@@ -37,7 +41,11 @@ fn rectangle_moments_about_any_origin() {
 #[test]
 fn right_triangle_moments() {
     let (a, b) = (3.0, 2.0);
-    let v = [Vec2::new(1.0, 1.0), Vec2::new(1.0 + a, 1.0), Vec2::new(1.0, 1.0 + b)];
+    let v = [
+        Vec2::new(1.0, 1.0),
+        Vec2::new(1.0 + a, 1.0),
+        Vec2::new(1.0, 1.0 + b),
+    ];
     let c = Vec2::new(1.0 + a / 3.0, 1.0 + b / 3.0);
     let area = a * b / 2.0;
     let o = Vec2::new(-2.0, 5.0);
@@ -70,7 +78,10 @@ fn regular_polygon_moments() {
         let want = area * (6.0 * r * r - side * side) / 12.0;
         assert!(rel(m.second, want) < 1e-13, "n={n}");
     }
-    assert_eq!(polygon_area_moments(&[Vec2::ZERO, Vec2::new(1.0, 0.0)], Vec2::ZERO), Moments::ZERO);
+    assert_eq!(
+        polygon_area_moments(&[Vec2::ZERO, Vec2::new(1.0, 0.0)], Vec2::ZERO),
+        Moments::ZERO
+    );
 }
 
 /// Keeps the part of `poly` with `n . x <= c`.
@@ -95,13 +106,19 @@ fn densities() -> Vec<(&'static str, Box<dyn Density>, f64)> {
         1e-3,
         vec![
             GaussianComponent::isotropic(Vec2::new(2.0, 3.0), 0.8, 1.0).unwrap(),
-            GaussianComponent::with_covariance(Vec2::new(6.0, 5.0), [[3.0, -1.0], [-1.0, 1.0]], 2.0)
-                .unwrap(),
+            GaussianComponent::with_covariance(
+                Vec2::new(6.0, 5.0),
+                [[3.0, -1.0], [-1.0, 1.0]],
+                2.0,
+            )
+            .unwrap(),
             GaussianComponent::isotropic(Vec2::new(5.0, 1.0), 0.05, 1.0).unwrap(),
         ],
     )
     .unwrap();
-    let values: Vec<f64> = (0..7 * 5).map(|k| ((k * 37) % 11) as f64 * 0.3 + 0.1).collect();
+    let values: Vec<f64> = (0..7 * 5)
+        .map(|k| ((k * 37) % 11) as f64 * 0.3 + 0.1)
+        .collect();
     let raster = Raster::new(7, 5, Vec2::new(0.0, 0.0), Vec2::new(10.0, 10.0), values).unwrap();
     vec![
         ("uniform", Box::new(Uniform { value: 2.5 }), 1e-12),
@@ -142,7 +159,11 @@ fn scale_of(m: &Moments, o: Vec2, poly: &[Vec2]) -> (f64, f64, f64) {
         .iter()
         .flat_map(|a| poly.iter().map(move |b| (*a - *b).norm()))
         .fold(0.0, f64::max);
-    (m.mass.abs(), m.first.norm() + m.mass.abs() * diam, m.second.abs())
+    (
+        m.mass.abs(),
+        m.first.norm() + m.mass.abs() * diam,
+        m.second.abs(),
+    )
 }
 
 proptest! {

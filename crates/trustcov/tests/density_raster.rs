@@ -23,7 +23,9 @@ fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Vec2> {
 
 fn sample_raster() -> Raster {
     // 6 x 4 pixels of size 0.5 x 1 over [1, 4] x [0, 4].
-    let values: Vec<f64> = (0..24).map(|k| (k % 7) as f64 + 0.5 * (k / 6) as f64).collect();
+    let values: Vec<f64> = (0..24)
+        .map(|k| (k % 7) as f64 + 0.5 * (k / 6) as f64)
+        .collect();
     Raster::new(6, 4, Vec2::new(1.0, 0.0), Vec2::new(4.0, 4.0), values).unwrap()
 }
 
@@ -52,15 +54,29 @@ fn whole_pixel_polygons_give_the_exact_sum() {
     assert!((got.first - want.first).norm() < 1e-13 * want.first.norm());
     assert!(rel(got.second, want.second) < 1e-14);
     // Mass is the plain sum of pixel values times the pixel area.
-    let sum: f64 = (1..=2).flat_map(|j| (1..=3).map(move |i| (i, j))).map(|(i, j)| r.pixel(i, j)).sum();
+    let sum: f64 = (1..=2)
+        .flat_map(|j| (1..=3).map(move |i| (i, j)))
+        .map(|(i, j)| r.pixel(i, j))
+        .sum();
     assert!(rel(got.mass, 0.5 * sum) < 1e-14);
 }
 
 #[test]
 fn a_triangle_across_pixels_matches_a_fine_hand_sum() {
     // Two pixels: left value 1, right value 3, over [0, 2] x [0, 1].
-    let r = Raster::new(2, 1, Vec2::new(0.0, 0.0), Vec2::new(2.0, 1.0), vec![1.0, 3.0]).unwrap();
-    let tri = [Vec2::new(0.0, 0.0), Vec2::new(2.0, 0.0), Vec2::new(0.0, 1.0)];
+    let r = Raster::new(
+        2,
+        1,
+        Vec2::new(0.0, 0.0),
+        Vec2::new(2.0, 1.0),
+        vec![1.0, 3.0],
+    )
+    .unwrap();
+    let tri = [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(2.0, 0.0),
+        Vec2::new(0.0, 1.0),
+    ];
     // Left part: trapezoid x in [0,1] under y = 1 - x/2: area 0.75; right: triangle area 0.25.
     let m = r.moments(&tri, Vec2::ZERO);
     assert!(rel(m.mass, 0.75 + 3.0 * 0.25) < 1e-15);
@@ -68,7 +84,14 @@ fn a_triangle_across_pixels_matches_a_fine_hand_sum() {
 
 #[test]
 fn constant_raster_equals_uniform() {
-    let r = Raster::new(9, 7, Vec2::new(0.0, 0.0), Vec2::new(10.0, 5.0), vec![1.7; 63]).unwrap();
+    let r = Raster::new(
+        9,
+        7,
+        Vec2::new(0.0, 0.0),
+        Vec2::new(10.0, 5.0),
+        vec![1.7; 63],
+    )
+    .unwrap();
     let u = Uniform { value: 1.7 };
     let poly = [
         Vec2::new(0.3, 0.2),
@@ -90,7 +113,11 @@ fn sampled_raster_converges_to_the_function() {
     // phi(x, y) = 1 + x + y^2 on [0, 1]^2; exact mass over the triangle
     // (0,0), (1,0), (0,1): 1/2 + 1/6 + 1/12 = 3/4.
     let f = |x: f64, y: f64| 1.0 + x + y * y;
-    let tri = [Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)];
+    let tri = [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(1.0, 0.0),
+        Vec2::new(0.0, 1.0),
+    ];
     let mut errors = vec![];
     for n in [8usize, 16, 32, 64] {
         let mut values = vec![];
@@ -110,7 +137,14 @@ fn sampled_raster_converges_to_the_function() {
 
 #[test]
 fn value_picks_a_deterministic_pixel() {
-    let r = Raster::new(2, 2, Vec2::ZERO, Vec2::new(2.0, 2.0), vec![1.0, 2.0, 3.0, 4.0]).unwrap();
+    let r = Raster::new(
+        2,
+        2,
+        Vec2::ZERO,
+        Vec2::new(2.0, 2.0),
+        vec![1.0, 2.0, 3.0, 4.0],
+    )
+    .unwrap();
     assert_eq!(r.value(Vec2::new(0.5, 0.5)), 1.0);
     assert_eq!(r.value(Vec2::new(1.5, 0.5)), 2.0);
     assert_eq!(r.value(Vec2::new(0.5, 1.5)), 3.0);
@@ -119,8 +153,22 @@ fn value_picks_a_deterministic_pixel() {
     // The outer edges belong to the last pixels; outside points clamp.
     assert_eq!(r.value(Vec2::new(2.0, 2.0)), 4.0);
     assert_eq!(r.value(Vec2::new(-1.0, 5.0)), 3.0);
-    assert!(Raster::new(2, 2, Vec2::ZERO, Vec2::new(2.0, 2.0), vec![1.0, -2.0, 3.0, 4.0]).is_err());
-    assert!(Raster::new(2, 2, Vec2::ZERO, Vec2::new(2.0, 2.0), vec![1.0, f64::NAN, 3.0, 4.0]).is_err());
+    assert!(Raster::new(
+        2,
+        2,
+        Vec2::ZERO,
+        Vec2::new(2.0, 2.0),
+        vec![1.0, -2.0, 3.0, 4.0]
+    )
+    .is_err());
+    assert!(Raster::new(
+        2,
+        2,
+        Vec2::ZERO,
+        Vec2::new(2.0, 2.0),
+        vec![1.0, f64::NAN, 3.0, 4.0]
+    )
+    .is_err());
     assert!(Raster::new(2, 1, Vec2::ZERO, Vec2::new(2.0, 2.0), vec![1.0, 2.0, 3.0]).is_err());
 }
 
@@ -164,13 +212,20 @@ fn csv_errors_name_line_and_column() {
         assert!(e.contains(&format!("bad{k}.csv")), "{e}");
     }
     let e = err_text(read_raster_file(&dir.path().join("missing.csv")));
-    assert!(e.contains("cannot read") && e.contains("missing.csv"), "{e}");
+    assert!(
+        e.contains("cannot read") && e.contains("missing.csv"),
+        "{e}"
+    );
 }
 
 #[test]
 fn pgm_ascii_and_binary_round_trip() {
     let dir = tempfile::tempdir().unwrap();
-    let p2 = write(dir.path(), "a.pgm", b"P2\n# a comment\n3 2\n10\n0 5 10\n# mid\n2 4 6\n");
+    let p2 = write(
+        dir.path(),
+        "a.pgm",
+        b"P2\n# a comment\n3 2\n10\n0 5 10\n# mid\n2 4 6\n",
+    );
     let g = read_raster_file(&p2).unwrap();
     assert_eq!((g.width, g.height), (3, 2));
     assert_eq!(g.values, vec![0.0, 0.5, 1.0, 0.2, 0.4, 0.6]);
@@ -189,19 +244,36 @@ fn pgm_errors() {
     let dir = tempfile::tempdir().unwrap();
     let cases: [(&[u8], &str); 6] = [
         (b"P3\n1 1\n1\n1 1 1\n", "not a greyscale PGM"),
-        (b"P2\n2 2\n10\n1 2\n3 11\n", "line 5 (row 2, column 2): sample 11 exceeds maxval 10"),
+        (
+            b"P2\n2 2\n10\n1 2\n3 11\n",
+            "line 5 (row 2, column 2): sample 11 exceeds maxval 10",
+        ),
         (b"P2\n2 2\n10\n1 2\n3\n", "ends at row 2, column 2"),
-        (b"P2\n2 2\n10\n1 2\n3 -1\n", "line 5 (row 2, column 2): sample `-1`"),
+        (
+            b"P2\n2 2\n10\n1 2\n3 -1\n",
+            "line 5 (row 2, column 2): sample `-1`",
+        ),
         (b"P2\n0 2\n10\n", "empty"),
         (b"P5\n2 2\n255\n\x01\x02", "too short"),
     ];
     for (k, (bytes, needle)) in cases.iter().enumerate() {
-        let e = err_text(read_raster_file(&write(dir.path(), &format!("bad{k}.pgm"), bytes)));
+        let e = err_text(read_raster_file(&write(
+            dir.path(),
+            &format!("bad{k}.pgm"),
+            bytes,
+        )));
         assert!(e.contains(needle), "{k}: {e}");
     }
 }
 
-fn write_png(path: &Path, w: u32, h: u32, color: png::ColorType, depth: png::BitDepth, data: &[u8]) {
+fn write_png(
+    path: &Path,
+    w: u32,
+    h: u32,
+    color: png::ColorType,
+    depth: png::BitDepth,
+    data: &[u8],
+) {
     let file = std::fs::File::create(path).unwrap();
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
     enc.set_color(color);
@@ -214,21 +286,55 @@ fn write_png(path: &Path, w: u32, h: u32, color: png::ColorType, depth: png::Bit
 fn png_round_trips() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("g8.png");
-    write_png(&p, 2, 2, png::ColorType::Grayscale, png::BitDepth::Eight, &[0, 255, 51, 102]);
-    assert_eq!(read_raster_file(&p).unwrap().values, vec![0.0, 1.0, 0.2, 0.4]);
+    write_png(
+        &p,
+        2,
+        2,
+        png::ColorType::Grayscale,
+        png::BitDepth::Eight,
+        &[0, 255, 51, 102],
+    );
+    assert_eq!(
+        read_raster_file(&p).unwrap().values,
+        vec![0.0, 1.0, 0.2, 0.4]
+    );
 
     let p = dir.path().join("g16.png");
-    write_png(&p, 2, 1, png::ColorType::Grayscale, png::BitDepth::Sixteen, &[0xff, 0xff, 0x00, 0x01]);
-    assert_eq!(read_raster_file(&p).unwrap().values, vec![1.0, 1.0 / 65535.0]);
+    write_png(
+        &p,
+        2,
+        1,
+        png::ColorType::Grayscale,
+        png::BitDepth::Sixteen,
+        &[0xff, 0xff, 0x00, 0x01],
+    );
+    assert_eq!(
+        read_raster_file(&p).unwrap().values,
+        vec![1.0, 1.0 / 65535.0]
+    );
 
     let p = dir.path().join("rgb.png");
-    write_png(&p, 2, 1, png::ColorType::Rgb, png::BitDepth::Eight, &[255, 0, 0, 10, 20, 30]);
+    write_png(
+        &p,
+        2,
+        1,
+        png::ColorType::Rgb,
+        png::BitDepth::Eight,
+        &[255, 0, 0, 10, 20, 30],
+    );
     let g = read_raster_file(&p).unwrap();
     assert!((g.values[0] - 0.299).abs() < 1e-12);
     assert!((g.values[1] - (0.299 * 10.0 + 0.587 * 20.0 + 0.114 * 30.0) / 255.0).abs() < 1e-12);
 
     let p = dir.path().join("rgba.png");
-    write_png(&p, 1, 2, png::ColorType::Rgba, png::BitDepth::Eight, &[0, 255, 0, 7, 0, 0, 255, 255]);
+    write_png(
+        &p,
+        1,
+        2,
+        png::ColorType::Rgba,
+        png::BitDepth::Eight,
+        &[0, 255, 0, 7, 0, 0, 255, 255],
+    );
     let g = read_raster_file(&p).unwrap();
     assert_eq!((g.width, g.height), (1, 2));
     assert!((g.values[0] - 0.587).abs() < 1e-12 && (g.values[1] - 0.114).abs() < 1e-12);

@@ -71,12 +71,18 @@ fn riemann_error_decreases_with_resolution() {
 fn riemann_masses_cover_the_environment() {
     // Every grid point inside Q goes to exactly one site.
     let env = ConvexPolygon::rectangle(0.0, 0.0, 4.0, 2.0).unwrap();
-    let sites = [Site::new(Vec2::new(1.0, 1.0), 0.0), Site::new(Vec2::new(3.0, 1.0), 0.0)];
+    let sites = [
+        Site::new(Vec2::new(1.0, 1.0), 0.0),
+        Site::new(Vec2::new(3.0, 1.0), 0.0),
+    ];
     let m = riemann_diagram_moments(&Uniform { value: 2.0 }, &env, &sites, 40);
     // The bisector x = 2 falls between grid columns: each site gets half.
     assert!((m[0].mass - 8.0).abs() < 1e-12 && (m[1].mass - 8.0).abs() < 1e-12);
     // Ties go to the lowest index: identical sites.
-    let same = [Site::new(Vec2::new(1.0, 1.0), 0.0), Site::new(Vec2::new(1.0, 1.0), 0.0)];
+    let same = [
+        Site::new(Vec2::new(1.0, 1.0), 0.0),
+        Site::new(Vec2::new(1.0, 1.0), 0.0),
+    ];
     let m = riemann_diagram_moments(&Uniform { value: 1.0 }, &env, &same, 10);
     assert!((m[0].mass - 8.0).abs() < 1e-12);
     assert_eq!(m[1], Moments::ZERO);
@@ -98,5 +104,8 @@ fn riemann_moments_of_a_rectangle_are_exact_for_uniform_mass() {
     assert!((m.first - Vec2::new(12.0, 9.0)).norm() < 1e-11);
     let exact = Uniform { value: 3.0 }.moments(&v, o).second;
     assert!(rel(m.second, exact) < 1e-3);
-    assert_eq!(riemann_moments(&Uniform::default(), &v[..2], o, 10), Moments::ZERO);
+    assert_eq!(
+        riemann_moments(&Uniform::default(), &v[..2], o, 10),
+        Moments::ZERO
+    );
 }

@@ -96,7 +96,10 @@ impl GaussianComponent {
     ) -> Result<Self, GaussianError> {
         let [[s11, s12], [s21, s22]] = covariance;
         if ![s11, s12, s21, s22].iter().all(|v| v.is_finite()) {
-            return Err(GaussianError::Covariance(covariance, "entries must be finite"));
+            return Err(GaussianError::Covariance(
+                covariance,
+                "entries must be finite",
+            ));
         }
         if s12 != s21 {
             let scale = s12.abs().max(s21.abs());
@@ -390,7 +393,7 @@ fn polar_piece(p: Vec2, sp: f64, q: Vec2, h: f64, tails: bool) -> [f64; 6] {
     let rho_p = p.norm();
     let cr = p.cross(q);
     let span = cr.abs().atan2(p.dot(q));
-    if !(span > 0.0) {
+    if span.is_nan() || span <= 0.0 {
         return [0.0; 6];
     }
     let ep = p / rho_p;

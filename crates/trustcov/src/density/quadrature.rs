@@ -102,7 +102,7 @@ pub(crate) fn integrate_adaptive<const N: usize>(
     b: f64,
     rel: f64,
 ) -> [f64; N] {
-    if !(b > a) {
+    if a.is_nan() || b.is_nan() || b <= a {
         return [0.0; N];
     }
     let (whole, abs) = apply(f, a, b);
@@ -186,7 +186,11 @@ mod tests {
 
     #[test]
     fn triangle_rule_moments() {
-        let (a, b, c) = (Vec2::new(0.0, 0.0), Vec2::new(2.0, 0.0), Vec2::new(0.0, 3.0));
+        let (a, b, c) = (
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(0.0, 3.0),
+        );
         let mut m = [0.0; 3];
         triangle_rule(a, b, c, |p, w| {
             m[0] += w;

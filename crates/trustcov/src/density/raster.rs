@@ -122,7 +122,11 @@ impl Raster {
         let mut values = Vec::with_capacity(w * h);
         for j in 0..h {
             let row = h - 1 - j;
-            values.extend(grid.values[row * w..(row + 1) * w].iter().map(|&v| scale * v + floor));
+            values.extend(
+                grid.values[row * w..(row + 1) * w]
+                    .iter()
+                    .map(|&v| scale * v + floor),
+            );
         }
         Raster::new(w, h, lo, hi, values)
     }
@@ -376,9 +380,7 @@ pub fn parse_csv(bytes: &[u8], path: &Path) -> Result<RasterGrid, DensityError> 
         } else if count != width {
             return Err(DensityError::file(
                 path,
-                format!(
-                    "line {line_no} has {count} values, but the first row has {width}"
-                ),
+                format!("line {line_no} has {count} values, but the first row has {width}"),
             ));
         }
         height += 1;
@@ -398,10 +400,16 @@ fn check_value(v: f64, path: &Path, at: &str) -> Result<(), DensityError> {
         return Err(DensityError::file(path, format!("{at}: value is NaN")));
     }
     if !v.is_finite() {
-        return Err(DensityError::file(path, format!("{at}: value {v} is not finite")));
+        return Err(DensityError::file(
+            path,
+            format!("{at}: value {v} is not finite"),
+        ));
     }
     if v < 0.0 {
-        return Err(DensityError::file(path, format!("{at}: value {v} is negative")));
+        return Err(DensityError::file(
+            path,
+            format!("{at}: value {v} is negative"),
+        ));
     }
     Ok(())
 }
@@ -481,7 +489,10 @@ pub fn parse_pgm(bytes: &[u8], path: &Path) -> Result<RasterGrid, DensityError> 
             DensityError::file(path, format!("the header ends before the {name}"))
         })?;
         header[k] = tok.parse().map_err(|_| {
-            DensityError::file(path, format!("line {line}: {name} `{tok}` is not a positive integer"))
+            DensityError::file(
+                path,
+                format!("line {line}: {name} `{tok}` is not a positive integer"),
+            )
         })?;
     }
     let [width, height, maxval] = header;
@@ -555,7 +566,9 @@ pub fn parse_pgm(bytes: &[u8], path: &Path) -> Result<RasterGrid, DensityError> 
             if s > maxval {
                 return Err(DensityError::file(
                     path,
-                    format!("line {line} (row {row}, column {col}): sample {s} exceeds maxval {maxval}"),
+                    format!(
+                        "line {line} (row {row}, column {col}): sample {s} exceeds maxval {maxval}"
+                    ),
                 ));
             }
             values.push(s as f64 / m);
@@ -596,7 +609,10 @@ pub fn parse_png(bytes: &[u8], path: &Path) -> Result<RasterGrid, DensityError> 
         png::ColorType::Rgb => 3,
         png::ColorType::Rgba => 4,
         png::ColorType::Indexed => {
-            return Err(DensityError::file(path, "indexed PNG could not be expanded"))
+            return Err(DensityError::file(
+                path,
+                "indexed PNG could not be expanded",
+            ))
         }
     };
     let (bytes_per_sample, maxval) = match depth {
@@ -623,7 +639,9 @@ pub fn parse_png(bytes: &[u8], path: &Path) -> Result<RasterGrid, DensityError> 
         for c in 0..width {
             let base = c * channels;
             let v = if channels >= 3 {
-                0.299 * sample(row, base) + 0.587 * sample(row, base + 1) + 0.114 * sample(row, base + 2)
+                0.299 * sample(row, base)
+                    + 0.587 * sample(row, base + 1)
+                    + 0.114 * sample(row, base + 2)
             } else {
                 sample(row, base)
             };

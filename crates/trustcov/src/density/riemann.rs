@@ -38,7 +38,12 @@ fn grid_point(lo: Vec2, hi: Vec2, n: usize, i: usize, j: usize) -> Vec2 {
 /// pixel centre inside the (closed) polygon contributing `phi(q) dA`,
 /// `(q - o) phi(q) dA` and `|q - o|^2 phi(q) dA`. Cost `O(n^2 V)` for a
 /// polygon of V vertices. Fewer than three vertices or `n = 0` give zero.
-pub fn riemann_moments(density: &dyn Density, vertices: &[Vec2], origin: Vec2, n: usize) -> Moments {
+pub fn riemann_moments(
+    density: &dyn Density,
+    vertices: &[Vec2],
+    origin: Vec2,
+    n: usize,
+) -> Moments {
     if vertices.len() < 3 || n == 0 {
         return Moments::ZERO;
     }

@@ -1,10 +1,10 @@
 //! Densities as they are written in scenario files (`[density]` tables).
 
+use super::Density;
 use super::{
     read_raster_file, DensityError, GaussianComponent, GaussianError, GaussianMixture, Raster,
     Uniform,
 };
-use super::Density;
 use crate::geometry::{ConvexPolygon, Vec2};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -193,7 +193,10 @@ impl GaussianSpec {
             }
             GaussianError::Covariance(c, why) => DensityError::field(
                 field("covariance"),
-                format!("{why}, got [[{}, {}], [{}, {}]]", c[0][0], c[0][1], c[1][0], c[1][1]),
+                format!(
+                    "{why}, got [[{}, {}], [{}, {}]]",
+                    c[0][0], c[0][1], c[1][0], c[1][1]
+                ),
             ),
             GaussianError::Amplitude(a) => DensityError::field(
                 field("amplitude"),
