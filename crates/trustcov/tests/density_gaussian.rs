@@ -401,3 +401,44 @@ fn values_and_validation() {
     assert!((phi.value(Vec2::new(100.0, 0.0)) - 0.5).abs() < 1e-15);
     assert_eq!(phi.moments(&[], Vec2::ZERO), Moments::ZERO);
 }
+
+mod random {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        /// Random covariances, triangles and origins against the semi-analytic
+        /// reference: mass and second moment to 1e-10 relative, the first
+        /// moment to 1e-10 of its natural scale sqrt(mass * second).
+        #[test]
+        fn random_gaussians_on_random_triangles(
+            s1 in 0.05f64..3.0, s2 in 0.05f64..3.0, rot in 0.0f64..PI,
+            mx in -2.0f64..2.0, my in -2.0f64..2.0,
+            pts in prop::collection::vec((-6.0f64..6.0, -6.0f64..6.0), 3),
+            ox in -6.0f64..6.0, oy in -6.0f64..6.0,
+        ) {
+            let (s, c) = rot.sin_cos();
+            // Sigma = R diag(s1^2, s2^2) R^T
+            let (a, b) = (s1 * s1, s2 * s2);
+            let cov = [[c * c * a + s * s * b, c * s * (a - b)], [c * s * (a - b), s * s * a + c * c * b]];
+            let mut tri = [Vec2::new(pts[0].0, pts[0].1), Vec2::new(pts[1].0, pts[1].1), Vec2::new(pts[2].0, pts[2].1)];
+            let area2 = (tri[1] - tri[0]).cross(tri[2] - tri[0]);
+            prop_assume!(area2.abs() > 0.5);
+            if area2 < 0.0 {
+                tri.swap(1, 2);
+            }
+            let mean = Vec2::new(mx, my);
+            let comp = GaussianComponent::with_covariance(mean, cov, 1.0).unwrap();
+            let o = Vec2::new(ox, oy);
+            let got = comp.moments(&tri, o);
+            let want = reference_triangle(mean, cov, 1.0, tri, o);
+            prop_assume!(want.mass > 1e-200);
+            prop_assert!(rel(got.mass, want.mass) < 1e-10, "mass {} vs {}", got.mass, want.mass);
+            prop_assert!(rel(got.second, want.second) < 1e-10, "second {} vs {}", got.second, want.second);
+            let scale = want.mass.sqrt() * want.second.sqrt();
+            prop_assert!((got.first - want.first).norm() < 1e-10 * scale, "first {:?} vs {:?}", got.first, want.first);
+        }
+    }
+}

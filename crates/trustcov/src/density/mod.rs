@@ -2,6 +2,17 @@
 //! polygons: mass `M = int phi`, first moment `int (q - o) phi` and second
 //! moment `int |q - o|^2 phi` about an origin `o` (section 2.1 of the paper;
 //! the costs (2) and (4) need the second moment about the robot's position).
+//!
+//! | density | moments |
+//! |---|---|
+//! | [`Uniform`] | closed form ([`polygon_area_moments`]) |
+//! | [`GaussianMixture`] | whitened polar / local reductions, ~1e-13 relative |
+//! | [`Raster`] | exact for the piecewise-constant field, cost ~ pixels overlapped |
+//!
+//! [`DensitySpec::build`] turns a scenario's `[density]` table into one of
+//! these, with errors ([`DensityError`]) that name the field or file line.
+//! [`riemann_moments`] and [`riemann_diagram_moments`] are the grid
+//! Riemann sums of the paper's Matlab code, kept as a reference.
 
 mod error;
 mod gaussian;
