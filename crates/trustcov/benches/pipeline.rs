@@ -1,6 +1,7 @@
 //! The per-step geometric pipeline: power diagram of n random sites with
 //! random weights (all cells and neighbour edges), then mass, centroid and
-//! second moment of every cell under the uniform density, on all cores.
+//! second moment of every cell under the uniform density, on all cores; and
+//! the cost of the moments alone under each kind of density.
 //!
 //! `cargo bench -p trustcov --bench pipeline`
 
@@ -8,7 +9,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use trustcov::density::{Density, Uniform};
+use trustcov::density::{Density, GaussianComponent, GaussianMixture, Raster, Uniform};
 use trustcov::geometry::{power_diagram, Site};
 use trustcov::{ConvexPolygon, Vec2};
 
@@ -60,5 +61,46 @@ fn pipeline(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, pipeline);
+/// Moments of every cell of a 1,000-site diagram on [0,10]^2 under each
+/// density kind: what one step of a simulation pays for integration.
+fn moments_by_density(c: &mut Criterion) {
+    let q = ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap();
+    let sites: Vec<Site> = random_sites(1_000, 11)
+        .into_iter()
+        .map(|s| Site::new(s.position * 10.0, s.weight * 100.0))
+        .collect();
+    let diagram = power_diagram(&sites, &q);
+    let mixture = GaussianMixture::new(
+        0.05,
+        vec![
+            GaussianComponent::isotropic(Vec2::new(7.5, 7.5), 1.5, 1.0).unwrap(),
+            GaussianComponent::isotropic(Vec2::new(2.5, 2.5), 1.5, 1.0).unwrap(),
+        ],
+    )
+    .unwrap();
+    let values: Vec<f64> = (0..256 * 256).map(|k| 1.0 + (k % 7) as f64).collect();
+    let raster = Raster::new(256, 256, Vec2::new(0.0, 0.0), Vec2::new(10.0, 10.0), values).unwrap();
+    let densities: [(&str, &dyn Density); 3] = [
+        ("uniform", &Uniform::default()),
+        ("gaussian-mixture-2", &mixture),
+        ("raster-256", &raster),
+    ];
+    let mut group = c.benchmark_group("moments-1000-cells");
+    group.throughput(Throughput::Elements(1_000));
+    for (name, density) in densities {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                diagram
+                    .cells
+                    .iter()
+                    .zip(&sites)
+                    .map(|(cell, site)| density.moments(&cell.vertices, site.position).mass)
+                    .sum::<f64>()
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, pipeline, moments_by_density);
 criterion_main!(benches);
