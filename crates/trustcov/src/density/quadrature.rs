@@ -102,7 +102,7 @@ pub(crate) fn integrate_adaptive<const N: usize>(
     b: f64,
     rel: f64,
 ) -> [f64; N] {
-    if !(b > a) {
+    if a.is_nan() || b.is_nan() || b <= a {
         return [0.0; N];
     }
     let (whole, abs) = apply(f, a, b);
