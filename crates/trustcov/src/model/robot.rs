@@ -38,6 +38,13 @@
 //! neighbours and no centroid: it stays still and keeps its weight
 //! (`p_dot = 0`, `w_dot = 0`). [`ControlParams::mass_floor`] `= false` turns
 //! the limiter off, for experiments that show the instability.
+//!
+//! The maximum principle is a property of the Euler step. For Heun and RK4
+//! the same floor bounds the consensus rates so that `dt |lambda| <= 1` for
+//! every eigenvalue of the linearized weight dynamics (Gershgorin: row i of
+//! `c k_w / (2 M_eff,i) L` has centre and radius `c k_w S_i / (2 M_eff,i)`),
+//! well inside both methods' stability intervals, so they stay stable too,
+//! though without the strict bound on each step.
 
 use super::laws::{position_rate, ControlParams, TrustLaw};
 use super::sensor::{SensorContext, SensorModel};
