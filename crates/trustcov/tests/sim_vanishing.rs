@@ -7,6 +7,10 @@
 use trustcov::simulation::{Scenario, SwarmState};
 
 fn small(mass_floor: bool) -> Scenario {
+    small_with(mass_floor, "euler")
+}
+
+fn small_with(mass_floor: bool, method: &str) -> Scenario {
     let text = format!(
         r#"name = "vanishing"
 seed = 2017
@@ -19,6 +23,7 @@ h = [1.0, 0.2, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
 [control]
 mass_floor = {mass_floor}
 [integration]
+method = "{method}"
 dt = 0.001
 t_end = 0.5
 "#
@@ -37,7 +42,11 @@ struct Trace {
 }
 
 fn trace(mass_floor: bool) -> Trace {
-    let setup = small(mass_floor).prepare().unwrap();
+    trace_scenario(small(mass_floor))
+}
+
+fn trace_scenario(scenario: Scenario) -> Trace {
+    let setup = scenario.prepare().unwrap();
     let sim = &setup.simulator;
     let mut state = setup.initial.clone();
     let mut t = Trace {
@@ -107,4 +116,21 @@ fn without_the_limiter_the_same_run_overshoots() {
         t.x_min,
         t.x_max
     );
+}
+
+#[test]
+fn higher_order_methods_stay_stable_with_the_limiter() {
+    for method in ["heun", "rk4"] {
+        let t = trace_scenario(small_with(true, method));
+        assert!(t.empty_steps > 0);
+        assert!(t.all_finite, "{method}");
+        assert!(t.worst_area_error < 1e-12);
+        // No strict maximum principle, but no blow-up: within 10% of the range.
+        assert!(
+            t.x_min >= -0.08 && t.x_max <= 0.88,
+            "{method}: x in [{}, {}]",
+            t.x_min,
+            t.x_max
+        );
+    }
 }
