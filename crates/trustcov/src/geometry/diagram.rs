@@ -6,6 +6,10 @@ use rayon::prelude::*;
 use super::power_cell::CellClipper;
 use super::{ConvexPolygon, PowerCell, Site, SiteGrid, Vec2};
 
+/// The number of sites from which [`power_diagram`] computes cells on
+/// several threads.
+const PARALLEL_MIN_SITES: usize = 64;
+
 /// The power diagram of a set of sites in an environment: one cell per site,
 /// in input order.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -119,13 +123,17 @@ pub fn power_diagram(sites: &[Site], environment: &ConvexPolygon) -> PowerDiagra
         ordered: &ordered,
         max_weight,
     };
-    let computed: Vec<PowerCell> = ordered
-        .par_iter()
-        .map_init(
-            || (CellClipper::new(environment), Vec::with_capacity(64)),
-            |(clipper, candidates), &(i, site)| search.cell(i, site, clipper, candidates),
-        )
-        .collect();
+    let scratch = || (CellClipper::new(environment), Vec::with_capacity(64));
+    let one = |(clipper, candidates): &mut (CellClipper<'_>, Vec<(f64, usize)>),
+               &(i, site): &(usize, Site)| search.cell(i, site, clipper, candidates);
+    // Below a few dozen sites, handing cells to other threads costs more than
+    // computing them; the cells are the same either way.
+    let computed: Vec<PowerCell> = if sites.len() >= PARALLEL_MIN_SITES {
+        ordered.par_iter().map_init(scratch, one).collect()
+    } else {
+        let mut state = scratch();
+        ordered.iter().map(|entry| one(&mut state, entry)).collect()
+    };
     let mut cells = vec![PowerCell::default(); sites.len()];
     for cell in computed {
         let i = cell.site;
@@ -227,19 +235,21 @@ impl Search<'_> {
 
 /// Drops every shared edge that the cell on its other side did not find.
 fn symmetrize_neighbors(cells: &mut [PowerCell]) {
-    let keep: Vec<Vec<bool>> = cells
-        .par_iter()
-        .map(|cell| {
-            cell.neighbors
-                .iter()
-                .map(|edge| {
-                    cells
-                        .get(edge.site)
-                        .is_some_and(|other| other.neighbors.iter().any(|e| e.site == cell.site))
-                })
-                .collect()
-        })
-        .collect();
+    let keep_edges = |cell: &PowerCell| -> Vec<bool> {
+        cell.neighbors
+            .iter()
+            .map(|edge| {
+                cells
+                    .get(edge.site)
+                    .is_some_and(|other| other.neighbors.iter().any(|e| e.site == cell.site))
+            })
+            .collect()
+    };
+    let keep: Vec<Vec<bool>> = if cells.len() >= PARALLEL_MIN_SITES {
+        cells.par_iter().map(keep_edges).collect()
+    } else {
+        cells.iter().map(keep_edges).collect()
+    };
     for (cell, keep) in cells.iter_mut().zip(keep) {
         let mut flags = keep.into_iter();
         cell.neighbors.retain(|_| flags.next().unwrap_or(false));

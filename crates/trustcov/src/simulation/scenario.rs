@@ -4,7 +4,7 @@
 //! ```toml
 //! name = "paper-a"
 //! description = "..."
-//! seed = 2017
+//! seed = 4
 //! [environment]
 //! box = [0.0, 0.0, 10.0, 10.0]     # or: polygon = [[x, y], ...] counter-clockwise
 //! [density]
@@ -310,9 +310,13 @@ pub struct Overrides {
 
 const PAPER_A: &str = r#"# Scenario A of Pierson & Schwager, section 4.1.
 # The paper numbers robots from 1: its "robot 2" (low health) is index 1 here.
+# The common final w - h depends on the random placement (it is close to the
+# low robot's share of the mass at the start): over seeds 1-8 it ranges from
+# 0.049 to 0.098, mean 0.070. Seed 4 (0.066) is typical; the same seed is used
+# for paper-b and paper-c.
 name = "paper-a"
 description = "Scenario A of the paper: equal initial weights, robot 2 has low health"
-seed = 2017
+seed = 4
 
 [environment]
 box = [0.0, 0.0, 10.0, 10.0]
@@ -347,7 +351,7 @@ const PAPER_B: &str = r#"# Scenario B of Pierson & Schwager, section 4.2.
 # The paper numbers robots from 1: its "robot 3" (low initial weight) is index 2 here.
 name = "paper-b"
 description = "Scenario B of the paper: equal health, robot 3 starts with a low weight"
-seed = 2017
+seed = 4
 
 [environment]
 box = [0.0, 0.0, 10.0, 10.0]
@@ -383,7 +387,7 @@ const PAPER_C: &str = r#"# Scenario C of Pierson & Schwager, section 4.3: the pa
 # (isotropic, sigma = 1.5, peak 1) on a floor of 0.05.
 name = "paper-c"
 description = "Scenario C of the paper: random weights and health, two Gaussian peaks"
-seed = 2017
+seed = 4
 
 [environment]
 box = [0.0, 0.0, 10.0, 10.0]
