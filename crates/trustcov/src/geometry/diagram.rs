@@ -233,25 +233,27 @@ impl Search<'_> {
     }
 }
 
-/// Drops every shared edge that the cell on its other side did not find.
+/// Drops every shared edge that the cell on its other side did not find
+/// (an edge at the clipping tolerance can be seen from one side only).
 fn symmetrize_neighbors(cells: &mut [PowerCell]) {
-    let keep_edges = |cell: &PowerCell| -> Vec<bool> {
+    let one_sided = |cell: &PowerCell| -> Vec<(usize, usize)> {
         cell.neighbors
             .iter()
-            .map(|edge| {
-                cells
+            .filter(|edge| {
+                !cells
                     .get(edge.site)
                     .is_some_and(|other| other.neighbors.iter().any(|e| e.site == cell.site))
             })
+            .map(|edge| (cell.site, edge.site))
             .collect()
     };
-    let keep: Vec<Vec<bool>> = if cells.len() >= PARALLEL_MIN_SITES {
-        cells.par_iter().map(keep_edges).collect()
+    // Almost always empty: collect the exceptions, then remove them.
+    let drop: Vec<(usize, usize)> = if cells.len() >= PARALLEL_MIN_SITES {
+        cells.par_iter().flat_map_iter(one_sided).collect()
     } else {
-        cells.iter().map(keep_edges).collect()
+        cells.iter().flat_map(one_sided).collect()
     };
-    for (cell, keep) in cells.iter_mut().zip(keep) {
-        let mut flags = keep.into_iter();
-        cell.neighbors.retain(|_| flags.next().unwrap_or(false));
+    for (i, j) in drop {
+        cells[i].neighbors.retain(|e| e.site != j);
     }
 }
