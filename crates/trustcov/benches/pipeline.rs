@@ -102,5 +102,38 @@ fn moments_by_density(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, pipeline, moments_by_density);
+/// Moments of the ten big cells (area ~10) of a 10-site diagram on [0,10]^2
+/// under the same two-component mixture (sigma 1.5): the cells of a small
+/// swarm, where most cells take the polar reduction.
+fn moments_of_big_cells(c: &mut Criterion) {
+    let q = ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap();
+    let sites: Vec<Site> = random_sites(10, 13)
+        .into_iter()
+        .map(|s| Site::new(s.position * 10.0, s.weight * 100.0))
+        .collect();
+    let diagram = power_diagram(&sites, &q);
+    let mixture = GaussianMixture::new(
+        0.05,
+        vec![
+            GaussianComponent::isotropic(Vec2::new(7.5, 7.5), 1.5, 1.0).unwrap(),
+            GaussianComponent::isotropic(Vec2::new(2.5, 2.5), 1.5, 1.0).unwrap(),
+        ],
+    )
+    .unwrap();
+    let mut group = c.benchmark_group("moments-10-cells");
+    group.throughput(Throughput::Elements(10));
+    group.bench_function("gaussian-mixture-2", |b| {
+        b.iter(|| {
+            diagram
+                .cells
+                .iter()
+                .zip(&sites)
+                .map(|(cell, site)| mixture.moments(&cell.vertices, site.position).mass)
+                .sum::<f64>()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, pipeline, moments_by_density, moments_of_big_cells);
 criterion_main!(benches);
