@@ -76,6 +76,16 @@ pub(crate) fn gl16() -> &'static GaussLegendre {
     RULE.get_or_init(|| GaussLegendre::new(16))
 }
 
+/// The largest order served by [`gauss_legendre`].
+pub(crate) const GL_MAX: usize = 24;
+
+/// The `m`-point rule on `[0, 1]`, `1 <= m <= GL_MAX`, computed once.
+pub(crate) fn gauss_legendre(m: usize) -> &'static GaussLegendre {
+    static RULES: OnceLock<Vec<GaussLegendre>> = OnceLock::new();
+    let rules = RULES.get_or_init(|| (1..=GL_MAX).map(GaussLegendre::new).collect());
+    &rules[m.clamp(1, GL_MAX) - 1]
+}
+
 fn apply<const N: usize>(f: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> ([f64; N], [f64; N]) {
     let rule = gl12();
     let h = b - a;
@@ -160,8 +170,9 @@ mod tests {
 
     #[test]
     fn gauss_legendre_is_exact_for_polynomials() {
-        for n in [1, 2, 5, 12, 16] {
+        for n in [1, 2, 5, 12, 16, 20, GL_MAX] {
             let r = GaussLegendre::new(n);
+            assert_eq!(gauss_legendre(n).nodes, r.nodes);
             for deg in 0..(2 * n) {
                 let s: f64 = r
                     .nodes
