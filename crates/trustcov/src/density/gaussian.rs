@@ -16,13 +16,13 @@
 //! Three reductions are used, chosen per polygon:
 //!
 //! * **Slab** (the usual one for cells much smaller than the Gaussian: the
-//!   whitened polygon lies within 1 of the line through the centre and its
+//!   whitened polygon lies within 2 of the line through the centre and its
 //!   vertex mean `c`, and within 6 of `c` along it). In the frame
 //!   `u = c + x e1 + y e2`, `e1 = c / |c|`, the integrand factors as
 //!   `exp(-(|c| + x)^2 / 2) exp(-y^2 / 2)`. The polygon is cut at its
 //!   vertices' `x` into trapezoidal slabs; on each, the `y` integrals over the
 //!   chord (`int y^j exp(-y^2/2)`, j = 0, 1, 2) are summed from the Taylor
-//!   series of `exp(-y^2/2)` (`|y| <= 1`, alternating, truncated at 1e-16
+//!   series of `exp(-y^2/2)` (`|y| <= 2`, alternating, truncated at 1e-16
 //!   relative) through divided differences of the chord's ends, so short
 //!   chords cancel nothing, and the `x` integral takes a Gauss–Legendre rule
 //!   of the smallest order whose *proven* error bound (Taylor majorants of
@@ -348,7 +348,7 @@ fn distance_to_polygon(u: &[Vec2]) -> f64 {
 
 /// Whitened polygons whose distance from the line through the Gaussian's
 /// centre and their vertex mean is at most this take the slab reduction.
-const SLAB_Y_MAX: f64 = 1.0;
+const SLAB_Y_MAX: f64 = 2.0;
 /// ... provided they also reach at most this far along that line from their
 /// vertex mean.
 const SLAB_X_MAX: f64 = 6.0;
@@ -357,11 +357,11 @@ const SLAB_EPS: f64 = 1e-15;
 /// The bound on the relative truncation error of each chord series.
 const CHORD_EPS: f64 = 1e-16;
 
-/// `1 / k` for `k = 1..64` (entry 0 unused).
-const INV: [f64; 64] = {
-    let mut t = [0.0; 64];
+/// `1 / k` for `k = 1..128` (entry 0 unused).
+const INV: [f64; 128] = {
+    let mut t = [0.0; 128];
     let mut k = 1;
-    while k < 64 {
+    while k < 128 {
         t[k] = 1.0 / k as f64;
         k += 1;
     }
@@ -370,7 +370,7 @@ const INV: [f64; 64] = {
 
 /// Most terms of `exp(-y^2/2) = sum_k (-1/2)^k y^(2k) / k!` the chord
 /// integrals use.
-const CHORD_TERMS: usize = 24;
+const CHORD_TERMS: usize = 40;
 
 /// `(-1/2)^k / (k! (2k + j + 1))` for `j = 0, 1, 2`: the coefficients of
 /// `int_0^y s^j exp(-s^2/2) ds = sum_k q_jk y^(2k + j + 1)`.
@@ -391,7 +391,7 @@ const CHORD_COEF: [[f64; CHORD_TERMS]; 3] = {
 };
 
 /// The number of terms of the series of `exp(-y^2/2)` that makes the chord
-/// integrals exact to `CHORD_EPS` relative for `|y| <= dy <= 1`: the series
+/// integrals exact to `CHORD_EPS` relative for `|y| <= dy <= 2`: the series
 /// alternates with decreasing terms, so the remainder after `K` terms is at
 /// most `z^K / K!`, `z = dy^2 / 2`, while the integrand is at least `exp(-z)`.
 fn chord_terms(dy: f64) -> usize {
@@ -441,7 +441,7 @@ fn chord_integrals(yl: f64, yh: f64, terms: usize) -> [f64; 3] {
 
 /// The Gauss–Legendre order for the slab `|x - x_m| <= h` (local coordinates,
 /// `b = |rho + x_m|` the distance of its middle from the Gaussian's centre
-/// along the axis), whose chord ends stay within `|y| <= dy <= 1` and move by
+/// along the axis), whose chord ends stay within `|y| <= dy <= 2` and move by
 /// at most `y1` from the middle: `None` when more than `GL_MAX` points would
 /// be needed.
 ///
@@ -454,14 +454,16 @@ fn chord_integrals(yl: f64, yh: f64, terms: usize) -> [f64; 3] {
 /// `c0 scale^j sum_n f_n xi^n`, the series of
 /// `(1 + xi)^3 exp(a xi + w xi^2 / 2)` with `a = b h + dy y1`,
 /// `w = h^2 + y1^2`, while the integral is at least
-/// `2 c0 exp(-(b h + h^2/2 + dy^2/2)) >= 2 c0 exp(-(a + w/2 + 1/2))`.
+/// `2 c0 exp(-(b h + h^2/2 + dy^2/2)) >= 2 c0 exp(-(a + w/2 + D))`, with
+/// `D = 1/2` when `dy <= 1` and `D = 2` when `dy <= 2`.
 /// The `m`-point rule errs on `xi^n` by at most
 /// `gamma(m, n) = min(4, K_m n! / (n - 2m)!)` (its remainder
 /// `K_m f^(2m)(zeta)`, `K_m = 2^(2m+1) (m!)^4 / ((2m+1) ((2m)!)^3)`; zero for
 /// `n < 2m`), so the relative error is at most
-/// `exp(a + w/2 + 1/2) / 2 * sum_{n >= 2m} f_n gamma(m, n)`. The smallest `m`
+/// `exp(a + w/2 + D) / 2 * sum_{n >= 2m} f_n gamma(m, n)`. The smallest `m`
 /// making that at most `SLAB_EPS` is tabulated (once) on a grid of `(a, w)`
-/// and read at the grid point above `(a, w)` (the bound grows with both).
+/// for both `D` and read at the grid point above `(a, w)` (the bound grows
+/// with both).
 fn slab_order(b: f64, h: f64, dy: f64, y1: f64) -> Option<usize> {
     let a = b * h + dy * y1;
     let w = h * h + y1 * y1;
@@ -470,7 +472,8 @@ fn slab_order(b: f64, h: f64, dy: f64, y1: f64) -> Option<usize> {
     if !(i <= ORDER_NA as f64 && j <= ORDER_NW as f64) {
         return None;
     }
-    let m = order_table()[i as usize][j as usize];
+    let bucket = usize::from(dy > 1.0);
+    let m = order_table()[bucket][i as usize][j as usize];
     (m > 0).then_some(m as usize)
 }
 
@@ -484,8 +487,9 @@ const ORDER_TERMS: usize = 100;
 
 /// The smallest order meeting [`slab_order`]'s bound at each grid point, 0
 /// when it exceeds `GL_MAX`.
-fn order_table() -> &'static [[u8; ORDER_NW + 1]; ORDER_NA + 1] {
-    static TABLE: OnceLock<[[u8; ORDER_NW + 1]; ORDER_NA + 1]> = OnceLock::new();
+type OrderTable = [[[u8; ORDER_NW + 1]; ORDER_NA + 1]; 2];
+fn order_table() -> &'static OrderTable {
+    static TABLE: OnceLock<OrderTable> = OnceLock::new();
     TABLE.get_or_init(|| {
         // gamma(m, n) for n >= 2m: K_m (2m)! binom(n, 2m), capped at 4.
         let mut gamma = vec![[0.0f64; ORDER_TERMS + 1]; GL_MAX + 1];
@@ -506,40 +510,44 @@ fn order_table() -> &'static [[u8; ORDER_NW + 1]; ORDER_NA + 1] {
                 *slot = (k * binom).min(4.0);
             }
         }
-        let mut t = [[0u8; ORDER_NW + 1]; ORDER_NA + 1];
+        let mut t = [[[0u8; ORDER_NW + 1]; ORDER_NA + 1]; 2];
         let mut e = [0.0f64; ORDER_TERMS + 1];
         let mut f = [0.0f64; ORDER_TERMS + 1];
-        for (i, row) in t.iter_mut().enumerate() {
-            for (j, slot) in row.iter_mut().enumerate() {
-                let a = (i as f64 / ORDER_GRID).powi(2);
-                let w = (j as f64 / ORDER_GRID).powi(2);
-                // e_n: coefficients of exp(a xi + w xi^2 / 2).
-                e[0] = 1.0;
-                e[1] = a;
-                for n in 1..ORDER_TERMS {
-                    e[n + 1] = (a * e[n] + w * e[n - 1]) / (n + 1) as f64;
-                }
-                for n in 0..=ORDER_TERMS {
-                    let at = |k: usize| if n >= k { e[n - k] } else { 0.0 };
-                    f[n] = at(0) + 3.0 * at(1) + 3.0 * at(2) + at(3);
-                }
-                // Beyond the last term N, e_{n+1} <= (a + w) / (n + 1)
-                // max(e_n, e_{n-1}) halves every two steps, so
-                // sum_{n > N} e_n <= 2 max(e_N, e_{N-1}); the f_n with n > N
-                // involve e_{N-2} on, and gamma <= 4.
-                let last = ORDER_TERMS;
-                let tail = 4.0
-                    * 8.0
-                    * (e[last - 2] + e[last - 1] + e[last] + 2.0 * e[last].max(e[last - 1]));
-                if a + w > 0.5 * ORDER_TERMS as f64 {
-                    continue;
-                }
-                let scale = 0.5 * (a + 0.5 * w + 0.5).exp();
-                for (m, g) in gamma.iter().enumerate().skip(1) {
-                    let err: f64 = (2 * m..=ORDER_TERMS).map(|n| f[n] * g[n]).sum::<f64>() + tail;
-                    if scale * err <= SLAB_EPS {
-                        *slot = m as u8;
-                        break;
+        for (bucket, table) in t.iter_mut().enumerate() {
+            let d = [0.5, 2.0][bucket];
+            for (i, row) in table.iter_mut().enumerate() {
+                for (j, slot) in row.iter_mut().enumerate() {
+                    let a = (i as f64 / ORDER_GRID).powi(2);
+                    let w = (j as f64 / ORDER_GRID).powi(2);
+                    // e_n: coefficients of exp(a xi + w xi^2 / 2).
+                    e[0] = 1.0;
+                    e[1] = a;
+                    for n in 1..ORDER_TERMS {
+                        e[n + 1] = (a * e[n] + w * e[n - 1]) / (n + 1) as f64;
+                    }
+                    for n in 0..=ORDER_TERMS {
+                        let at = |k: usize| if n >= k { e[n - k] } else { 0.0 };
+                        f[n] = at(0) + 3.0 * at(1) + 3.0 * at(2) + at(3);
+                    }
+                    // Beyond the last term N, e_{n+1} <= (a + w) / (n + 1)
+                    // max(e_n, e_{n-1}) halves every two steps, so
+                    // sum_{n > N} e_n <= 2 max(e_N, e_{N-1}); the f_n with n > N
+                    // involve e_{N-2} on, and gamma <= 4.
+                    let last = ORDER_TERMS;
+                    let tail = 4.0
+                        * 8.0
+                        * (e[last - 2] + e[last - 1] + e[last] + 2.0 * e[last].max(e[last - 1]));
+                    if a + w > 0.5 * ORDER_TERMS as f64 {
+                        continue;
+                    }
+                    let scale = 0.5 * (a + 0.5 * w + d).exp();
+                    for (m, g) in gamma.iter().enumerate().skip(1) {
+                        let err: f64 =
+                            (2 * m..=ORDER_TERMS).map(|n| f[n] * g[n]).sum::<f64>() + tail;
+                        if scale * err <= SLAB_EPS {
+                            *slot = m as u8;
+                            break;
+                        }
                     }
                 }
             }
@@ -723,11 +731,10 @@ fn radial(r: f64) -> [f64; 3] {
         let mut s = [0.0f64; 3];
         let mut term = 1.0; // (-x)^n / n!
         for n in 0..60 {
-            let nn = 2.0 * n as f64;
-            s[0] += term / (nn + 2.0);
-            s[1] += term / (nn + 3.0);
-            s[2] += term / (nn + 4.0);
-            term *= -x / (n as f64 + 1.0);
+            s[0] += term * INV[2 * n + 2];
+            s[1] += term * INV[2 * n + 3];
+            s[2] += term * INV[2 * n + 4];
+            term *= -x * INV[n + 1];
             if term.abs() < 1e-18 * s[2] {
                 break;
             }
@@ -1098,19 +1105,23 @@ mod tests {
 
     #[test]
     fn order_table_grows_with_both_parameters() {
-        let t = order_table();
-        for i in 0..=ORDER_NA {
-            for j in 0..=ORDER_NW {
-                let m = t[i][j];
-                if i < ORDER_NA && t[i + 1][j] != 0 {
-                    assert!(m != 0 && m <= t[i + 1][j]);
-                }
-                if j < ORDER_NW && t[i][j + 1] != 0 {
-                    assert!(m != 0 && m <= t[i][j + 1]);
+        let [t0, t1] = order_table();
+        for t in [t0, t1] {
+            for i in 0..=ORDER_NA {
+                for j in 0..=ORDER_NW {
+                    let m = t[i][j];
+                    if i < ORDER_NA && t[i + 1][j] != 0 {
+                        assert!(m != 0 && m <= t[i + 1][j]);
+                    }
+                    if j < ORDER_NW && t[i][j + 1] != 0 {
+                        assert!(m != 0 && m <= t[i][j + 1]);
+                    }
+                    // The wider bucket's bound is larger.
+                    assert!(t1[i][j] == 0 || (t0[i][j] != 0 && t0[i][j] <= t1[i][j]));
                 }
             }
         }
-        assert!(t[0][0] >= 2 && t[6][1] <= 12);
+        assert!(t0[0][0] >= 2 && t0[6][1] <= 12);
     }
 
     mod random {

@@ -101,11 +101,28 @@ fn apply<const N: usize>(f: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> ([f64;
     (sum, abs)
 }
 
+/// The 12-point estimate of `int_a^b f`.
+fn apply_sum<const N: usize>(f: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> [f64; N] {
+    let rule = gl12();
+    let h = b - a;
+    let mut sum = [0.0; N];
+    for (&x, &w) in rule.nodes.iter().zip(&rule.weights) {
+        let v = f(a + h * x);
+        for c in 0..N {
+            sum[c] += w * h * v[c];
+        }
+    }
+    sum
+}
+
+/// The deepest bisection level of [`integrate_adaptive`].
+const MAX_DEPTH: u32 = 48;
+
 /// Integrates the smooth `f: [a, b] -> R^N` by adaptive bisection with the
 /// 12-point Gauss–Legendre rule: an interval is accepted when its estimate and
 /// the sum of its halves' estimates agree, in every component, to `rel` times
 /// the integral of `|f_c|` over the whole of `[a, b]` (the halves' value, far
-/// more accurate than the tolerance, is kept). Depth is capped at 48.
+/// more accurate than the tolerance, is kept). Depth is capped at `MAX_DEPTH`.
 pub(crate) fn integrate_adaptive<const N: usize>(
     f: &impl Fn(f64) -> [f64; N],
     a: f64,
@@ -121,29 +138,39 @@ pub(crate) fn integrate_adaptive<const N: usize>(
         tol[c] = rel * abs[c] + f64::MIN_POSITIVE;
     }
     let mut out = [0.0; N];
-    // Explicit stack: (a, b, estimate, depth).
-    let mut stack = vec![(a, b, whole, 0u32)];
-    while let Some((lo, hi, est, depth)) = stack.pop() {
-        let mid = 0.5 * (lo + hi);
-        let (left, _) = apply(f, lo, mid);
-        let (right, _) = apply(f, mid, hi);
-        let mut ok = depth >= 48 || !(mid > lo && hi > mid);
-        if !ok {
-            ok = (0..N).all(|c| {
-                let d = (est[c] - left[c] - right[c]).abs();
-                d <= tol[c] || !d.is_finite()
-            });
-        }
-        if ok {
-            for c in 0..N {
-                out[c] += left[c] + right[c];
-            }
-        } else {
-            stack.push((mid, hi, right, depth + 1));
-            stack.push((lo, mid, left, depth + 1));
-        }
-    }
+    refine(f, a, b, whole, 0, &tol, &mut out);
     out
+}
+
+/// One bisection step of [`integrate_adaptive`]: accepts `[lo, hi]` (adding
+/// the halves' estimates to `out`) or recurses into its halves, left first.
+fn refine<const N: usize>(
+    f: &impl Fn(f64) -> [f64; N],
+    lo: f64,
+    hi: f64,
+    est: [f64; N],
+    depth: u32,
+    tol: &[f64; N],
+    out: &mut [f64; N],
+) {
+    let mid = 0.5 * (lo + hi);
+    let left = apply_sum(f, lo, mid);
+    let right = apply_sum(f, mid, hi);
+    let mut ok = depth >= MAX_DEPTH || !(mid > lo && hi > mid);
+    if !ok {
+        ok = (0..N).all(|c| {
+            let d = (est[c] - left[c] - right[c]).abs();
+            d <= tol[c] || !d.is_finite()
+        });
+    }
+    if ok {
+        for c in 0..N {
+            out[c] += left[c] + right[c];
+        }
+    } else {
+        refine(f, lo, mid, left, depth + 1, tol, out);
+        refine(f, mid, hi, right, depth + 1, tol, out);
+    }
 }
 
 /// Calls `visit(point, weight)` for the 16 x 16 collapsed Gauss–Legendre rule
