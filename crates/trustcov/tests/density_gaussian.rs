@@ -441,4 +441,56 @@ mod random {
             prop_assert!((got.first - want.first).norm() < 1e-10 * scale, "first {:?} vs {:?}", got.first, want.first);
         }
     }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        /// Random convex polygons from cell-sized (0.05) to environment-sized
+        /// (6) under random Gaussians, against the semi-analytic reference
+        /// summed over a fan of triangles: exercises every reduction (slab,
+        /// local, polar) through the public API, at 1e-10. (Centres stay
+        /// within 6 whitened units of the polygon's middle: farther out, the
+        /// reference's closed forms on short chords lose more than 1e-10.)
+        #[test]
+        fn random_gaussians_on_random_convex_polygons(
+            s1 in 0.5f64..2.0, s2 in 0.5f64..2.0, rot in 0.0f64..PI,
+            cx in -3.0f64..3.0, cy in -3.0f64..3.0,
+            size in prop::sample::select(vec![0.05f64, 0.3, 1.0, 3.0, 6.0]),
+            aspect in 0.1f64..1.0, tilt in 0.0f64..PI,
+            ts in prop::collection::vec(0.0f64..1.0, 3..9),
+            ox in -1.0f64..1.0, oy in -1.0f64..1.0,
+        ) {
+            let (s, c) = rot.sin_cos();
+            let (a, b) = (s1 * s1, s2 * s2);
+            let cov = [[c * c * a + s * s * b, c * s * (a - b)], [c * s * (a - b), s * s * a + c * c * b]];
+            let comp = GaussianComponent::with_covariance(Vec2::ZERO, cov, 1.0).unwrap();
+            let mut ts = ts;
+            ts.sort_by(|x, y| x.partial_cmp(y).unwrap());
+            ts.dedup_by(|x, y| (*x - *y).abs() < 0.03);
+            prop_assume!(ts.len() >= 3);
+            let (st, ct) = tilt.sin_cos();
+            let centre = Vec2::new(cx, cy);
+            let poly: Vec<Vec2> = ts
+                .iter()
+                .map(|t| {
+                    let ang = 2.0 * PI * t;
+                    let (x, y) = (size * ang.cos(), size * aspect * ang.sin());
+                    centre + Vec2::new(ct * x - st * y, st * x + ct * y)
+                })
+                .collect();
+            let o = centre + Vec2::new(ox, oy) * size;
+            let got = comp.moments(&poly, o);
+            let mut want = Moments::ZERO;
+            for k in 1..poly.len() - 1 {
+                let tri = [poly[0], poly[k], poly[k + 1]];
+                prop_assume!((tri[1] - tri[0]).cross(tri[2] - tri[0]) > 1e-9 * size * size);
+                want += reference_triangle(Vec2::ZERO, cov, 1.0, tri, o);
+            }
+            prop_assume!(want.mass > 1e-200);
+            prop_assert!(rel(got.mass, want.mass) < 1e-10, "mass {} vs {}", got.mass, want.mass);
+            prop_assert!(rel(got.second, want.second) < 1e-10, "second {} vs {}", got.second, want.second);
+            let scale = want.mass.sqrt() * want.second.sqrt();
+            prop_assert!((got.first - want.first).norm() < 1e-10 * scale, "first {:?} vs {:?}", got.first, want.first);
+        }
+    }
 }

@@ -1129,26 +1129,31 @@ mod tests {
         use proptest::prelude::*;
 
         proptest! {
-            #![proptest_config(ProptestConfig::with_cases(256))]
+            #![proptest_config(ProptestConfig {
+                max_global_rejects: 1 << 16,
+                ..ProptestConfig::with_cases(256)
+            })]
 
             /// Small whitened polygons anywhere within 8 of the centre: the
             /// slab reduction against the fixed 16 x 16 rule, at 1e-12 of
             /// the natural scales.
             #[test]
             fn slab_agrees_with_the_16x16_rule(
-                cx in -8.0f64..8.0, cy in -8.0f64..8.0,
-                ra in 0.005f64..0.6, rb in 0.005f64..0.6, rot in 0.0f64..3.2,
+                rho in 0.0f64..8.0, phi in 0.0f64..6.3,
+                fa in 0.01f64..1.0, fb in 0.01f64..1.0, rot in 0.0f64..3.2,
                 ts in prop::collection::vec(0.0f64..1.0, 3..10),
                 ox in -1.0f64..1.0, oy in -1.0f64..1.0,
             ) {
-                let c = Vec2::new(cx, cy);
-                let u = ellipse_polygon(c, ra, rb, rot, ts);
+                // Sizes shrink with the distance, so that the 16 x 16 rule
+                // stays exact (2 delta (rho + delta) <= 6).
+                let lim = (1.0 / (rho + 0.3)).min(0.6);
+                let c = Vec2::new(rho * phi.cos(), rho * phi.sin());
+                let u = ellipse_polygon(c, fa * lim, fb * lim, rot, ts);
                 prop_assume!(u.len() >= 3);
                 let delta = u.iter().map(|&v| (v - vertex_mean(&u)).norm()).fold(0.0, f64::max);
-                let rho = vertex_mean(&u).norm();
-                // Where the 16 x 16 rule is itself exact.
-                prop_assume!(2.0 * delta * (rho + delta) <= 4.0);
-                let uo = c + Vec2::new(ox, oy);
+                let rho_c = vertex_mean(&u).norm();
+                prop_assume!(2.0 * delta * (rho_c + delta) <= 6.0);
+                let uo = c + Vec2::new(ox, oy) * lim;
                 let fast = slab_moments(&u, vertex_mean(&u), uo);
                 prop_assert!(fast.is_some());
                 let fast = fast.unwrap();
@@ -1159,9 +1164,11 @@ mod tests {
                 prop_assert!(dev < 1e-12, "{dev:e}");
             }
 
-            /// Larger whitened polygons (up to 1 across the axis, 6 along
+            /// Larger whitened polygons (up to 2 across the axis, 6 along
             /// it), where the slab path still applies: against the polar
-            /// reduction, at 1e-12.
+            /// reduction, at 1e-12. Polygons are kept away from slivers seen
+            /// from the centre, where the polar fan's signed triangles cancel
+            /// (its error grows with the fan's total area over the polygon's).
             #[test]
             fn slab_agrees_with_the_polar_reduction(
                 cx in -6.0f64..6.0, cy in -6.0f64..6.0,
@@ -1172,6 +1179,10 @@ mod tests {
                 let c = Vec2::new(cx, cy);
                 let u = ellipse_polygon(c, ra, rb, rot, ts);
                 prop_assume!(u.len() >= 3);
+                let n = u.len();
+                let area: f64 = (0..n).map(|k| u[k].cross(u[(k + 1) % n])).sum::<f64>() / 2.0;
+                let fan: f64 = (0..n).map(|k| u[k].cross(u[(k + 1) % n]).abs()).sum::<f64>() / 2.0;
+                prop_assume!(area > 0.0 && fan <= 30.0 * area);
                 let uo = c + Vec2::new(ox, oy);
                 let fast = slab_moments(&u, vertex_mean(&u), uo);
                 prop_assume!(fast.is_some());
