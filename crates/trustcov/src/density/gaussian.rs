@@ -17,9 +17,11 @@
 //!
 //! * **Slab** (the usual one for cells much smaller than the Gaussian: the
 //!   whitened polygon lies within 2 of the line through the centre and its
-//!   vertex mean `c`, and within 6 of `c` along it). In the frame
-//!   `u = c + x e1 + y e2`, `e1 = c / |c|`, the integrand factors as
-//!   `exp(-(|c| + x)^2 / 2) exp(-y^2 / 2)`. The polygon is cut at its
+//!   vertex mean `c` — or of the line through the centre along one of its
+//!   vertices or edges — and within 6 of `c` along it). In the frame
+//!   `u = c + x e1 + y e2` (`e1` along that line, `c` the foot of the vertex
+//!   mean on it, `rho = c . e1`), the integrand factors as
+//!   `exp(-(rho + x)^2 / 2) exp(-y^2 / 2)`. The polygon is cut at its
 //!   vertices' `x` into trapezoidal slabs; on each, the `y` integrals over the
 //!   chord (`int y^j exp(-y^2/2)`, j = 0, 1, 2) are summed from the Taylor
 //!   series of `exp(-y^2/2)` (`|y| <= 2`, alternating, truncated at 1e-16
@@ -29,6 +31,10 @@
 //!   the integrand, exact remainder constants of the rule; see `slab_order`)
 //!   is below 1e-15 relative, halving slabs that would need more than 24
 //!   points. One `exp` per node; about 30 nodes for a small power cell.
+//!   A polygon that strays farther than 2 from every such line is cut in two
+//!   by the line through the centre and its vertex mean, and each half is
+//!   tried again (at most twice), which brings most cells of a 10-robot
+//!   swarm to this reduction too.
 //! * **Local** (otherwise, if the whitened polygon is small, `delta <= 2.5` and
 //!   `2 delta (rho_c + delta) <= 12`, with `delta` its radius about its vertex
 //!   mean and `rho_c` the distance of that mean from the Gaussian's centre):
@@ -296,7 +302,7 @@ fn whitened_moments(u: &[Vec2], uo: Vec2, max_dist: f64) -> Option<WhiteMoments>
         }
         dist = Some(d);
     }
-    if let Some(m) = slab_moments(u, mean, uo) {
+    if let Some(m) = split_slab_moments(u, mean, uo, SPLIT_DEPTH) {
         return Some(m);
     }
     if delta <= 2.5 && 2.0 * delta * (rho_c + delta) <= 12.0 {
@@ -317,6 +323,64 @@ fn whitened_moments(u: &[Vec2], uo: Vec2, max_dist: f64) -> Option<WhiteMoments>
             syy - 2.0 * uo.y * f.y + uo.y * uo.y * m,
         ],
     })
+}
+
+/// How many times [`split_slab_moments`] may halve a polygon.
+const SPLIT_DEPTH: u32 = 2;
+
+/// [`slab_moments`], or, when the polygon strays too far from every axis it
+/// tries, the sum over the two halves cut off by the line through the centre
+/// and the vertex mean (each half sees a narrower angle from the centre, so
+/// an axis hugs it closer), halving at most `depth` times. `None` when some
+/// piece still does not qualify.
+fn split_slab_moments(u: &[Vec2], mean: Vec2, uo: Vec2, depth: u32) -> Option<WhiteMoments> {
+    if let Some(m) = slab_moments(u, mean, uo) {
+        return Some(m);
+    }
+    let n = u.len();
+    if depth == 0 || n + 1 > INLINE {
+        return None;
+    }
+    let rho = mean.norm();
+    let axis = if rho > 0.0 {
+        mean / rho
+    } else {
+        Vec2::new(1.0, 0.0)
+    };
+    let normal = axis.perp();
+    let mut total = WhiteMoments::default();
+    for side in [1.0, -1.0] {
+        // The part with side * (normal . p) <= 0.
+        let mut piece = [Vec2::ZERO; INLINE];
+        let mut len = 0;
+        for k in 0..n {
+            let (a, b) = (u[k], u[(k + 1) % n]);
+            let (da, db) = (side * normal.dot(a), side * normal.dot(b));
+            if da <= 0.0 {
+                piece[len] = a;
+                len += 1;
+            }
+            if (da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0) {
+                piece[len] = a + (b - a) * (da / (da - db));
+                len += 1;
+            }
+            if len + 1 >= INLINE {
+                return None;
+            }
+        }
+        if len < 3 {
+            continue;
+        }
+        let piece = &piece[..len];
+        let pm = piece.iter().fold(Vec2::ZERO, |s, &v| s + v) / len as f64;
+        let m = split_slab_moments(piece, pm, uo, depth - 1)?;
+        total.mass += m.mass;
+        total.first += m.first;
+        for k in 0..3 {
+            total.second[k] += m.second[k];
+        }
+    }
+    Some(total)
 }
 
 /// Distance from the whitened centre (the origin) to the polygon; 0 inside.
@@ -557,38 +621,69 @@ fn order_table() -> &'static OrderTable {
 }
 
 /// Moments about `uo` of `exp(-|u|^2/2)` over the whitened polygon `u` with
-/// vertex mean `c`, by the slab reduction, or `None` when the polygon does
+/// vertex mean `mean`, by the slab reduction, or `None` when the polygon does
 /// not qualify (see the module documentation).
 ///
-/// In the frame `u = c + x e1 + y e2`, `e1 = c / |c|`, the integrand is
+/// In the frame `u = c + x e1 + y e2`, `e1 = c / |c|` (or, when the polygon
+/// strays more than `SLAB_Y_MAX` from that axis, the axis through the centre
+/// along a vertex or an edge that keeps it closest, `c` then being the foot
+/// of the vertex mean on it, `rho = c . e1` signed), the integrand is
 /// `exp(-(rho + x)^2 / 2) exp(-y^2 / 2)`. The polygon is cut into slabs at its
 /// vertices' `x`; on each, the chord `[y_lo(x), y_hi(x)]` has linear ends,
 /// its integrals `int y^j exp(-y^2/2) dy` (j = 0, 1, 2) come from
 /// [`chord_integrals`], and the `x` integral is a
 /// Gauss–Legendre rule of the order [`slab_order`] guarantees.
-fn slab_moments(u: &[Vec2], c: Vec2, uo: Vec2) -> Option<WhiteMoments> {
+fn slab_moments(u: &[Vec2], mean: Vec2, uo: Vec2) -> Option<WhiteMoments> {
     let n = u.len();
     if n > INLINE {
         return None;
     }
-    let rho = c.norm();
-    let e1 = if rho > 0.0 {
-        c / rho
+    let rho_m = mean.norm();
+    let mut e1 = if rho_m > 0.0 {
+        mean / rho_m
     } else {
         Vec2::new(1.0, 0.0)
     };
+    // Largest distance of the polygon from the axis through the centre along e.
+    let spread = |e: Vec2| {
+        let p = e.perp();
+        u.iter().map(|&q| p.dot(q).abs()).fold(0.0, f64::max)
+    };
+    let mut dy = spread(e1);
+    if dy > SLAB_Y_MAX {
+        // Another axis through the centre may hug the polygon closer: along
+        // one of its vertices or parallel to one of its edges.
+        for k in 0..n {
+            for cand in [u[k], u[(k + 1) % n] - u[k]] {
+                let len = cand.norm();
+                if len > 0.0 {
+                    let e = cand / len;
+                    let d = spread(e);
+                    if d < dy {
+                        dy = d;
+                        e1 = e;
+                    }
+                }
+            }
+        }
+        if dy.is_nan() || dy > SLAB_Y_MAX {
+            return None;
+        }
+    }
+    // The frame's origin: the foot of the vertex mean on the axis (the mean
+    // itself for the default axis); rho is signed.
+    let rho = mean.dot(e1);
+    let c = e1 * rho;
     let e2 = e1.perp();
     let mut v = [Vec2::ZERO; INLINE];
-    let mut dy = 0.0f64;
     let mut dx = 0.0f64;
     for (p, &q) in v.iter_mut().zip(u) {
         let d = q - c;
         *p = Vec2::new(e1.dot(d), e2.dot(d));
-        dy = dy.max(p.y.abs());
         dx = dx.max(p.x.abs());
     }
     let v = &v[..n];
-    if !(dy <= SLAB_Y_MAX && dx <= SLAB_X_MAX) {
+    if dx.is_nan() || dx > SLAB_X_MAX {
         return None;
     }
     let terms = chord_terms(dy);
@@ -1185,6 +1280,35 @@ mod tests {
                 prop_assume!(area > 0.0 && fan <= 30.0 * area);
                 let uo = c + Vec2::new(ox, oy);
                 let fast = slab_moments(&u, vertex_mean(&u), uo);
+                prop_assume!(fast.is_some());
+                let fast = fast.unwrap();
+                let tails = distance_to_polygon(&u) >= 1.0;
+                let reference = whitened_polar_about(&u, uo, tails);
+                prop_assume!(reference.mass > 1e-250);
+                let r = u.iter().map(|&v| (v - uo).norm()).fold(0.0, f64::max);
+                let dev = deviation(&fast, &reference, r);
+                prop_assert!(dev < 1e-12, "{dev:e}");
+            }
+
+            /// Big whitened polygons (up to 10 across) that need halving by
+            /// lines through the centre: the split slab reduction against the
+            /// polar one, at 1e-12 (non-slivers, as above).
+            #[test]
+            fn split_slab_agrees_with_the_polar_reduction(
+                cx in -4.0f64..4.0, cy in -4.0f64..4.0,
+                ra in 1.0f64..5.0, rb in 1.0f64..5.0, rot in 0.0f64..3.2,
+                ts in prop::collection::vec(0.0f64..1.0, 3..10),
+                ox in -3.0f64..3.0, oy in -3.0f64..3.0,
+            ) {
+                let c = Vec2::new(cx, cy);
+                let u = ellipse_polygon(c, ra, rb, rot, ts);
+                prop_assume!(u.len() >= 3);
+                let n = u.len();
+                let area: f64 = (0..n).map(|k| u[k].cross(u[(k + 1) % n])).sum::<f64>() / 2.0;
+                let fan: f64 = (0..n).map(|k| u[k].cross(u[(k + 1) % n]).abs()).sum::<f64>() / 2.0;
+                prop_assume!(area > 0.0 && fan <= 30.0 * area);
+                let uo = c + Vec2::new(ox, oy);
+                let fast = split_slab_moments(&u, vertex_mean(&u), uo, SPLIT_DEPTH);
                 prop_assume!(fast.is_some());
                 let fast = fast.unwrap();
                 let tails = distance_to_polygon(&u) >= 1.0;
