@@ -76,6 +76,16 @@ pub(crate) fn gl16() -> &'static GaussLegendre {
     RULE.get_or_init(|| GaussLegendre::new(16))
 }
 
+/// The largest order served by [`gauss_legendre`].
+pub(crate) const GL_MAX: usize = 24;
+
+/// The `m`-point rule on `[0, 1]`, `1 <= m <= GL_MAX`, computed once.
+pub(crate) fn gauss_legendre(m: usize) -> &'static GaussLegendre {
+    static RULES: OnceLock<Vec<GaussLegendre>> = OnceLock::new();
+    let rules = RULES.get_or_init(|| (1..=GL_MAX).map(GaussLegendre::new).collect());
+    &rules[m.clamp(1, GL_MAX) - 1]
+}
+
 fn apply<const N: usize>(f: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> ([f64; N], [f64; N]) {
     let rule = gl12();
     let h = b - a;
@@ -91,11 +101,28 @@ fn apply<const N: usize>(f: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> ([f64;
     (sum, abs)
 }
 
+/// The 12-point estimate of `int_a^b f`.
+fn apply_sum<const N: usize>(f: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> [f64; N] {
+    let rule = gl12();
+    let h = b - a;
+    let mut sum = [0.0; N];
+    for (&x, &w) in rule.nodes.iter().zip(&rule.weights) {
+        let v = f(a + h * x);
+        for c in 0..N {
+            sum[c] += w * h * v[c];
+        }
+    }
+    sum
+}
+
+/// The deepest bisection level of [`integrate_adaptive`].
+const MAX_DEPTH: u32 = 48;
+
 /// Integrates the smooth `f: [a, b] -> R^N` by adaptive bisection with the
 /// 12-point Gauss–Legendre rule: an interval is accepted when its estimate and
 /// the sum of its halves' estimates agree, in every component, to `rel` times
 /// the integral of `|f_c|` over the whole of `[a, b]` (the halves' value, far
-/// more accurate than the tolerance, is kept). Depth is capped at 48.
+/// more accurate than the tolerance, is kept). Depth is capped at `MAX_DEPTH`.
 pub(crate) fn integrate_adaptive<const N: usize>(
     f: &impl Fn(f64) -> [f64; N],
     a: f64,
@@ -111,29 +138,39 @@ pub(crate) fn integrate_adaptive<const N: usize>(
         tol[c] = rel * abs[c] + f64::MIN_POSITIVE;
     }
     let mut out = [0.0; N];
-    // Explicit stack: (a, b, estimate, depth).
-    let mut stack = vec![(a, b, whole, 0u32)];
-    while let Some((lo, hi, est, depth)) = stack.pop() {
-        let mid = 0.5 * (lo + hi);
-        let (left, _) = apply(f, lo, mid);
-        let (right, _) = apply(f, mid, hi);
-        let mut ok = depth >= 48 || !(mid > lo && hi > mid);
-        if !ok {
-            ok = (0..N).all(|c| {
-                let d = (est[c] - left[c] - right[c]).abs();
-                d <= tol[c] || !d.is_finite()
-            });
-        }
-        if ok {
-            for c in 0..N {
-                out[c] += left[c] + right[c];
-            }
-        } else {
-            stack.push((mid, hi, right, depth + 1));
-            stack.push((lo, mid, left, depth + 1));
-        }
-    }
+    refine(f, a, b, whole, 0, &tol, &mut out);
     out
+}
+
+/// One bisection step of [`integrate_adaptive`]: accepts `[lo, hi]` (adding
+/// the halves' estimates to `out`) or recurses into its halves, left first.
+fn refine<const N: usize>(
+    f: &impl Fn(f64) -> [f64; N],
+    lo: f64,
+    hi: f64,
+    est: [f64; N],
+    depth: u32,
+    tol: &[f64; N],
+    out: &mut [f64; N],
+) {
+    let mid = 0.5 * (lo + hi);
+    let left = apply_sum(f, lo, mid);
+    let right = apply_sum(f, mid, hi);
+    let mut ok = depth >= MAX_DEPTH || !(mid > lo && hi > mid);
+    if !ok {
+        ok = (0..N).all(|c| {
+            let d = (est[c] - left[c] - right[c]).abs();
+            d <= tol[c] || !d.is_finite()
+        });
+    }
+    if ok {
+        for c in 0..N {
+            out[c] += left[c] + right[c];
+        }
+    } else {
+        refine(f, lo, mid, left, depth + 1, tol, out);
+        refine(f, mid, hi, right, depth + 1, tol, out);
+    }
 }
 
 /// Calls `visit(point, weight)` for the 16 x 16 collapsed Gauss–Legendre rule
@@ -160,8 +197,9 @@ mod tests {
 
     #[test]
     fn gauss_legendre_is_exact_for_polynomials() {
-        for n in [1, 2, 5, 12, 16] {
+        for n in [1, 2, 5, 12, 16, 20, GL_MAX] {
             let r = GaussLegendre::new(n);
+            assert_eq!(gauss_legendre(n).nodes, r.nodes);
             for deg in 0..(2 * n) {
                 let s: f64 = r
                     .nodes
