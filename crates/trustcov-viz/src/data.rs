@@ -1,0 +1,288 @@
+//! Reading an output folder back: `summary.json`, `trajectory.csv`,
+//! `metrics.csv` and (for a comparison) `compare.json`, with errors that name
+//! the file and the line.
+
+use crate::VizError;
+use std::path::{Path, PathBuf};
+use trustcov::simulation::records::{CompareSummary, MetricsRow, Summary, TrajectoryRow};
+use trustcov::{ConvexPolygon, Vec2};
+
+/// The swarm at one recorded step, gathered from the rows of `trajectory.csv`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// Time, seconds.
+    pub t: f64,
+    /// Positions p_i.
+    pub p: Vec<Vec2>,
+    /// Trust weights w_i.
+    pub w: Vec<f64>,
+    /// Sensor health h_i.
+    pub h: Vec<f64>,
+    /// Cell masses M_Wi.
+    pub mass: Vec<f64>,
+    /// Cell centroids C_Wi (`None` for an empty cell).
+    pub centroid: Vec<Option<Vec2>>,
+}
+
+/// Everything a run folder holds, parsed and checked.
+#[derive(Clone, Debug)]
+pub struct RunData {
+    /// The folder.
+    pub dir: PathBuf,
+    /// `summary.json`.
+    pub summary: Summary,
+    /// The environment Q.
+    pub environment: ConvexPolygon,
+    /// `trajectory.csv`, one frame per recorded step, in time order.
+    pub frames: Vec<Frame>,
+    /// `metrics.csv`, in time order.
+    pub metrics: Vec<MetricsRow>,
+}
+
+fn input(path: &Path, message: impl Into<String>) -> VizError {
+    VizError::Input {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+fn read_text(path: &Path) -> Result<String, VizError> {
+    std::fs::read_to_string(path).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            input(path, "file not found")
+        } else {
+            input(path, format!("cannot read: {e}"))
+        }
+    })
+}
+
+fn check_dir(dir: &Path) -> Result<(), VizError> {
+    if !dir.exists() {
+        return Err(input(dir, "folder not found"));
+    }
+    if !dir.is_dir() {
+        return Err(input(dir, "not a folder"));
+    }
+    Ok(())
+}
+
+/// Reads `compare.json` from a comparison folder.
+pub fn read_compare(dir: &Path) -> Result<CompareSummary, VizError> {
+    check_dir(dir)?;
+    let path = dir.join("compare.json");
+    let text = read_text(&path)?;
+    let summary: CompareSummary =
+        serde_json::from_str(&text).map_err(|e| input(&path, format!("malformed JSON: {e}")))?;
+    if summary.runs.is_empty() {
+        return Err(input(&path, "`runs` is empty"));
+    }
+    for (k, run) in summary.runs.iter().enumerate() {
+        let sub = Path::new(&run.dir);
+        if sub.is_absolute() || sub.components().any(|c| c == std::path::Component::ParentDir) {
+            return Err(input(
+                &path,
+                format!("runs[{k}].dir = {:?} must be a subfolder of the comparison folder", run.dir),
+            ));
+        }
+    }
+    Ok(summary)
+}
+
+fn check_finite(path: &Path, what: &str, values: &[f64]) -> Result<(), VizError> {
+    if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+        return Err(input(path, format!("{what}[{k}] is not a finite number")));
+    }
+    Ok(())
+}
+
+fn check_snapshot(path: &Path, name: &str, s: &trustcov::simulation::records::Snapshot, n: usize) -> Result<(), VizError> {
+    let lens = [
+        ("p", s.p.len()),
+        ("w", s.w.len()),
+        ("h", s.h.len()),
+        ("w_minus_h", s.w_minus_h.len()),
+        ("mass", s.mass.len()),
+        ("area", s.area.len()),
+        ("centroid", s.centroid.len()),
+    ];
+    for (field, len) in lens {
+        if len != n {
+            return Err(input(path, format!("{name}.{field} has {len} entries, expected n = {n}")));
+        }
+    }
+    let flat: Vec<f64> = s.p.iter().flat_map(|p| p.iter().copied()).collect();
+    check_finite(path, &format!("{name}.p (flattened)"), &flat)?;
+    check_finite(path, &format!("{name}.w"), &s.w)?;
+    check_finite(path, &format!("{name}.h"), &s.h)?;
+    check_finite(path, &format!("{name}.w_minus_h"), &s.w_minus_h)?;
+    check_finite(path, &format!("{name}.mass"), &s.mass)?;
+    if !s.t.is_finite() {
+        return Err(input(path, format!("{name}.t is not a finite number")));
+    }
+    Ok(())
+}
+
+/// Reads and checks `summary.json` of a run folder.
+pub fn read_summary(dir: &Path) -> Result<(Summary, ConvexPolygon), VizError> {
+    check_dir(dir)?;
+    let path = dir.join("summary.json");
+    let text = read_text(&path)?;
+    let summary: Summary =
+        serde_json::from_str(&text).map_err(|e| input(&path, format!("malformed JSON: {e}")))?;
+    if summary.n == 0 {
+        return Err(input(&path, "n = 0: a run needs at least one robot"));
+    }
+    check_snapshot(&path, "initial", &summary.initial, summary.n)?;
+    check_snapshot(&path, "final", &summary.final_state, summary.n)?;
+    let env = ConvexPolygon::new(summary.environment.iter().map(|&v| Vec2::from(v)).collect())
+        .map_err(|e| input(&path, format!("environment: {e}")))?;
+    Ok((summary, env))
+}
+
+/// The 1-based line of a CSV error, when the csv crate knows it.
+fn csv_line(e: &csv::Error) -> String {
+    match e.position() {
+        Some(pos) => format!("line {}", pos.line()),
+        None => "unknown line".to_string(),
+    }
+}
+
+/// Reads `trajectory.csv` into frames: rows grouped by time, each frame
+/// holding robots `0..n` exactly once.
+pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
+    let text = read_text(path)?;
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let headers = reader
+        .headers()
+        .map_err(|e| input(path, format!("{}: {e}", csv_line(&e))))?
+        .clone();
+    let mut frames: Vec<Frame> = Vec::new();
+    let mut seen: Vec<bool> = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| input(path, format!("{}: {e}", csv_line(&e))))?;
+        let line = record.position().map_or(0, |p| p.line());
+        let row: TrajectoryRow = record
+            .deserialize(Some(&headers))
+            .map_err(|e| input(path, format!("line {line}: {e}")))?;
+        let values = [row.t, row.x, row.y, row.w, row.h, row.mass];
+        let cx_cy = [row.cx, row.cy];
+        if values.iter().any(|v| !v.is_finite()) || cx_cy.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(input(path, format!("line {line}: a value is not a finite number")));
+        }
+        if row.robot >= n {
+            return Err(input(
+                path,
+                format!("line {line}: robot index {} is out of range 0..{n}", row.robot),
+            ));
+        }
+        let new_frame = match frames.last() {
+            None => true,
+            Some(f) => {
+                if row.t < f.t {
+                    return Err(input(
+                        path,
+                        format!("line {line}: time goes backwards (t = {} after t = {})", row.t, f.t),
+                    ));
+                }
+                row.t > f.t
+            }
+        };
+        if new_frame {
+            if let Some(f) = frames.last() {
+                if let Some(k) = seen.iter().position(|s| !s) {
+                    return Err(input(
+                        path,
+                        format!("before line {line}: robot {k} is missing at t = {}", f.t),
+                    ));
+                }
+            }
+            frames.push(Frame {
+                t: row.t,
+                p: vec![Vec2::ZERO; n],
+                w: vec![0.0; n],
+                h: vec![0.0; n],
+                mass: vec![0.0; n],
+                centroid: vec![None; n],
+            });
+            seen = vec![false; n];
+        }
+        let f = frames.last_mut().expect("a frame was just pushed");
+        if seen[row.robot] {
+            return Err(input(
+                path,
+                format!("line {line}: robot {} appears twice at t = {}", row.robot, row.t),
+            ));
+        }
+        seen[row.robot] = true;
+        f.p[row.robot] = Vec2::new(row.x, row.y);
+        f.w[row.robot] = row.w;
+        f.h[row.robot] = row.h;
+        f.mass[row.robot] = row.mass;
+        f.centroid[row.robot] = match (row.cx, row.cy) {
+            (Some(x), Some(y)) => Some(Vec2::new(x, y)),
+            _ => None,
+        };
+    }
+    if let Some(f) = frames.last() {
+        if let Some(k) = seen.iter().position(|s| !s) {
+            return Err(input(path, format!("t = {}: robot {k} is missing", f.t)));
+        }
+    }
+    if frames.is_empty() {
+        return Err(input(path, "no rows"));
+    }
+    Ok(frames)
+}
+
+/// Reads `metrics.csv`.
+pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>, VizError> {
+    let text = read_text(path)?;
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let headers = reader
+        .headers()
+        .map_err(|e| input(path, format!("{}: {e}", csv_line(&e))))?
+        .clone();
+    let mut rows: Vec<MetricsRow> = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| input(path, format!("{}: {e}", csv_line(&e))))?;
+        let line = record.position().map_or(0, |p| p.line());
+        let row: MetricsRow = record
+            .deserialize(Some(&headers))
+            .map_err(|e| input(path, format!("line {line}: {e}")))?;
+        let values = [
+            row.t,
+            row.cost_W,
+            row.cost_H,
+            row.sensing_cost,
+            row.w_minus_h_spread,
+            row.max_centroid_distance,
+        ];
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(input(path, format!("line {line}: a value is not a finite number")));
+        }
+        if let Some(prev) = rows.last() {
+            if row.t < prev.t {
+                return Err(input(path, format!("line {line}: time goes backwards (t = {} after t = {})", row.t, prev.t)));
+            }
+        }
+        rows.push(row);
+    }
+    if rows.is_empty() {
+        return Err(input(path, "no rows"));
+    }
+    Ok(rows)
+}
+
+/// Reads a whole run folder.
+pub fn read_run(dir: &Path) -> Result<RunData, VizError> {
+    let (summary, environment) = read_summary(dir)?;
+    let frames = read_trajectory(&dir.join("trajectory.csv"), summary.n)?;
+    let metrics = read_metrics(&dir.join("metrics.csv"))?;
+    Ok(RunData {
+        dir: dir.to_path_buf(),
+        summary,
+        environment,
+        frames,
+        metrics,
+    })
+}
