@@ -116,8 +116,37 @@ pub struct ConfigurationFigure<'a> {
     pub legend: bool,
 }
 
+/// A tick label: as few decimals as the value needs (at most 4).
+pub fn tick(v: &f64) -> String {
+    let v = *v;
+    if !v.is_finite() {
+        return String::new();
+    }
+    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
+        return format!("{v:.1e}");
+    }
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// A font size scaled by `k` (never below 8 px).
 fn fs(base: f64, k: f64) -> u32 {
     (base * k).round().max(8.0) as u32
+}
+
+/// A line width scaled by `k` (at least 1 px).
+fn lw(base: f64, k: f64) -> u32 {
+    (base * k).round().max(1.0) as u32
+}
+
+/// A length in pixels scaled by `k` (at least 1 px).
+fn px(base: f64, k: f64) -> i32 {
+    (base * k).round().max(1.0) as i32
 }
 
 impl Figure for ConfigurationFigure<'_> {
@@ -175,8 +204,17 @@ fn closed(poly: &[Vec2]) -> Vec<(f64, f64)> {
 impl ConfigurationFigure<'_> {
     fn draw_panel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, panel: &Panel) -> Result<(), String> {
         let k = self.text;
-        let area = area
-            .titled(&panel.title, (FONT, fs(28.0, k)))
+        let title_h = fs(48.0, k);
+        let (title_area, area) = area.split_vertically(title_h);
+        let (tw, _) = title_area.dim_in_pixel();
+        let title_font = (FONT, fs(28.0, k)).into_font().color(&BLACK);
+        let size = title_area.estimate_text_size(&panel.title, &title_font).map_err(de)?;
+        title_area
+            .draw(&Text::new(
+                panel.title.clone(),
+                ((tw as i32 - size.0 as i32) / 2, (title_h as i32 - size.1 as i32) / 2 + px(4.0, k)),
+                title_font,
+            ))
             .map_err(de)?;
         let (aw, ah) = area.dim_in_pixel();
         let margin = fs(14.0, k);
@@ -199,6 +237,8 @@ impl ConfigurationFigure<'_> {
             .y_desc("y [m]")
             .x_labels(6)
             .y_labels(6)
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
             .label_style((FONT, fs(20.0, k)))
             .axis_desc_style((FONT, fs(22.0, k)))
             .draw()
@@ -230,18 +270,18 @@ impl ConfigurationFigure<'_> {
                 },
             ))
             .map_err(de)?;
-        let edge = BLACK.stroke_width(fs(2.0, k).max(1));
+        let edge = BLACK.stroke_width(lw(2.0, k));
         chart
             .draw_series(panel.cells.iter().filter(|c| c.len() >= 3).map(|c| PathElement::new(closed(c), edge)))
             .map_err(de)?;
         if let Some(vor) = &panel.voronoi {
-            let style = VORONOI.stroke_width(fs(2.0, k).max(1));
+            let style = VORONOI.stroke_width(lw(2.0, k));
             for c in vor.iter().filter(|c| c.len() >= 3) {
                 chart
                     .draw_series(std::iter::once(DashedPathElement::new(
                         closed(c),
-                        fs(7.0, k) as i32,
-                        fs(5.0, k) as i32,
+                        px(7.0, k),
+                        px(5.0, k),
                         style,
                     )))
                     .map_err(de)?;
@@ -250,11 +290,11 @@ impl ConfigurationFigure<'_> {
         chart
             .draw_series(std::iter::once(PathElement::new(
                 closed(self.env.vertices()),
-                BLACK.stroke_width(fs(3.0, k).max(1)),
+                BLACK.stroke_width(lw(3.0, k)),
             )))
             .map_err(de)?;
         if let Some(trails) = &panel.trails {
-            let style = TRAIL.mix(0.9).stroke_width(fs(2.0, k).max(1));
+            let style = TRAIL.mix(0.9).stroke_width(lw(2.0, k));
             chart
                 .draw_series(
                     trails
@@ -263,18 +303,22 @@ impl ConfigurationFigure<'_> {
                         .map(|t| PathElement::new(t.iter().map(|v| (v.x, v.y)).collect::<Vec<_>>(), style)),
                 )
                 .map_err(de)?;
+            let start = TRAIL.stroke_width(lw(2.0, k));
+            chart
+                .draw_series(trails.iter().filter_map(|t| t.first()).map(|v| Circle::new((v.x, v.y), px(5.0, k), start)))
+                .map_err(de)?;
         }
-        let cross = fs(7.0, k) as i32;
+        let cross = px(7.0, k);
         chart
             .draw_series(
                 panel
                     .centroid
                     .iter()
                     .flatten()
-                    .map(|c| Cross::new((c.x, c.y), cross, CENTROID.stroke_width(fs(3.0, k).max(1)))),
+                    .map(|c| Cross::new((c.x, c.y), cross, CENTROID.stroke_width(lw(3.0, k)))),
             )
             .map_err(de)?;
-        let r = fs(6.0, k) as i32;
+        let r = px(6.0, k);
         let label_font = (FONT, fs(20.0, k)).into_font().color(&BLACK);
         chart
             .draw_series(panel.p.iter().enumerate().map(|(i, p)| {
@@ -298,31 +342,31 @@ impl ConfigurationFigure<'_> {
             items.push(("ordinary Voronoi cell", 3));
         }
         if has_trail {
-            items.push(("trajectory", 4));
+            items.push(("trajectory (o = start)", 4));
         }
         if self.density.is_some() {
             items.push(("density φ (darker = higher)", 5));
         }
-        let swatch = fs(36.0, k) as i32;
-        let gap = fs(34.0, k) as i32;
+        let swatch = px(36.0, k);
+        let gap = px(34.0, k);
         let widths: Vec<i32> = items
             .iter()
             .map(|(t, _)| area.estimate_text_size(t, &font).map(|s| s.0 as i32).unwrap_or(150) + swatch + 8)
             .collect();
         let total: i32 = widths.iter().sum::<i32>() + gap * (items.len() as i32 - 1);
         let mut x = ((w as i32 - total) / 2).max(4);
-        let s = fs(2.0, k).max(1);
+        let s = lw(2.0, k);
         for ((text, kind), width) in items.iter().zip(widths) {
             let mid = (x + swatch / 2, y);
             match kind {
-                0 => area.draw(&Circle::new(mid, fs(6.0, k) as i32, BLACK.filled())).map_err(de)?,
-                1 => area.draw(&Cross::new(mid, fs(7.0, k) as i32, CENTROID.stroke_width(fs(3.0, k).max(1)))).map_err(de)?,
+                0 => area.draw(&Circle::new(mid, px(6.0, k), BLACK.filled())).map_err(de)?,
+                1 => area.draw(&Cross::new(mid, px(7.0, k), CENTROID.stroke_width(lw(3.0, k)))).map_err(de)?,
                 2 => {
                     area.draw(&Rectangle::new([(x, y - 10), (x + swatch, y + 10)], self.scale.fill(0.5 * (self.scale.lo + self.scale.hi)).filled())).map_err(de)?;
                     area.draw(&Rectangle::new([(x, y - 10), (x + swatch, y + 10)], BLACK.stroke_width(s))).map_err(de)?
                 }
                 3 => area
-                    .draw(&DashedPathElement::new(vec![(x, y), (x + swatch, y)], fs(7.0, k) as i32, fs(5.0, k) as i32, VORONOI.stroke_width(s)))
+                    .draw(&DashedPathElement::new(vec![(x, y), (x + swatch, y)], px(7.0, k), px(5.0, k), VORONOI.stroke_width(s)))
                     .map_err(de)?,
                 4 => area.draw(&PathElement::new(vec![(x, y), (x + swatch, y)], TRAIL.stroke_width(s))).map_err(de)?,
                 _ => area.draw(&Rectangle::new([(x, y - 10), (x + swatch, y + 10)], RGBColor(150, 150, 150).filled())).map_err(de)?,
@@ -335,45 +379,72 @@ impl ConfigurationFigure<'_> {
     }
 }
 
-/// A vertical colour bar for `scale` with its label.
+/// Round tick positions covering `[lo, hi]`, about `target` of them.
+pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
+    let span = hi - lo;
+    if !(span > 0.0) || !span.is_finite() {
+        return vec![lo];
+    }
+    let raw = span / target.max(1) as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// A vertical colour bar for `scale` with tick labels and its label on the
+/// right.
 pub fn draw_colorbar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     scale: &ColorScale,
     label: &str,
     k: f64,
 ) -> Result<(), String> {
-    let (_, h) = area.dim_in_pixel();
-    let mut chart = ChartBuilder::on(area)
-        .margin_top((h as f64 * 0.14) as u32)
-        .margin_bottom((h as f64 * 0.16) as u32)
-        .margin_left(fs(6.0, k))
-        .margin_right(fs(6.0, k))
-        .set_label_area_size(LabelAreaPosition::Left, fs(32.0, k))
-        .set_label_area_size(LabelAreaPosition::Right, fs(70.0, k))
-        .build_cartesian_2d(0.0..1.0, scale.lo..scale.hi)
-        .map_err(de)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_labels(6)
-        .y_desc(label)
-        .label_style((FONT, fs(18.0, k)))
-        .axis_desc_style((FONT, fs(20.0, k)))
-        .draw()
-        .map_err(de)?;
+    let (w, h) = area.dim_in_pixel();
+    let top = (h as f64 * 0.14) as i32;
+    let bottom = h as i32 - (h as f64 * 0.16) as i32;
+    let x0 = px(10.0, k);
+    let x1 = x0 + px(30.0, k);
     let steps = 64;
-    let dy = (scale.hi - scale.lo) / steps as f64;
-    chart
-        .draw_series((0..steps).map(|s| {
-            let y = scale.lo + s as f64 * dy;
-            let c = lighten(viridis((s as f64 + 0.5) / steps as f64), CELL_LIGHTEN);
-            Rectangle::new([(0.0, y), (1.0, y + dy)], c.filled())
-        }))
+    let ypix = |v: f64| bottom as f64 - (v - scale.lo) / (scale.hi - scale.lo) * (bottom - top) as f64;
+    for s in 0..steps {
+        let ya = bottom as f64 - s as f64 / steps as f64 * (bottom - top) as f64;
+        let yb = bottom as f64 - (s + 1) as f64 / steps as f64 * (bottom - top) as f64;
+        let c = lighten(viridis((s as f64 + 0.5) / steps as f64), CELL_LIGHTEN);
+        area.draw(&Rectangle::new([(x0, yb.floor() as i32), (x1, ya.ceil() as i32)], c.filled()))
+            .map_err(de)?;
+    }
+    area.draw(&Rectangle::new([(x0, top), (x1, bottom)], BLACK.stroke_width(1)))
         .map_err(de)?;
-    chart
-        .draw_series(std::iter::once(Rectangle::new([(0.0, scale.lo), (1.0, scale.hi)], BLACK.stroke_width(1))))
-        .map_err(de)?;
+    let font = (FONT, fs(18.0, k)).into_font().color(&BLACK);
+    for v in nice_ticks(scale.lo, scale.hi, 5) {
+        let y = ypix(v).round() as i32;
+        area.draw(&PathElement::new(vec![(x1, y), (x1 + px(6.0, k), y)], BLACK.stroke_width(1)))
+            .map_err(de)?;
+        let text = tick(&v);
+        let th = area.estimate_text_size(&text, &font).map_err(de)?.1 as i32;
+        area.draw(&Text::new(text, (x1 + px(10.0, k), y - th / 2), font.clone()))
+            .map_err(de)?;
+    }
+    let desc = (FONT, fs(20.0, k))
+        .into_font()
+        .transform(FontTransform::Rotate90)
+        .color(&BLACK);
+    let tw = area
+        .estimate_text_size(label, &(FONT, fs(20.0, k)).into_font().color(&BLACK))
+        .map_err(de)?
+        .0 as i32;
+    area.draw(&Text::new(
+        label.to_string(),
+        (w as i32 - px(14.0, k), (top + bottom) / 2 - tw / 2),
+        desc,
+    ))
+    .map_err(de)?;
     Ok(())
 }
 
@@ -483,6 +554,7 @@ fn draw_line_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Li
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, (FONT, 30))
         .margin(22)
+        .margin_right(44)
         .x_label_area_size(64)
         .y_label_area_size(96)
         .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
@@ -495,6 +567,8 @@ fn draw_line_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Li
         .y_desc(panel.y_desc.as_str())
         .x_labels(8)
         .y_labels(7)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .label_style((FONT, 22))
         .axis_desc_style((FONT, 24))
         .draw()

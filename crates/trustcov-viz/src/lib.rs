@@ -25,6 +25,7 @@ mod figures;
 mod render;
 mod report;
 mod scene;
+pub mod testing;
 
 pub use animation::frame_indices;
 pub use colormap::{viridis, ColorScale};
