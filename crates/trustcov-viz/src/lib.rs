@@ -449,7 +449,7 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
     let series_of = |f: &dyn Fn(&trustcov::simulation::records::MetricsRow) -> f64| -> Vec<Series> {
         scenes.iter().enumerate().map(|(k, sc)| {
             let m = thin(&sc.data.metrics, 2000);
-            Series { label: Some(format!("law '{}'", law_of(k))), points: m.iter().map(|r| (r.t, f(r))).collect(), color: if k == 0 { figures::BLUE } else { figures::PALETTE[(k - 1) % figures::PALETTE.len()] }, width: 3, dashed: law_of(k) == "oracle" }
+            Series { label: Some(format!("law '{}'", law_of(k))), points: m.iter().map(|r| (r.t, f(r))).collect(), color: if k == 0 { figures::BLUE } else { figures::PALETTE[(k - 1) % figures::PALETTE.len()] }, width: 3, dashed: false }
         }).collect()
     };
     let cost = LineFigure {
