@@ -84,7 +84,11 @@ impl Default for Palette {
 
 /// Encodes RGB frames of size `(w, h)` as a looping GIF; each frame shows for
 /// `delay_cs` hundredths of a second, the last one for two seconds.
-pub fn encode_gif(frames: &[Vec<u8>], (w, h): (u32, u32), delay_cs: u16) -> Result<Vec<u8>, String> {
+pub fn encode_gif(
+    frames: &[Vec<u8>],
+    (w, h): (u32, u32),
+    delay_cs: u16,
+) -> Result<Vec<u8>, String> {
     let mut palette = Palette::new();
     let mut out = Vec::new();
     {
@@ -92,13 +96,27 @@ pub fn encode_gif(frames: &[Vec<u8>], (w, h): (u32, u32), delay_cs: u16) -> Resu
             u16::try_from(w).map_err(|_| "frame too wide".to_string())?,
             u16::try_from(h).map_err(|_| "frame too tall".to_string())?,
         );
-        let mut enc = gif::Encoder::new(&mut out, w16, h16, &palette.table()).map_err(|e| e.to_string())?;
-        enc.set_repeat(gif::Repeat::Infinite).map_err(|e| e.to_string())?;
+        let mut enc =
+            gif::Encoder::new(&mut out, w16, h16, &palette.table()).map_err(|e| e.to_string())?;
+        enc.set_repeat(gif::Repeat::Infinite)
+            .map_err(|e| e.to_string())?;
         let mut prev: Option<Vec<u8>> = None;
         for (k, rgb) in frames.iter().enumerate() {
+            // Long runs of one colour are the rule: remember the last lookup.
+            let mut last: Option<([u8; 3], u8)> = None;
             let idx: Vec<u8> = rgb
                 .chunks_exact(3)
-                .map(|c| palette.index([c[0], c[1], c[2]]))
+                .map(|c| {
+                    let c = [c[0], c[1], c[2]];
+                    match last {
+                        Some((lc, li)) if lc == c => li,
+                        _ => {
+                            let i = palette.index(c);
+                            last = Some((c, i));
+                            i
+                        }
+                    }
+                })
                 .collect();
             let mut buffer = idx.clone();
             if let Some(prev) = &prev {

@@ -31,7 +31,11 @@ pub fn viridis(s: f64) -> RGBColor {
 
 /// `c` mixed with white: `amount` 0 keeps `c`, 1 gives white.
 pub fn lighten(c: RGBColor, amount: f64) -> RGBColor {
-    let m = |u: u8| (u as f64 + (255.0 - u as f64) * amount).round().clamp(0.0, 255.0) as u8;
+    let m = |u: u8| {
+        (u as f64 + (255.0 - u as f64) * amount)
+            .round()
+            .clamp(0.0, 255.0) as u8
+    };
     RGBColor(m(c.0), m(c.1), m(c.2))
 }
 

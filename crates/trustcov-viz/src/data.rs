@@ -78,10 +78,17 @@ pub fn read_compare(dir: &Path) -> Result<CompareSummary, VizError> {
     }
     for (k, run) in summary.runs.iter().enumerate() {
         let sub = Path::new(&run.dir);
-        if sub.is_absolute() || sub.components().any(|c| c == std::path::Component::ParentDir) {
+        if sub.is_absolute()
+            || sub
+                .components()
+                .any(|c| c == std::path::Component::ParentDir)
+        {
             return Err(input(
                 &path,
-                format!("runs[{k}].dir = {:?} must be a subfolder of the comparison folder", run.dir),
+                format!(
+                    "runs[{k}].dir = {:?} must be a subfolder of the comparison folder",
+                    run.dir
+                ),
             ));
         }
     }
@@ -95,7 +102,12 @@ fn check_finite(path: &Path, what: &str, values: &[f64]) -> Result<(), VizError>
     Ok(())
 }
 
-fn check_snapshot(path: &Path, name: &str, s: &trustcov::simulation::records::Snapshot, n: usize) -> Result<(), VizError> {
+fn check_snapshot(
+    path: &Path,
+    name: &str,
+    s: &trustcov::simulation::records::Snapshot,
+    n: usize,
+) -> Result<(), VizError> {
     let lens = [
         ("p", s.p.len()),
         ("w", s.w.len()),
@@ -107,7 +119,10 @@ fn check_snapshot(path: &Path, name: &str, s: &trustcov::simulation::records::Sn
     ];
     for (field, len) in lens {
         if len != n {
-            return Err(input(path, format!("{name}.{field} has {len} entries, expected n = {n}")));
+            return Err(input(
+                path,
+                format!("{name}.{field} has {len} entries, expected n = {n}"),
+            ));
         }
     }
     let flat: Vec<f64> = s.p.iter().flat_map(|p| p.iter().copied()).collect();
@@ -167,12 +182,18 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
         let values = [row.t, row.x, row.y, row.w, row.h, row.mass];
         let cx_cy = [row.cx, row.cy];
         if values.iter().any(|v| !v.is_finite()) || cx_cy.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(input(path, format!("line {line}: a value is not a finite number")));
+            return Err(input(
+                path,
+                format!("line {line}: a value is not a finite number"),
+            ));
         }
         if row.robot >= n {
             return Err(input(
                 path,
-                format!("line {line}: robot index {} is out of range 0..{n}", row.robot),
+                format!(
+                    "line {line}: robot index {} is out of range 0..{n}",
+                    row.robot
+                ),
             ));
         }
         let new_frame = match frames.last() {
@@ -181,7 +202,10 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
                 if row.t < f.t {
                     return Err(input(
                         path,
-                        format!("line {line}: time goes backwards (t = {} after t = {})", row.t, f.t),
+                        format!(
+                            "line {line}: time goes backwards (t = {} after t = {})",
+                            row.t, f.t
+                        ),
                     ));
                 }
                 row.t > f.t
@@ -210,7 +234,10 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
         if seen[row.robot] {
             return Err(input(
                 path,
-                format!("line {line}: robot {} appears twice at t = {}", row.robot, row.t),
+                format!(
+                    "line {line}: robot {} appears twice at t = {}",
+                    row.robot, row.t
+                ),
             ));
         }
         seen[row.robot] = true;
@@ -258,11 +285,20 @@ pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>, VizError> {
             row.max_centroid_distance,
         ];
         if values.iter().any(|v| !v.is_finite()) {
-            return Err(input(path, format!("line {line}: a value is not a finite number")));
+            return Err(input(
+                path,
+                format!("line {line}: a value is not a finite number"),
+            ));
         }
         if let Some(prev) = rows.last() {
             if row.t < prev.t {
-                return Err(input(path, format!("line {line}: time goes backwards (t = {} after t = {})", row.t, prev.t)));
+                return Err(input(
+                    path,
+                    format!(
+                        "line {line}: time goes backwards (t = {} after t = {})",
+                        row.t, prev.t
+                    ),
+                ));
             }
         }
         rows.push(row);

@@ -55,8 +55,15 @@ impl DensityGrid {
         let (mut mn, mut mx) = (f64::INFINITY, f64::NEG_INFINITY);
         for r in 0..res {
             for c in 0..res {
-                let q = Vec2::new(lo.x + (c as f64 + 0.5) * step.x, lo.y + (r as f64 + 0.5) * step.y);
-                let v = if env.contains(q) { Some(phi(q)).filter(|v| v.is_finite()) } else { None };
+                let q = Vec2::new(
+                    lo.x + (c as f64 + 0.5) * step.x,
+                    lo.y + (r as f64 + 0.5) * step.y,
+                );
+                let v = if env.contains(q) {
+                    Some(phi(q)).filter(|v| v.is_finite())
+                } else {
+                    None
+                };
                 if let Some(v) = v {
                     mn = mn.min(v);
                     mx = mx.max(v);
@@ -67,7 +74,13 @@ impl DensityGrid {
         if !mn.is_finite() {
             (mn, mx) = (0.0, 1.0);
         }
-        DensityGrid { origin: lo, step, dims: (res, res), values, range: (mn, mx) }
+        DensityGrid {
+            origin: lo,
+            step,
+            dims: (res, res),
+            values,
+            range: (mn, mx),
+        }
     }
 
     /// The grey of value `v`: white at the minimum, mid grey at the maximum.
@@ -202,17 +215,26 @@ fn closed(poly: &[Vec2]) -> Vec<(f64, f64)> {
 }
 
 impl ConfigurationFigure<'_> {
-    fn draw_panel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, panel: &Panel) -> Result<(), String> {
+    fn draw_panel<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        panel: &Panel,
+    ) -> Result<(), String> {
         let k = self.text;
         let title_h = fs(48.0, k);
         let (title_area, area) = area.split_vertically(title_h);
         let (tw, _) = title_area.dim_in_pixel();
         let title_font = (FONT, fs(28.0, k)).into_font().color(&BLACK);
-        let size = title_area.estimate_text_size(&panel.title, &title_font).map_err(de)?;
+        let size = title_area
+            .estimate_text_size(&panel.title, &title_font)
+            .map_err(de)?;
         title_area
             .draw(&Text::new(
                 panel.title.clone(),
-                ((tw as i32 - size.0 as i32) / 2, (title_h as i32 - size.1 as i32) / 2 + px(4.0, k)),
+                (
+                    (tw as i32 - size.0 as i32) / 2,
+                    (title_h as i32 - size.1 as i32) / 2 + px(4.0, k),
+                ),
                 title_font,
             ))
             .map_err(de)?;
@@ -263,16 +285,27 @@ impl ConfigurationFigure<'_> {
 
         // Power cells coloured by w (one <polygon> per non-empty cell).
         chart
-            .draw_series(panel.cells.iter().zip(&panel.w).filter(|(c, _)| c.len() >= 3).map(
-                |(c, &w)| {
-                    let pts: Vec<(f64, f64)> = c.iter().map(|v| (v.x, v.y)).collect();
-                    Polygon::new(pts, self.scale.fill(w).mix(alpha).filled())
-                },
-            ))
+            .draw_series(
+                panel
+                    .cells
+                    .iter()
+                    .zip(&panel.w)
+                    .filter(|(c, _)| c.len() >= 3)
+                    .map(|(c, &w)| {
+                        let pts: Vec<(f64, f64)> = c.iter().map(|v| (v.x, v.y)).collect();
+                        Polygon::new(pts, self.scale.fill(w).mix(alpha).filled())
+                    }),
+            )
             .map_err(de)?;
         let edge = BLACK.stroke_width(lw(2.0, k));
         chart
-            .draw_series(panel.cells.iter().filter(|c| c.len() >= 3).map(|c| PathElement::new(closed(c), edge)))
+            .draw_series(
+                panel
+                    .cells
+                    .iter()
+                    .filter(|c| c.len() >= 3)
+                    .map(|c| PathElement::new(closed(c), edge)),
+            )
             .map_err(de)?;
         if let Some(vor) = &panel.voronoi {
             let style = VORONOI.stroke_width(lw(2.0, k));
@@ -296,16 +329,18 @@ impl ConfigurationFigure<'_> {
         if let Some(trails) = &panel.trails {
             let style = TRAIL.mix(0.9).stroke_width(lw(2.0, k));
             chart
-                .draw_series(
-                    trails
-                        .iter()
-                        .filter(|t| t.len() >= 2)
-                        .map(|t| PathElement::new(t.iter().map(|v| (v.x, v.y)).collect::<Vec<_>>(), style)),
-                )
+                .draw_series(trails.iter().filter(|t| t.len() >= 2).map(|t| {
+                    PathElement::new(t.iter().map(|v| (v.x, v.y)).collect::<Vec<_>>(), style)
+                }))
                 .map_err(de)?;
             let start = TRAIL.stroke_width(lw(2.0, k));
             chart
-                .draw_series(trails.iter().filter_map(|t| t.first()).map(|v| Circle::new((v.x, v.y), px(5.0, k), start)))
+                .draw_series(
+                    trails
+                        .iter()
+                        .filter_map(|t| t.first())
+                        .map(|v| Circle::new((v.x, v.y), px(5.0, k), start)),
+                )
                 .map_err(de)?;
         }
         let cross = px(7.0, k);
@@ -324,7 +359,11 @@ impl ConfigurationFigure<'_> {
             .draw_series(panel.p.iter().enumerate().map(|(i, p)| {
                 EmptyElement::at((p.x, p.y))
                     + Circle::new((0, 0), r, BLACK.filled())
-                    + Text::new(format!("{}", i + 1), (r + 2, -3 * r - 4), label_font.clone())
+                    + Text::new(
+                        format!("{}", i + 1),
+                        (r + 2, -3 * r - 4),
+                        label_font.clone(),
+                    )
             }))
             .map_err(de)?;
         Ok(())
@@ -337,7 +376,11 @@ impl ConfigurationFigure<'_> {
         let y = (h / 2) as i32;
         let has_vor = self.panels.iter().any(|p| p.voronoi.is_some());
         let has_trail = self.panels.iter().any(|p| p.trails.is_some());
-        let mut items: Vec<(&str, u8)> = vec![("robot i (labels 1-based)", 0), ("centroid C_Wi", 1), ("power cell W_i", 2)];
+        let mut items: Vec<(&str, u8)> = vec![
+            ("robot i (labels 1-based)", 0),
+            ("centroid C_Wi", 1),
+            ("power cell W_i", 2),
+        ];
         if has_vor {
             items.push(("ordinary Voronoi cell", 3));
         }
@@ -351,7 +394,13 @@ impl ConfigurationFigure<'_> {
         let gap = px(34.0, k);
         let widths: Vec<i32> = items
             .iter()
-            .map(|(t, _)| area.estimate_text_size(t, &font).map(|s| s.0 as i32).unwrap_or(150) + swatch + 8)
+            .map(|(t, _)| {
+                area.estimate_text_size(t, &font)
+                    .map(|s| s.0 as i32)
+                    .unwrap_or(150)
+                    + swatch
+                    + 8
+            })
             .collect();
         let total: i32 = widths.iter().sum::<i32>() + gap * (items.len() as i32 - 1);
         let mut x = ((w as i32 - total) / 2).max(4);
@@ -359,20 +408,61 @@ impl ConfigurationFigure<'_> {
         for ((text, kind), width) in items.iter().zip(widths) {
             let mid = (x + swatch / 2, y);
             match kind {
-                0 => area.draw(&Circle::new(mid, px(6.0, k), BLACK.filled())).map_err(de)?,
-                1 => area.draw(&Cross::new(mid, px(7.0, k), CENTROID.stroke_width(lw(3.0, k)))).map_err(de)?,
+                0 => area
+                    .draw(&Circle::new(mid, px(6.0, k), BLACK.filled()))
+                    .map_err(de)?,
+                1 => area
+                    .draw(&Cross::new(
+                        mid,
+                        px(7.0, k),
+                        CENTROID.stroke_width(lw(3.0, k)),
+                    ))
+                    .map_err(de)?,
                 2 => {
-                    area.draw(&Rectangle::new([(x, y - 10), (x + swatch, y + 10)], self.scale.fill(0.5 * (self.scale.lo + self.scale.hi)).filled())).map_err(de)?;
-                    area.draw(&Rectangle::new([(x, y - 10), (x + swatch, y + 10)], BLACK.stroke_width(s))).map_err(de)?
+                    area.draw(&Rectangle::new(
+                        [(x, y - 10), (x + swatch, y + 10)],
+                        self.scale
+                            .fill(0.5 * (self.scale.lo + self.scale.hi))
+                            .filled(),
+                    ))
+                    .map_err(de)?;
+                    area.draw(&Rectangle::new(
+                        [(x, y - 10), (x + swatch, y + 10)],
+                        BLACK.stroke_width(s),
+                    ))
+                    .map_err(de)?
                 }
                 3 => area
-                    .draw(&DashedPathElement::new(vec![(x, y), (x + swatch, y)], px(7.0, k), px(5.0, k), VORONOI.stroke_width(s)))
+                    .draw(&DashedPathElement::new(
+                        vec![(x, y), (x + swatch, y)],
+                        px(7.0, k),
+                        px(5.0, k),
+                        VORONOI.stroke_width(s),
+                    ))
                     .map_err(de)?,
-                4 => area.draw(&PathElement::new(vec![(x, y), (x + swatch, y)], TRAIL.stroke_width(s))).map_err(de)?,
-                _ => area.draw(&Rectangle::new([(x, y - 10), (x + swatch, y + 10)], RGBColor(150, 150, 150).filled())).map_err(de)?,
+                4 => area
+                    .draw(&PathElement::new(
+                        vec![(x, y), (x + swatch, y)],
+                        TRAIL.stroke_width(s),
+                    ))
+                    .map_err(de)?,
+                _ => area
+                    .draw(&Rectangle::new(
+                        [(x, y - 10), (x + swatch, y + 10)],
+                        RGBColor(150, 150, 150).filled(),
+                    ))
+                    .map_err(de)?,
             }
-            let th = area.estimate_text_size(text, &font).map(|s| s.1 as i32).unwrap_or(16);
-            area.draw(&Text::new(text.to_string(), (x + swatch + 8, y - th / 2), font.clone())).map_err(de)?;
+            let th = area
+                .estimate_text_size(text, &font)
+                .map(|s| s.1 as i32)
+                .unwrap_or(16);
+            area.draw(&Text::new(
+                text.to_string(),
+                (x + swatch + 8, y - th / 2),
+                font.clone(),
+            ))
+            .map_err(de)?;
             x += width + gap;
         }
         Ok(())
@@ -382,7 +472,7 @@ impl ConfigurationFigure<'_> {
 /// Round tick positions covering `[lo, hi]`, about `target` of them.
 pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
     let span = hi - lo;
-    if !(span > 0.0) || !span.is_finite() {
+    if span.is_nan() || span <= 0.0 || !span.is_finite() {
         return vec![lo];
     }
     let raw = span / target.max(1) as f64;
@@ -411,25 +501,39 @@ pub fn draw_colorbar<DB: DrawingBackend>(
     let x0 = px(10.0, k);
     let x1 = x0 + px(30.0, k);
     let steps = 64;
-    let ypix = |v: f64| bottom as f64 - (v - scale.lo) / (scale.hi - scale.lo) * (bottom - top) as f64;
+    let ypix =
+        |v: f64| bottom as f64 - (v - scale.lo) / (scale.hi - scale.lo) * (bottom - top) as f64;
     for s in 0..steps {
         let ya = bottom as f64 - s as f64 / steps as f64 * (bottom - top) as f64;
         let yb = bottom as f64 - (s + 1) as f64 / steps as f64 * (bottom - top) as f64;
         let c = lighten(viridis((s as f64 + 0.5) / steps as f64), CELL_LIGHTEN);
-        area.draw(&Rectangle::new([(x0, yb.floor() as i32), (x1, ya.ceil() as i32)], c.filled()))
-            .map_err(de)?;
-    }
-    area.draw(&Rectangle::new([(x0, top), (x1, bottom)], BLACK.stroke_width(1)))
+        area.draw(&Rectangle::new(
+            [(x0, yb.floor() as i32), (x1, ya.ceil() as i32)],
+            c.filled(),
+        ))
         .map_err(de)?;
+    }
+    area.draw(&Rectangle::new(
+        [(x0, top), (x1, bottom)],
+        BLACK.stroke_width(1),
+    ))
+    .map_err(de)?;
     let font = (FONT, fs(18.0, k)).into_font().color(&BLACK);
     for v in nice_ticks(scale.lo, scale.hi, 5) {
         let y = ypix(v).round() as i32;
-        area.draw(&PathElement::new(vec![(x1, y), (x1 + px(6.0, k), y)], BLACK.stroke_width(1)))
-            .map_err(de)?;
+        area.draw(&PathElement::new(
+            vec![(x1, y), (x1 + px(6.0, k), y)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(de)?;
         let text = tick(&v);
         let th = area.estimate_text_size(&text, &font).map_err(de)?.1 as i32;
-        area.draw(&Text::new(text, (x1 + px(10.0, k), y - th / 2), font.clone()))
-            .map_err(de)?;
+        area.draw(&Text::new(
+            text,
+            (x1 + px(10.0, k), y - th / 2),
+            font.clone(),
+        ))
+        .map_err(de)?;
     }
     let desc = (FONT, fs(20.0, k))
         .into_font()
@@ -543,12 +647,29 @@ impl Figure for LineFigure {
     }
 }
 
-fn draw_line_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &LinePanel) -> Result<(), String> {
-    let xs = || panel.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
+fn draw_line_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &LinePanel,
+) -> Result<(), String> {
+    let xs = || {
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.0))
+    };
     let x_lo = xs().fold(f64::INFINITY, f64::min);
     let x_hi = xs().fold(f64::NEG_INFINITY, f64::max);
-    let xr = if x_lo.is_finite() && x_hi > x_lo { (x_lo, x_hi) } else { (0.0, 1.0) };
-    let mut yr = padded_range(panel.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+    let xr = if x_lo.is_finite() && x_hi > x_lo {
+        (x_lo, x_hi)
+    } else {
+        (0.0, 1.0)
+    };
+    let mut yr = padded_range(
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1)),
+    );
     // Room for the legend.
     yr.1 += 0.12 * (yr.1 - yr.0);
     let mut chart = ChartBuilder::on(area)
@@ -578,7 +699,12 @@ fn draw_line_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Li
         let style = s.color.stroke_width(s.width);
         let anno = if s.dashed {
             chart
-                .draw_series(DashedLineSeries::new(s.points.iter().copied(), 10, 6, style))
+                .draw_series(DashedLineSeries::new(
+                    s.points.iter().copied(),
+                    10,
+                    6,
+                    style,
+                ))
                 .map_err(de)?
         } else {
             chart

@@ -117,7 +117,9 @@ pub fn plot_dir(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, VizEr
     } else if dir.is_dir() && !dir.join("summary.json").exists() {
         Err(VizError::Input {
             path: dir.to_path_buf(),
-            message: "neither summary.json (a run folder) nor compare.json (a comparison folder) is here".into(),
+            message:
+                "neither summary.json (a run folder) nor compare.json (a comparison folder) is here"
+                    .into(),
         })
     } else {
         plot_run_with(dir, options)
@@ -151,7 +153,10 @@ pub fn default_highlight(h: &[f64], w0: &[f64]) -> Vec<usize> {
 
 /// At most `max` items of `v`, evenly spread, first and last kept.
 fn thin<T: Clone>(v: &[T], max: usize) -> Vec<T> {
-    frame_indices(v.len(), max).into_iter().map(|i| v[i].clone()).collect()
+    frame_indices(v.len(), max)
+        .into_iter()
+        .map(|i| v[i].clone())
+        .collect()
 }
 
 fn fmt(v: f64) -> String {
@@ -175,19 +180,38 @@ fn fmt_short(v: f64) -> String {
 struct RunScene {
     data: RunData,
     density: Option<DensityGrid>,
+    /// Why the density could not be drawn, when it could not.
+    density_note: Option<String>,
 }
 
 impl RunScene {
     fn load(dir: &Path) -> Result<RunScene, VizError> {
         let data = read_run(dir)?;
-        let summary_path = dir.join("summary.json");
-        let field = density_field(&data.summary.scenario_toml, &data.environment, Some(dir))
-            .map_err(|m| VizError::Input { path: summary_path, message: m })?;
-        let density = field.map(|f| DensityGrid::sample(&data.environment, &*f, 72));
-        Ok(RunScene { data, density })
+        // The background is an aid, not a record: a density that cannot be
+        // rebuilt here (say, a raster file that did not travel with the
+        // folder) leaves the background blank and says so in the report.
+        let (density, density_note) =
+            match density_field(&data.summary.scenario_toml, &data.environment, Some(dir)) {
+                Ok(field) => (
+                    field.map(|f| DensityGrid::sample(&data.environment, &*f, 72)),
+                    None,
+                ),
+                Err(m) => (None, Some(format!("The density is not shaded: {m}"))),
+            };
+        Ok(RunScene {
+            data,
+            density,
+            density_note,
+        })
     }
 
-    fn snapshot_panel(&self, title: String, s: &Snapshot, voronoi: bool, trails: Option<Vec<Vec<Vec2>>>) -> Panel {
+    fn snapshot_panel(
+        &self,
+        title: String,
+        s: &Snapshot,
+        voronoi: bool,
+        trails: Option<Vec<Vec<Vec2>>>,
+    ) -> Panel {
         let env = &self.data.environment;
         let p: Vec<Vec2> = s.p.iter().map(|&v| Vec2::from(v)).collect();
         let cells = power_cells(&p, &s.w, env);
@@ -221,7 +245,10 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
         if let Some(&bad) = h.iter().find(|&&i| i >= n) {
             return Err(VizError::Input {
                 path: dir.to_path_buf(),
-                message: format!("highlighted robot {} does not exist (the run has {n} robots)", bad + 1),
+                message: format!(
+                    "highlighted robot {} does not exist (the run has {n} robots)",
+                    bad + 1
+                ),
             });
         }
     }
@@ -235,7 +262,12 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
     // Configuration: initial | final.
     let last = scene.data.frames.len() - 1;
     let panels = vec![
-        scene.snapshot_panel(format!("initial, t = {} s", fmt_short(s.initial.t)), &s.initial, false, None),
+        scene.snapshot_panel(
+            format!("initial, t = {} s", fmt_short(s.initial.t)),
+            &s.initial,
+            false,
+            None,
+        ),
         scene.snapshot_panel(
             format!("final, t = {} s", fmt_short(s.final_state.t)),
             &s.final_state,
@@ -263,9 +295,17 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
         cap.push_str(" Dashed red: the ordinary Voronoi cells of the final positions (equal weights), as in Fig. 1.");
     }
     if scene.density.is_some() {
-        cap.push_str(" The grey background is the density phi (darker = higher), seen through the cells.");
+        cap.push_str(
+            " The grey background is the density phi (darker = higher), seen through the cells.",
+        );
     }
-    figs.push(ReportFigure { title: "Configurations".into(), caption: cap, mime: "image/png", bytes: png, files: vec!["configuration.svg".into(), "configuration.png".into()] });
+    figs.push(ReportFigure {
+        title: "Configurations".into(),
+        caption: cap,
+        mime: "image/png",
+        bytes: png,
+        files: vec!["configuration.svg".into(), "configuration.png".into()],
+    });
 
     // Cost over time.
     let m = thin(&scene.data.metrics, 2000);
@@ -275,9 +315,27 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
             x_desc: "t [s]".into(),
             y_desc: "cost".into(),
             series: vec![
-                Series { label: Some("H (eq. 2, ordinary Voronoi)".into()), points: m.iter().map(|r| (r.t, r.cost_H)).collect(), color: RGBA_GREY, width: 2, dashed: true },
-                Series { label: Some("sensing cost S (true health)".into()), points: m.iter().map(|r| (r.t, r.sensing_cost)).collect(), color: figures::PALETTE[2], width: 3, dashed: false },
-                Series { label: Some("W (eq. 4)".into()), points: m.iter().map(|r| (r.t, r.cost_W)).collect(), color: figures::BLUE, width: 3, dashed: false },
+                Series {
+                    label: Some("H (eq. 2, ordinary Voronoi)".into()),
+                    points: m.iter().map(|r| (r.t, r.cost_H)).collect(),
+                    color: RGBA_GREY,
+                    width: 2,
+                    dashed: true,
+                },
+                Series {
+                    label: Some("sensing cost S (true health)".into()),
+                    points: m.iter().map(|r| (r.t, r.sensing_cost)).collect(),
+                    color: figures::PALETTE[2],
+                    width: 3,
+                    dashed: false,
+                },
+                Series {
+                    label: Some("W (eq. 4)".into()),
+                    points: m.iter().map(|r| (r.t, r.cost_W)).collect(),
+                    color: figures::BLUE,
+                    width: 3,
+                    dashed: false,
+                },
             ],
         }],
         size: (1200, 800),
@@ -292,12 +350,28 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
         let mut series = Vec::new();
         let others: Vec<usize> = (0..n).filter(|i| !highlight.contains(i)).collect();
         for (k, &i) in others.iter().enumerate() {
-            let label = (k == 0).then(|| if highlight.is_empty() { "robots 1..n".to_string() } else { "others".to_string() });
-            series.push(Series { label, points: frames.iter().map(|fr| (fr.t, f(fr, i))).collect(), color: figures::BLUE, width: 2, dashed: false });
+            let label = (k == 0).then(|| {
+                if highlight.is_empty() {
+                    "robots 1..n".to_string()
+                } else {
+                    "others".to_string()
+                }
+            });
+            series.push(Series {
+                label,
+                points: frames.iter().map(|fr| (fr.t, f(fr, i))).collect(),
+                color: figures::BLUE,
+                width: 2,
+                dashed: false,
+            });
         }
         for (k, &i) in highlight.iter().enumerate() {
             series.push(Series {
-                label: Some(format!("robot {} (h = {})", i + 1, fmt_short(s.initial.h[i]))),
+                label: Some(format!(
+                    "robot {} (h = {})",
+                    i + 1,
+                    fmt_short(s.initial.h[i])
+                )),
                 points: frames.iter().map(|fr| (fr.t, f(fr, i))).collect(),
                 color: figures::PALETTE[k % figures::PALETTE.len()],
                 width: 3,
@@ -307,16 +381,44 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
         series
     };
     let weights = LineFigure {
-        panels: vec![LinePanel { title: "trust weights over time".into(), x_desc: "t [s]".into(), y_desc: "trust weight w".into(), series: per_robot(&|fr, i| fr.w[i]) }],
+        panels: vec![LinePanel {
+            title: "trust weights over time".into(),
+            x_desc: "t [s]".into(),
+            y_desc: "trust weight w".into(),
+            series: per_robot(&|fr, i| fr.w[i]),
+        }],
         size: (1200, 800),
     };
     let (files, png) = save_figure(&weights, dir, "weights")?;
     written.extend(files);
-    let hl: Vec<String> = highlight.iter().map(|i| format!("robot {}", i + 1)).collect();
-    let hl_text = if hl.is_empty() { "No robot is highlighted (all healths and initial weights are equal).".to_string() } else { format!("Highlighted: {} (robot index + 1); the others in blue.", hl.join(", ")) };
-    figs.push(ReportFigure { title: "Trust weights over time".into(), caption: format!("Trust weights w_i over time, one line per robot (Figs. 5, 7 right). {hl_text}"), mime: "image/png", bytes: png, files: vec!["weights.svg".into(), "weights.png".into()] });
+    let hl: Vec<String> = highlight
+        .iter()
+        .map(|i| format!("robot {}", i + 1))
+        .collect();
+    let hl_text = if hl.is_empty() {
+        "No robot is highlighted (all healths and initial weights are equal).".to_string()
+    } else {
+        format!(
+            "Highlighted: {} (robot index + 1); the others in blue.",
+            hl.join(", ")
+        )
+    };
+    figs.push(ReportFigure {
+        title: "Trust weights over time".into(),
+        caption: format!(
+            "Trust weights w_i over time, one line per robot (Figs. 5, 7 right). {hl_text}"
+        ),
+        mime: "image/png",
+        bytes: png,
+        files: vec!["weights.svg".into(), "weights.png".into()],
+    });
     let wmh = LineFigure {
-        panels: vec![LinePanel { title: "w - h over time".into(), x_desc: "t [s]".into(), y_desc: "w - h".into(), series: per_robot(&|fr, i| fr.w[i] - fr.h[i]) }],
+        panels: vec![LinePanel {
+            title: "w - h over time".into(),
+            x_desc: "t [s]".into(),
+            y_desc: "w - h".into(),
+            series: per_robot(&|fr, i| fr.w[i] - fr.h[i]),
+        }],
         size: (1200, 800),
     };
     let (files, png) = save_figure(&wmh, dir, "w_minus_h")?;
@@ -345,30 +447,44 @@ fn animate(scene: &RunScene, max_frames: usize) -> Result<Vec<u8>, VizError> {
     let idx = frame_indices(frames.len(), max_frames);
     let scale = ColorScale::spanning(frames.iter().flat_map(|f| f.w.iter().copied()));
     let size = (720, 600);
-    let mut rgb_frames = Vec::with_capacity(idx.len());
-    for &k in &idx {
-        let f = &frames[k];
-        let panel = Panel {
-            title: format!("{}  ·  t = {:.1} s", scene.data.summary.scenario, f.t),
-            p: f.p.clone(),
-            w: f.w.clone(),
-            centroid: f.centroid.clone(),
-            cells: power_cells(&f.p, &f.w, &scene.data.environment),
-            voronoi: None,
-            trails: Some(scene.trails(k, 200)),
-        };
-        let fig = ConfigurationFigure { env: &scene.data.environment, density: scene.density.as_ref(), panels: vec![panel], scale, size, text: 0.75, legend: false };
-        rgb_frames.push(render::render_rgb(&fig).map_err(|m| VizError::Render(format!("animation: {m}")))?);
-    }
-    let t_total = frames.last().map_or(0.0, |f| f.t) - frames[0].t;
-    let _ = t_total;
+    // Frames are independent: render them in parallel, collected in order,
+    // so the bytes do not depend on the thread count.
+    use rayon::prelude::*;
+    let rgb_frames = idx
+        .par_iter()
+        .map(|&k| {
+            let f = &frames[k];
+            let panel = Panel {
+                title: format!("{}  ·  t = {:.1} s", scene.data.summary.scenario, f.t),
+                p: f.p.clone(),
+                w: f.w.clone(),
+                centroid: f.centroid.clone(),
+                cells: power_cells(&f.p, &f.w, &scene.data.environment),
+                voronoi: None,
+                trails: Some(scene.trails(k, 200)),
+            };
+            let fig = ConfigurationFigure {
+                env: &scene.data.environment,
+                density: scene.density.as_ref(),
+                panels: vec![panel],
+                scale,
+                size,
+                text: 0.75,
+                legend: false,
+            };
+            render::render_rgb(&fig).map_err(|m| VizError::Render(format!("animation: {m}")))
+        })
+        .collect::<Result<Vec<_>, VizError>>()?;
     let delay = (800 / idx.len().max(1)).clamp(4, 50) as u16;
-    animation::encode_gif(&rgb_frames, size, delay).map_err(|m| VizError::Render(format!("animation: {m}")))
+    animation::encode_gif(&rgb_frames, size, delay)
+        .map_err(|m| VizError::Render(format!("animation: {m}")))
 }
 
 fn scenario_description(toml_text: &str) -> Option<String> {
     let t: toml::Table = toml_text.parse().ok()?;
-    t.get("description").and_then(|v| v.as_str()).map(str::to_string)
+    t.get("description")
+        .and_then(|v| v.as_str())
+        .map(str::to_string)
 }
 
 fn run_report(scene: &RunScene, figures: Vec<ReportFigure>) -> Report {
@@ -379,27 +495,91 @@ fn run_report(scene: &RunScene, figures: Vec<ReportFigure>) -> Report {
     if let Some(d) = scenario_description(&s.scenario_toml) {
         intro.push(d);
     }
+    if let Some(note) = &scene.density_note {
+        intro.push(note.clone());
+    }
     intro.push(format!("{} robots, trust law '{}', dt = {} s, t_end = {} s, {} steps. Robots are numbered 1..{} as in the paper (robot index + 1).", s.n, s.law, s.dt, s.t_end, s.steps, s.n));
     let mt = &s.metrics;
     let summary = Table {
         header: vec!["quantity".into(), "initial".into(), "final".into()],
         rows: vec![
-            vec!["cost W (eq. 4)".into(), fmt(mt.cost_W_initial), fmt(mt.cost_W_final)],
-            vec!["cost H (eq. 2)".into(), fmt(m0.cost_H), fmt(mt.cost_H_final)],
-            vec!["sensing cost S".into(), fmt(m0.sensing_cost), fmt(mt.sensing_cost_final)],
-            vec!["spread of w - h".into(), fmt(m0.w_minus_h_spread), fmt(mt.w_minus_h_spread_final)],
-            vec!["max |p_i - C_Wi|".into(), fmt(m0.max_centroid_distance), fmt(mt.max_centroid_distance_final)],
-            vec!["empty cells".into(), m0.empty_cells.to_string(), ml.empty_cells.to_string()],
-            vec!["largest single-step increase of W".into(), "".into(), fmt(mt.cost_W_max_increase)],
-            vec!["steps with an empty cell".into(), "".into(), mt.empty_cell_steps.to_string()],
-            vec!["converged".into(), "".into(), if mt.converged { "yes".into() } else { "no".into() }],
+            vec![
+                "cost W (eq. 4)".into(),
+                fmt(mt.cost_W_initial),
+                fmt(mt.cost_W_final),
+            ],
+            vec![
+                "cost H (eq. 2)".into(),
+                fmt(m0.cost_H),
+                fmt(mt.cost_H_final),
+            ],
+            vec![
+                "sensing cost S".into(),
+                fmt(m0.sensing_cost),
+                fmt(mt.sensing_cost_final),
+            ],
+            vec![
+                "spread of w - h".into(),
+                fmt(m0.w_minus_h_spread),
+                fmt(mt.w_minus_h_spread_final),
+            ],
+            vec![
+                "max |p_i - C_Wi|".into(),
+                fmt(m0.max_centroid_distance),
+                fmt(mt.max_centroid_distance_final),
+            ],
+            vec![
+                "empty cells".into(),
+                m0.empty_cells.to_string(),
+                ml.empty_cells.to_string(),
+            ],
+            vec![
+                "largest single-step increase of W".into(),
+                "".into(),
+                fmt(mt.cost_W_max_increase),
+            ],
+            vec![
+                "steps with an empty cell".into(),
+                "".into(),
+                mt.empty_cell_steps.to_string(),
+            ],
+            vec![
+                "converged".into(),
+                "".into(),
+                if mt.converged {
+                    "yes".into()
+                } else {
+                    "no".into()
+                },
+            ],
         ],
     };
     let (i0, fl) = (&s.initial, &s.final_state);
     let robots = Table {
-        header: ["robot", "h", "initial w", "final w", "final w - h", "final mass", "final area"].iter().map(|x| x.to_string()).collect(),
+        header: [
+            "robot",
+            "h",
+            "initial w",
+            "final w",
+            "final w - h",
+            "final mass",
+            "final area",
+        ]
+        .iter()
+        .map(|x| x.to_string())
+        .collect(),
         rows: (0..s.n)
-            .map(|i| vec![(i + 1).to_string(), fmt(i0.h[i]), fmt(i0.w[i]), fmt(fl.w[i]), fmt(fl.w_minus_h[i]), fmt(fl.mass[i]), fmt(fl.area[i])])
+            .map(|i| {
+                vec![
+                    (i + 1).to_string(),
+                    fmt(i0.h[i]),
+                    fmt(i0.w[i]),
+                    fmt(fl.w[i]),
+                    fmt(fl.w_minus_h[i]),
+                    fmt(fl.mass[i]),
+                    fmt(fl.area[i]),
+                ]
+            })
             .collect(),
     };
     Report {
@@ -435,49 +615,139 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
         .iter()
         .map(|&k| {
             let sc = &scenes[k];
-            let kind = match law_of(k) { "fixed" => "fixed weights", "oracle" => "oracle weights", _ => "adaptive weights" };
+            let kind = match law_of(k) {
+                "fixed" => "fixed weights",
+                "oracle" => "oracle weights",
+                _ => "adaptive weights",
+            };
             let last = sc.data.frames.len() - 1;
-            sc.snapshot_panel(format!("{kind} (law '{}'), final", law_of(k)), &sc.data.summary.final_state, false, Some(sc.trails(last, 600)))
+            sc.snapshot_panel(
+                format!("{kind} (law '{}'), final", law_of(k)),
+                &sc.data.summary.final_state,
+                false,
+                Some(sc.trails(last, 600)),
+            )
         })
         .collect();
     let scale = ColorScale::spanning(panels.iter().flat_map(|p| p.w.iter().copied()));
-    let fig = ConfigurationFigure { env: &scenes[pair[0]].data.environment, density: scenes[pair[0]].density.as_ref(), panels, scale, size: (1600, 860), text: 1.0, legend: true };
+    let fig = ConfigurationFigure {
+        env: &scenes[pair[0]].data.environment,
+        density: scenes[pair[0]].density.as_ref(),
+        panels,
+        scale,
+        size: (1600, 860),
+        text: 1.0,
+        legend: true,
+    };
     let (files, png) = save_figure(&fig, dir, "compare_configuration")?;
     written.extend(files);
     figs.push(ReportFigure { title: "Final configurations: fixed vs adaptive".into(), caption: "Final configurations without (left) and with (right) adaptive trust weights (Figs. 4, 6); cells coloured by w on a common scale, robots labelled 1-based, red crosses the centroids, grey lines the trajectories.".into(), mime: "image/png", bytes: png, files: vec!["compare_configuration.svg".into(), "compare_configuration.png".into()] });
 
     let series_of = |f: &dyn Fn(&trustcov::simulation::records::MetricsRow) -> f64| -> Vec<Series> {
-        scenes.iter().enumerate().map(|(k, sc)| {
-            let m = thin(&sc.data.metrics, 2000);
-            Series { label: Some(format!("law '{}'", law_of(k))), points: m.iter().map(|r| (r.t, f(r))).collect(), color: if k == 0 { figures::BLUE } else { figures::PALETTE[(k - 1) % figures::PALETTE.len()] }, width: 3, dashed: false }
-        }).collect()
+        scenes
+            .iter()
+            .enumerate()
+            .map(|(k, sc)| {
+                let m = thin(&sc.data.metrics, 2000);
+                Series {
+                    label: Some(format!("law '{}'", law_of(k))),
+                    points: m.iter().map(|r| (r.t, f(r))).collect(),
+                    color: if k == 0 {
+                        figures::BLUE
+                    } else {
+                        figures::PALETTE[(k - 1) % figures::PALETTE.len()]
+                    },
+                    width: 3,
+                    dashed: false,
+                }
+            })
+            .collect()
     };
+    let t_end = scenes
+        .iter()
+        .filter_map(|sc| sc.data.metrics.last())
+        .map(|r| r.t)
+        .fold(0.0, f64::max);
+    let t_half = 0.5 * t_end;
+    let mut zoom = series_of(&|r| r.sensing_cost);
+    for s in &mut zoom {
+        s.points.retain(|p| p.0 >= t_half);
+    }
     let cost = LineFigure {
         panels: vec![
-            LinePanel { title: "sensing cost S (true health)".into(), x_desc: "t [s]".into(), y_desc: "sensing cost S".into(), series: series_of(&|r| r.sensing_cost) },
-            LinePanel { title: "cost W (eq. 4)".into(), x_desc: "t [s]".into(), y_desc: "cost W".into(), series: series_of(&|r| r.cost_W) },
+            LinePanel {
+                title: "sensing cost S (true health)".into(),
+                x_desc: "t [s]".into(),
+                y_desc: "sensing cost S".into(),
+                series: series_of(&|r| r.sensing_cost),
+            },
+            LinePanel {
+                title: format!("sensing cost S, t >= {} s (zoom)", fmt_short(t_half)),
+                x_desc: "t [s]".into(),
+                y_desc: "sensing cost S".into(),
+                series: zoom,
+            },
         ],
         size: (1800, 760),
     };
     let (files, png) = save_figure(&cost, dir, "compare_cost")?;
     written.extend(files);
-    figs.push(ReportFigure { title: "Costs per law".into(), caption: "The sensing cost S, measured with the robots' true health (left), and the cost W of eq. 4 with each law's weights (right), over time, one line per trust law.".into(), mime: "image/png", bytes: png, files: vec!["compare_cost.svg".into(), "compare_cost.png".into()] });
+    figs.push(ReportFigure { title: "Costs per law".into(), caption: "The sensing cost S, measured with the robots' true health, over time, one line per trust law: the whole run (left) and its second half, zoomed (right). Each law's own cost W is in its report.".into(), mime: "image/png", bytes: png, files: vec!["compare_cost.svg".into(), "compare_cost.png".into()] });
 
     let table = Table {
-        header: ["law", "final sensing cost S", "final W", "final spread of w - h", "converged"].iter().map(|x| x.to_string()).collect(),
-        rows: cmp.runs.iter().zip(&scenes).map(|(r, sc)| vec![r.law.clone(), fmt(r.sensing_cost_final), fmt(r.cost_W_final), fmt(r.w_minus_h_spread_final), if sc.data.summary.metrics.converged { "yes".into() } else { "no".into() }]).collect(),
+        header: [
+            "law",
+            "final sensing cost S",
+            "final W",
+            "final spread of w - h",
+            "converged",
+        ]
+        .iter()
+        .map(|x| x.to_string())
+        .collect(),
+        rows: cmp
+            .runs
+            .iter()
+            .zip(&scenes)
+            .map(|(r, sc)| {
+                vec![
+                    r.law.clone(),
+                    fmt(r.sensing_cost_final),
+                    fmt(r.cost_W_final),
+                    fmt(r.w_minus_h_spread_final),
+                    if sc.data.summary.metrics.converged {
+                        "yes".into()
+                    } else {
+                        "no".into()
+                    },
+                ]
+            })
+            .collect(),
     };
     let first = &scenes[0].data.summary;
     let mut intro = Vec::new();
     if let Some(d) = scenario_description(&first.scenario_toml) {
         intro.push(d);
     }
-    intro.push(format!("{} robots, {} trust laws compared. Each law's own report is linked below.", first.n, cmp.runs.len()));
+    intro.push(format!(
+        "{} robots, {} trust laws compared. Each law's own report is linked below.",
+        first.n,
+        cmp.runs.len()
+    ));
     let report = Report {
         title: format!("trustcov compare: {}", cmp.scenario),
         intro,
         tables: vec![("Comparison".into(), table)],
-        links: cmp.runs.iter().map(|r| (format!("{}/report.html", r.dir), format!("law '{}': report", r.law))).collect(),
+        links: cmp
+            .runs
+            .iter()
+            .map(|r| {
+                (
+                    format!("{}/report.html", r.dir),
+                    format!("law '{}': report", r.law),
+                )
+            })
+            .collect(),
         figures: figs,
         scenario_toml: Some(first.scenario_toml.clone()),
     };

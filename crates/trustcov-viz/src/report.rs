@@ -90,7 +90,11 @@ impl Report {
         let mut s = String::new();
         s.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
         s.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
-        s.push_str(&format!("<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n", esc(&self.title), STYLE));
+        s.push_str(&format!(
+            "<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n",
+            esc(&self.title),
+            STYLE
+        ));
         s.push_str(&format!("<h1>{}</h1>\n", esc(&self.title)));
         for p in &self.intro {
             s.push_str(&format!("<p>{}</p>\n", esc(p)));
@@ -98,7 +102,11 @@ impl Report {
         if !self.links.is_empty() {
             s.push_str("<ul>\n");
             for (href, text) in &self.links {
-                s.push_str(&format!("<li><a href=\"{}\">{}</a></li>\n", esc(href), esc(text)));
+                s.push_str(&format!(
+                    "<li><a href=\"{}\">{}</a></li>\n",
+                    esc(href),
+                    esc(text)
+                ));
             }
             s.push_str("</ul>\n");
         }
@@ -141,6 +149,9 @@ mod tests {
 
     #[test]
     fn escaping_neutralises_markup() {
-        assert_eq!(esc("<a href='x'>&\"</a>"), "&lt;a href=&#39;x&#39;&gt;&amp;&quot;&lt;/a&gt;");
+        assert_eq!(
+            esc("<a href='x'>&\"</a>"),
+            "&lt;a href=&#39;x&#39;&gt;&amp;&quot;&lt;/a&gt;"
+        );
     }
 }

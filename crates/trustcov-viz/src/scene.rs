@@ -2,7 +2,7 @@
 //! Voronoi cells recomputed from (p, w), and the density for the background.
 
 use std::path::Path;
-use trustcov::density::{DensitySpec, GaussianSpec};
+use trustcov::density::DensitySpec;
 use trustcov::geometry::{power_diagram, Site};
 use trustcov::{ConvexPolygon, Vec2};
 
@@ -28,13 +28,14 @@ pub type DensityField = Box<dyn Fn(Vec2) -> f64 + Send + Sync>;
 /// Why the density of a scenario could not be read.
 pub type DensityProblem = String;
 
-/// The density of the scenario written in `scenario_toml`, or `None` when it
-/// is uniform (no shading is drawn then). A missing `[density]` table means
-/// uniform, as in scenario files.
+/// The density of the scenario written in `scenario_toml`, built by the core
+/// (`DensitySpec::build`, relative raster paths resolved against `base_dir`),
+/// or `None` when it is uniform (no shading is drawn then). A missing
+/// `[density]` table means uniform, as in scenario files.
 pub fn density_field(
     scenario_toml: &str,
-    _environment: &ConvexPolygon,
-    _base_dir: Option<&Path>,
+    environment: &ConvexPolygon,
+    base_dir: Option<&Path>,
 ) -> Result<Option<DensityField>, DensityProblem> {
     let doc: toml::Table = scenario_toml
         .parse()
@@ -46,62 +47,13 @@ pub fn density_field(
         .clone()
         .try_into()
         .map_err(|e| format!("scenario_toml: [density]: {e}"))?;
-    match spec {
-        DensitySpec::Uniform { .. } => Ok(None),
-        DensitySpec::GaussianMixture { floor, components } => {
-            let comps = components
-                .iter()
-                .enumerate()
-                .map(|(k, c)| Gaussian::from_spec(c).ok_or(k))
-                .collect::<Result<Vec<_>, usize>>()
-                .map_err(|k| {
-                    format!("scenario_toml: [density] component {k} needs a positive sigma or a positive definite covariance")
-                })?;
-            Ok(Some(Box::new(move |q| {
-                floor + comps.iter().map(|g| g.value(q)).sum::<f64>()
-            })))
-        }
-        // A raster needs its file; the core's DensitySpec::build reads it.
-        // Until that is wired in, a raster density is drawn without shading.
-        DensitySpec::Raster { .. } => Ok(None),
+    if matches!(spec, DensitySpec::Uniform { .. }) {
+        return Ok(None);
     }
-}
-
-/// One Gaussian bump `amplitude * exp(-1/2 (q - m)^T S^-1 (q - m))`.
-struct Gaussian {
-    mean: Vec2,
-    inv: [[f64; 2]; 2],
-    amplitude: f64,
-}
-
-impl Gaussian {
-    fn from_spec(c: &GaussianSpec) -> Option<Gaussian> {
-        let cov = match (c.sigma, c.covariance) {
-            (Some(s), _) if s > 0.0 && s.is_finite() => [[s * s, 0.0], [0.0, s * s]],
-            (None, Some(m)) => m,
-            _ => return None,
-        };
-        let det = cov[0][0] * cov[1][1] - cov[0][1] * cov[1][0];
-        if !(det > 0.0 && cov[0][0] > 0.0 && det.is_finite()) {
-            return None;
-        }
-        let inv = [
-            [cov[1][1] / det, -cov[0][1] / det],
-            [-cov[1][0] / det, cov[0][0] / det],
-        ];
-        Some(Gaussian {
-            mean: Vec2::from(c.mean),
-            inv,
-            amplitude: c.amplitude,
-        })
-    }
-
-    fn value(&self, q: Vec2) -> f64 {
-        let d = q - self.mean;
-        let m = d.x * (self.inv[0][0] * d.x + self.inv[0][1] * d.y)
-            + d.y * (self.inv[1][0] * d.x + self.inv[1][1] * d.y);
-        self.amplitude * (-0.5 * m).exp()
-    }
+    let density = spec
+        .build(environment, base_dir)
+        .map_err(|e| format!("scenario_toml: {e}"))?;
+    Ok(Some(Box::new(move |q| density.value(q))))
 }
 
 #[cfg(test)]

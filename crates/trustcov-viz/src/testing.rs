@@ -58,7 +58,9 @@ impl FixtureSpec {
             state ^= state << 17;
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
-        let p0 = (0..n).map(|_| [0.5 + 4.0 * next(), 0.5 + 4.0 * next()]).collect();
+        let p0 = (0..n)
+            .map(|_| [0.5 + 4.0 * next(), 0.5 + 4.0 * next()])
+            .collect();
         let mut h = vec![1.0; n];
         if n > 1 {
             h[1] = 0.2;
@@ -109,7 +111,15 @@ struct Measured {
 
 fn measure(s: &State, h: &[f64], env: &ConvexPolygon) -> Measured {
     let cells = power_cells(&s.p, &s.w, env);
-    let mut m = Measured { cells: Vec::new(), mass: vec![], area: vec![], centroid: vec![], cost_w: 0.0, cost_h: 0.0, sensing: 0.0 };
+    let mut m = Measured {
+        cells: Vec::new(),
+        mass: vec![],
+        area: vec![],
+        centroid: vec![],
+        cost_w: 0.0,
+        cost_h: 0.0,
+        sensing: 0.0,
+    };
     for (i, c) in cells.iter().enumerate() {
         let mo = polygon_area_moments(c, s.p[i]);
         m.mass.push(mo.mass);
@@ -140,7 +150,8 @@ fn snapshot(s: &State, h: &[f64], m: &Measured) -> Snapshot {
 
 fn spread(w: &[f64], h: &[f64]) -> f64 {
     let d: Vec<f64> = w.iter().zip(h).map(|(w, h)| w - h).collect();
-    d.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - d.iter().cloned().fold(f64::INFINITY, f64::min)
+    d.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - d.iter().cloned().fold(f64::INFINITY, f64::min)
 }
 
 /// Writes `summary.json`, `trajectory.csv` and `metrics.csv` of the synthetic
@@ -148,9 +159,14 @@ fn spread(w: &[f64], h: &[f64]) -> f64 {
 pub fn write_run_fixture(dir: &Path, spec: &FixtureSpec) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     let n = spec.p0.len();
-    let env = ConvexPolygon::rectangle(0.0, 0.0, spec.side, spec.side).map_err(std::io::Error::other)?;
+    let env =
+        ConvexPolygon::rectangle(0.0, 0.0, spec.side, spec.side).map_err(std::io::Error::other)?;
     let dt = spec.t_end / spec.steps.max(1) as f64;
-    let mut s = State { t: 0.0, p: spec.p0.iter().map(|&v| Vec2::from(v)).collect(), w: spec.w0.clone() };
+    let mut s = State {
+        t: 0.0,
+        p: spec.p0.iter().map(|&v| Vec2::from(v)).collect(),
+        w: spec.w0.clone(),
+    };
     let target: Vec<f64> = {
         // w_i -> h_i + c with c chosen so that the mean weight minus the mean
         // health ends at `offset`.
@@ -210,11 +226,13 @@ pub fn write_run_fixture(dir: &Path, spec: &FixtureSpec) -> std::io::Result<()> 
             break;
         }
         // One explicit Euler step of move-to-centroid and the weight relaxation.
-        for i in 0..n {
-            if let Some(c) = m.centroid[i] {
-                s.p[i] = s.p[i] + (c - s.p[i]) * (spec.gain * dt).min(1.0);
+        for (p, c) in s.p.iter_mut().zip(&m.centroid) {
+            if let Some(c) = c {
+                *p = *p + (*c - *p) * (spec.gain * dt).min(1.0);
             }
-            s.w[i] += (target[i] - s.w[i]) * (spec.trust_rate * dt).min(1.0);
+        }
+        for (w, t) in s.w.iter_mut().zip(&target) {
+            *w += (t - *w) * (spec.trust_rate * dt).min(1.0);
         }
         s.t = (step + 1) as f64 * dt;
     }
@@ -277,7 +295,10 @@ pub fn write_compare_fixture(dir: &Path, spec: &FixtureSpec) -> std::io::Result<
             w_minus_h_spread_final: summary.metrics.w_minus_h_spread_final,
         });
     }
-    let cmp = CompareSummary { scenario: spec.scenario.clone(), runs };
+    let cmp = CompareSummary {
+        scenario: spec.scenario.clone(),
+        runs,
+    };
     let json = serde_json::to_string_pretty(&cmp).map_err(std::io::Error::other)?;
     std::fs::write(dir.join("compare.json"), json)
 }

@@ -28,7 +28,10 @@ fn missing_folder() {
 fn folder_without_records() {
     let tmp = tempfile::tempdir().unwrap();
     let m = input_error(plot_dir(tmp.path(), &PlotOptions::default()));
-    assert!(m.contains("summary.json") && m.contains("compare.json"), "{m}");
+    assert!(
+        m.contains("summary.json") && m.contains("compare.json"),
+        "{m}"
+    );
     let m = input_error(plot_run(tmp.path()));
     assert!(m.contains("summary.json") && m.contains("not found"), "{m}");
 }
@@ -47,7 +50,8 @@ fn summary_with_wrong_lengths() {
     let tmp = tempfile::tempdir().unwrap();
     fixture(tmp.path());
     let p = tmp.path().join("summary.json");
-    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
     v["final"]["w"] = serde_json::json!([1.0]);
     std::fs::write(&p, v.to_string()).unwrap();
     let m = input_error(plot_run(tmp.path()));
@@ -82,7 +86,10 @@ fn trajectory_with_a_robot_out_of_range() {
         f.join(",")
     });
     let m = input_error(plot_run(tmp.path()));
-    assert!(m.contains("trajectory.csv") && m.contains("line 3") && m.contains("robot index 7"), "{m}");
+    assert!(
+        m.contains("trajectory.csv") && m.contains("line 3") && m.contains("robot index 7"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -91,10 +98,18 @@ fn trajectory_with_a_missing_robot() {
     fixture(tmp.path());
     let p = tmp.path().join("trajectory.csv");
     let text = std::fs::read_to_string(&p).unwrap();
-    let lines: Vec<&str> = text.lines().enumerate().filter(|(k, _)| *k != 2).map(|(_, l)| l).collect();
+    let lines: Vec<&str> = text
+        .lines()
+        .enumerate()
+        .filter(|(k, _)| *k != 2)
+        .map(|(_, l)| l)
+        .collect();
     std::fs::write(&p, lines.join("\n") + "\n").unwrap();
     let m = input_error(plot_run(tmp.path()));
-    assert!(m.contains("trajectory.csv") && m.contains("robot 1 is missing"), "{m}");
+    assert!(
+        m.contains("trajectory.csv") && m.contains("robot 1 is missing"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -108,7 +123,10 @@ fn non_finite_values_are_rejected() {
         f.join(",")
     });
     let m = input_error(plot_run(tmp.path()));
-    assert!(m.contains("metrics.csv") && m.contains("line 3") && m.contains("finite"), "{m}");
+    assert!(
+        m.contains("metrics.csv") && m.contains("line 3") && m.contains("finite"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -123,7 +141,11 @@ fn empty_metrics() {
 #[test]
 fn malformed_compare_json() {
     let tmp = tempfile::tempdir().unwrap();
-    std::fs::write(tmp.path().join("compare.json"), "{\"scenario\": \"a\", \"runs\": [ {\"law\": 1} ]}").unwrap();
+    std::fs::write(
+        tmp.path().join("compare.json"),
+        "{\"scenario\": \"a\", \"runs\": [ {\"law\": 1} ]}",
+    )
+    .unwrap();
     let m = input_error(plot_dir(tmp.path(), &PlotOptions::default()));
     assert!(m.contains("compare.json"), "{m}");
     std::fs::write(

@@ -18,7 +18,10 @@ fn small_spec(n: usize, steps: usize) -> FixtureSpec {
 }
 
 fn opts(max_frames: usize) -> PlotOptions {
-    PlotOptions { max_frames, ..PlotOptions::default() }
+    PlotOptions {
+        max_frames,
+        ..PlotOptions::default()
+    }
 }
 
 fn summary(dir: &Path) -> Summary {
@@ -38,8 +41,16 @@ fn run_folder_gets_every_file_well_formed() {
     write_run_fixture(dir, &small_spec(5, 30)).unwrap();
     let files = plot_run_with(dir, &opts(12)).unwrap();
     let expected = [
-        "configuration.svg", "configuration.png", "cost.svg", "cost.png", "weights.svg",
-        "weights.png", "w_minus_h.svg", "w_minus_h.png", "animation.gif", "report.html",
+        "configuration.svg",
+        "configuration.png",
+        "cost.svg",
+        "cost.png",
+        "weights.svg",
+        "weights.png",
+        "w_minus_h.svg",
+        "w_minus_h.png",
+        "animation.gif",
+        "report.html",
     ];
     for name in expected {
         assert!(files.contains(&dir.join(name)), "{name} not reported");
@@ -56,13 +67,22 @@ fn run_folder_gets_every_file_well_formed() {
         assert_eq!((w, h), size, "{name}");
         let svg_name = name.replace(".png", ".svg");
         let el = svg(dir, &svg_name);
-        assert!(count(&el, "text") > 5, "{svg_name}: axes and labels are text");
+        assert!(
+            count(&el, "text") > 5,
+            "{svg_name}: axes and labels are text"
+        );
         let text = std::fs::read_to_string(dir.join(&svg_name)).unwrap();
-        assert!(text.contains("font-family=\"sans-serif\""), "{svg_name} names a generic family");
+        assert!(
+            text.contains("font-family=\"sans-serif\""),
+            "{svg_name} names a generic family"
+        );
     }
     let (gw, gh, frames) = decode_gif(&dir.join("animation.gif"));
     assert_eq!((gw, gh), (720, 600));
-    assert!(frames <= 12 && frames >= 2, "{frames} frames");
+    assert_eq!(
+        frames, 12,
+        "31 recorded steps thinned to the bound of 12 frames"
+    );
     assert!(std::fs::metadata(dir.join("animation.gif")).unwrap().len() < 3_000_000);
     // No temporary files left behind.
     for entry in std::fs::read_dir(dir).unwrap() {
@@ -79,17 +99,40 @@ fn report_is_self_contained_and_shows_every_figure() {
     plot_run_with(dir, &opts(8)).unwrap();
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(html.starts_with("<!DOCTYPE html>"));
-    assert!(!html.contains("http://") && !html.contains("https://"), "report refers to the network");
-    let without_data: String = html.split("base64,").map(|part| part.split_once('"').map_or(part, |(_, rest)| rest)).collect();
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "report refers to the network"
+    );
+    let without_data: String = html
+        .split("base64,")
+        .map(|part| part.split_once('"').map_or(part, |(_, rest)| rest))
+        .collect();
     assert!(!without_data.contains("NaN"));
-    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 4, "four figures embedded");
-    assert_eq!(html.matches("src=\"data:image/gif;base64,").count(), 1, "animation embedded");
-    for f in ["configuration.svg", "cost.svg", "weights.svg", "w_minus_h.svg", "animation.gif"] {
+    assert_eq!(
+        html.matches("src=\"data:image/png;base64,").count(),
+        4,
+        "four figures embedded"
+    );
+    assert_eq!(
+        html.matches("src=\"data:image/gif;base64,").count(),
+        1,
+        "animation embedded"
+    );
+    for f in [
+        "configuration.svg",
+        "cost.svg",
+        "weights.svg",
+        "w_minus_h.svg",
+        "animation.gif",
+    ] {
         assert!(html.contains(&format!("href=\"{f}\"")), "{f} linked");
     }
     let s = summary(dir);
     assert!(html.contains(&format!("trustcov run: {}", s.scenario)));
-    assert!(html.contains("<pre>name = &quot;fixture-a&quot;"), "scenario TOML shown, escaped");
+    assert!(
+        html.contains("<pre>name = &quot;fixture-a&quot;"),
+        "scenario TOML shown, escaped"
+    );
     // One row per robot in the robots table, numbered 1..n.
     for i in 1..=s.n {
         assert!(html.contains(&format!("<tr><td>{i}</td>")), "robot {i} row");
@@ -106,7 +149,14 @@ fn configuration_has_one_polygon_per_nonempty_cell_per_panel() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     write_run_fixture(dir, &small_spec(6, 25)).unwrap();
-    plot_run_with(dir, &PlotOptions { animation: false, ..PlotOptions::default() }).unwrap();
+    plot_run_with(
+        dir,
+        &PlotOptions {
+            animation: false,
+            ..PlotOptions::default()
+        },
+    )
+    .unwrap();
     let s = summary(dir);
     let expect = owners_by_sampling(&s.initial.p, &s.initial.w, 10.0, 400)
         + owners_by_sampling(&s.final_state.p, &s.final_state.w, 10.0, 400);
@@ -141,17 +191,36 @@ fn weights_and_w_minus_h_have_one_line_per_robot() {
     let dir = tmp.path();
     let n = 7;
     write_run_fixture(dir, &small_spec(n, 15)).unwrap();
-    plot_run_with(dir, &PlotOptions { animation: false, ..PlotOptions::default() }).unwrap();
+    plot_run_with(
+        dir,
+        &PlotOptions {
+            animation: false,
+            ..PlotOptions::default()
+        },
+    )
+    .unwrap();
     for name in ["weights.svg", "w_minus_h.svg"] {
-        let lines: Vec<usize> = polyline_lengths(&svg(dir, name)).into_iter().filter(|&k| k >= 3).collect();
+        let lines: Vec<usize> = polyline_lengths(&svg(dir, name))
+            .into_iter()
+            .filter(|&k| k >= 3)
+            .collect();
         assert_eq!(lines.len(), n, "{name}: one line per robot");
-        assert!(lines.iter().all(|&k| k == 16), "{name}: one point per recorded step");
+        assert!(
+            lines.iter().all(|&k| k == 16),
+            "{name}: one point per recorded step"
+        );
     }
     let text = std::fs::read_to_string(dir.join("weights.svg")).unwrap();
-    assert!(text.contains("robot 2 (h = 0.20)"), "the low-health robot is highlighted in the legend");
+    assert!(
+        text.contains("robot 2 (h = 0.20)"),
+        "the low-health robot is highlighted in the legend"
+    );
     assert!(text.contains("\nothers\n"));
     // Cost plot: W, S and H.
-    let lines = polyline_lengths(&svg(dir, "cost.svg")).into_iter().filter(|&k| k >= 3).count();
+    let lines = polyline_lengths(&svg(dir, "cost.svg"))
+        .into_iter()
+        .filter(|&k| k >= 3)
+        .count();
     assert!(lines >= 2, "W and S are lines (H is dashed)");
 }
 
@@ -160,12 +229,19 @@ fn chosen_highlight_is_used_and_a_bad_one_is_an_input_error() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     write_run_fixture(dir, &small_spec(5, 10)).unwrap();
-    let o = PlotOptions { animation: false, highlight: Some(vec![0, 3]), ..PlotOptions::default() };
+    let o = PlotOptions {
+        animation: false,
+        highlight: Some(vec![0, 3]),
+        ..PlotOptions::default()
+    };
     plot_run_with(dir, &o).unwrap();
     let text = std::fs::read_to_string(dir.join("weights.svg")).unwrap();
     assert!(text.contains("robot 1 (h = 1.00)") && text.contains("robot 4 (h = 1.00)"));
     assert!(!text.contains("robot 2 (h"));
-    let o = PlotOptions { highlight: Some(vec![5]), ..o };
+    let o = PlotOptions {
+        highlight: Some(vec![5]),
+        ..o
+    };
     let err = plot_run_with(dir, &o).unwrap_err();
     assert!(err.is_input(), "{err}");
 }
@@ -179,11 +255,17 @@ fn non_uniform_density_is_shaded() {
     let mut g = spec.clone();
     g.density_toml = "[density]\nkind = \"gaussian-mixture\"\nfloor = 0.05\ncomponents = [ { mean = [7.5, 7.5], sigma = 1.5 }, { mean = [2.5, 2.5], sigma = 1.5 } ]\n".into();
     write_run_fixture(&b, &g).unwrap();
-    let o = PlotOptions { animation: false, ..PlotOptions::default() };
+    let o = PlotOptions {
+        animation: false,
+        ..PlotOptions::default()
+    };
     plot_run_with(&a, &o).unwrap();
     plot_run_with(&b, &o).unwrap();
     let rects = |d: &Path| count(&svg(d, "configuration.svg"), "rect");
-    assert!(rects(&b) > rects(&a) + 1000, "a grid of shaded rectangles in each panel");
+    assert!(
+        rects(&b) > rects(&a) + 1000,
+        "a grid of shaded rectangles in each panel"
+    );
     // Shading: a pixel of the PNG near the peak at (7.5, 7.5) is darker than
     // the same pixel without the density.
     let luma = |d: &Path| {
@@ -206,7 +288,14 @@ fn png_text_is_rasterised_from_the_bundled_font() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     write_run_fixture(dir, &small_spec(3, 5)).unwrap();
-    plot_run_with(dir, &PlotOptions { animation: false, ..PlotOptions::default() }).unwrap();
+    plot_run_with(
+        dir,
+        &PlotOptions {
+            animation: false,
+            ..PlotOptions::default()
+        },
+    )
+    .unwrap();
     // The title sits in the top strip of the cost plot, where nothing else is
     // drawn: it must leave dark, anti-aliased (grey) pixels there.
     let (w, _, px, ch) = decode_png(&dir.join("cost.png"));
@@ -232,8 +321,17 @@ fn plotting_is_deterministic() {
     let dir = tmp.path();
     write_run_fixture(dir, &small_spec(4, 10)).unwrap();
     plot_run_with(dir, &opts(6)).unwrap();
-    let names = ["configuration.svg", "configuration.png", "weights.png", "animation.gif", "report.html"];
-    let first: Vec<Vec<u8>> = names.iter().map(|n| std::fs::read(dir.join(n)).unwrap()).collect();
+    let names = [
+        "configuration.svg",
+        "configuration.png",
+        "weights.png",
+        "animation.gif",
+        "report.html",
+    ];
+    let first: Vec<Vec<u8>> = names
+        .iter()
+        .map(|n| std::fs::read(dir.join(n)).unwrap())
+        .collect();
     plot_run_with(dir, &opts(6)).unwrap();
     for (n, bytes) in names.iter().zip(first) {
         assert_eq!(std::fs::read(dir.join(n)).unwrap(), bytes, "{n} changed");
@@ -247,22 +345,40 @@ fn compare_folder_gets_side_by_side_and_cost_overlay() {
     let n = 5;
     write_compare_fixture(dir, &small_spec(n, 12)).unwrap();
     let files = plot_compare_with(dir, &opts(5)).unwrap();
-    for name in ["compare_configuration.svg", "compare_configuration.png", "compare_cost.svg", "compare_cost.png", "report.html"] {
+    for name in [
+        "compare_configuration.svg",
+        "compare_configuration.png",
+        "compare_cost.svg",
+        "compare_cost.png",
+        "report.html",
+    ] {
         assert!(files.contains(&dir.join(name)), "{name}");
     }
     for law in ["point", "fixed", "oracle"] {
-        assert!(dir.join(law).join("report.html").is_file(), "{law} has its own report");
+        assert!(
+            dir.join(law).join("report.html").is_file(),
+            "{law} has its own report"
+        );
         assert!(dir.join(law).join("configuration.png").is_file());
     }
     let fixed = summary(&dir.join("fixed"));
     let point = summary(&dir.join("point"));
     let expect = owners_by_sampling(&fixed.final_state.p, &fixed.final_state.w, 10.0, 300)
         + owners_by_sampling(&point.final_state.p, &point.final_state.w, 10.0, 300);
-    assert_eq!(count(&svg(dir, "compare_configuration.svg"), "polygon"), expect);
+    assert_eq!(
+        count(&svg(dir, "compare_configuration.svg"), "polygon"),
+        expect
+    );
     let text = std::fs::read_to_string(dir.join("compare_configuration.svg")).unwrap();
-    assert!(text.contains("fixed weights (law &apos;fixed&apos;)") || text.contains("fixed weights (law 'fixed')"));
-    let lines = polyline_lengths(&svg(dir, "compare_cost.svg")).into_iter().filter(|&k| k >= 3).count();
-    assert_eq!(lines, 2 * 3, "S and W panels, one line per law");
+    assert!(
+        text.contains("fixed weights (law &apos;fixed&apos;)")
+            || text.contains("fixed weights (law 'fixed')")
+    );
+    let lines = polyline_lengths(&svg(dir, "compare_cost.svg"))
+        .into_iter()
+        .filter(|&k| k >= 3)
+        .count();
+    assert_eq!(lines, 2 * 3, "full and zoomed S panels, one line per law");
     let (w, h, _, _) = decode_png(&dir.join("compare_cost.png"));
     assert_eq!((w, h), (1800, 760));
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();

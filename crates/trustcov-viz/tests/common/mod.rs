@@ -26,13 +26,19 @@ pub fn xml_elements(text: &str, root: &str) -> Vec<(String, String)> {
         let tag = &after[..end];
         rest = &after[end + 1..];
         if let Some(name) = tag.strip_prefix('/') {
-            let open = stack.pop().unwrap_or_else(|| panic!("closing </{name}> without an opening tag"));
+            let open = stack
+                .pop()
+                .unwrap_or_else(|| panic!("closing </{name}> without an opening tag"));
             assert_eq!(open, name.trim(), "mismatched tags");
             continue;
         }
         let self_closing = tag.ends_with('/');
         let tag = tag.trim_end_matches('/');
-        let name: String = tag.split_whitespace().next().expect("empty tag").to_string();
+        let name: String = tag
+            .split_whitespace()
+            .next()
+            .expect("empty tag")
+            .to_string();
         let attrs = tag[name.len()..].to_string();
         if !saw_root {
             assert_eq!(name, root, "root element");
@@ -71,7 +77,12 @@ pub fn polyline_lengths(elements: &[(String, String)]) -> Vec<usize> {
 /// Decodes a PNG file and returns (width, height, RGB(A) bytes, channels).
 pub fn decode_png(path: &Path) -> (u32, u32, Vec<u8>, usize) {
     let bytes = std::fs::read(path).unwrap();
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{} is not a PNG", path.display());
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        path.display()
+    );
     let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     let mut reader = decoder.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size()];
@@ -84,7 +95,10 @@ pub fn decode_png(path: &Path) -> (u32, u32, Vec<u8>, usize) {
 /// Decodes a GIF and returns (width, height, number of frames).
 pub fn decode_gif(path: &Path) -> (u16, u16, usize) {
     let bytes = std::fs::read(path).unwrap();
-    assert!(bytes.starts_with(b"GIF89a") || bytes.starts_with(b"GIF87a"), "not a GIF");
+    assert!(
+        bytes.starts_with(b"GIF89a") || bytes.starts_with(b"GIF87a"),
+        "not a GIF"
+    );
     let mut opts = gif::DecodeOptions::new();
     opts.set_color_output(gif::ColorOutput::Indexed);
     let mut dec = opts.read_info(std::io::Cursor::new(bytes)).unwrap();
@@ -103,7 +117,10 @@ pub fn owners_by_sampling(p: &[[f64; 2]], w: &[f64], side: f64, res: usize) -> u
     let mut owned = vec![false; p.len()];
     for r in 0..res {
         for c in 0..res {
-            let q = [(c as f64 + 0.5) * side / res as f64, (r as f64 + 0.5) * side / res as f64];
+            let q = [
+                (c as f64 + 0.5) * side / res as f64,
+                (r as f64 + 0.5) * side / res as f64,
+            ];
             let mut best = (f64::INFINITY, 0);
             for (i, (pi, wi)) in p.iter().zip(w).enumerate() {
                 let d = (q[0] - pi[0]).powi(2) + (q[1] - pi[1]).powi(2) - wi;
