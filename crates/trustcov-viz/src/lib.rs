@@ -682,7 +682,7 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
                 series: series_of(&|r| r.sensing_cost),
             },
             LinePanel {
-                title: format!("sensing cost S, t >= {} s (zoom)", fmt_short(t_half)),
+                title: format!("sensing cost S, t ≥ {} s (zoom)", figures::tick(&t_half)),
                 x_desc: "t [s]".into(),
                 y_desc: "sensing cost S".into(),
                 series: zoom,
