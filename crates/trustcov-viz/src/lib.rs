@@ -346,6 +346,11 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
 
     // Weights and w - h over time.
     let frames = thin(&scene.data.frames, 1500);
+    let equal_health = s
+        .initial
+        .h
+        .iter()
+        .all(|&h| (h - s.initial.h[0]).abs() <= 1e-12);
     let per_robot = |f: &dyn Fn(&Frame, usize) -> f64| -> Vec<Series> {
         let mut series = Vec::new();
         let others: Vec<usize> = (0..n).filter(|i| !highlight.contains(i)).collect();
@@ -367,11 +372,11 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
         }
         for (k, &i) in highlight.iter().enumerate() {
             series.push(Series {
-                label: Some(format!(
-                    "robot {} (h = {})",
-                    i + 1,
-                    fmt_short(s.initial.h[i])
-                )),
+                label: Some(if equal_health {
+                    format!("robot {} (w(0) = {})", i + 1, fmt_short(s.initial.w[i]))
+                } else {
+                    format!("robot {} (h = {})", i + 1, fmt_short(s.initial.h[i]))
+                }),
                 points: frames.iter().map(|fr| (fr.t, f(fr, i))).collect(),
                 color: figures::PALETTE[k % figures::PALETTE.len()],
                 width: 3,

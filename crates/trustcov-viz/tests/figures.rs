@@ -389,3 +389,40 @@ fn compare_folder_gets_side_by_side_and_cost_overlay() {
     }
     assert_eq!(html.matches("data:image/png;base64,").count(), 2);
 }
+
+#[test]
+fn equal_health_highlights_the_odd_initial_weight() {
+    // Scenario B: equal health, robot 3 starts with a low weight.
+    let tmp = tempfile::tempdir().unwrap();
+    let mut spec = small_spec(5, 8);
+    spec.h = vec![1.0; 5];
+    spec.w0 = vec![1.0, 1.0, 0.2, 1.0, 1.0];
+    write_run_fixture(tmp.path(), &spec).unwrap();
+    plot_run_with(
+        tmp.path(),
+        &PlotOptions {
+            animation: false,
+            ..PlotOptions::default()
+        },
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(tmp.path().join("weights.svg")).unwrap();
+    assert!(
+        text.contains("robot 3 (w(0) = 0.20)"),
+        "robot 3 highlighted"
+    );
+}
+
+#[test]
+fn a_single_robot_and_a_single_recorded_step_still_plot() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut spec = small_spec(1, 0);
+    spec.t_end = 1.0;
+    write_run_fixture(tmp.path(), &spec).unwrap();
+    plot_run_with(tmp.path(), &opts(10)).unwrap();
+    assert_eq!(count(&svg(tmp.path(), "configuration.svg"), "polygon"), 2);
+    let (_, _, frames) = decode_gif(&tmp.path().join("animation.gif"));
+    assert_eq!(frames, 1);
+    let lines = polyline_lengths(&svg(tmp.path(), "weights.svg"));
+    assert!(!lines.is_empty());
+}
