@@ -167,20 +167,24 @@ impl Figure for ConfigurationFigure<'_> {
         self.size
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        scale: f64,
+    ) -> Result<(), String> {
         let (w, h) = root.dim_in_pixel();
-        let k = self.text;
+        let k = self.text * scale;
         let legend_h = if self.legend { fs(56.0, k) } else { 0 };
         let bar_w = fs(150.0, k);
         let (main, bottom) = root.split_vertically(h - legend_h);
         let (panels_area, bar_area) = main.split_horizontally(w - bar_w);
         let areas = panels_area.split_evenly((1, self.panels.len().max(1)));
         for (area, panel) in areas.iter().zip(&self.panels) {
-            self.draw_panel(area, panel)?;
+            self.draw_panel(area, panel, k)?;
         }
         draw_colorbar(&bar_area, &self.scale, "trust weight w", k)?;
         if self.legend {
-            self.draw_legend(&bottom)?;
+            self.draw_legend(&bottom, k)?;
         }
         Ok(())
     }
@@ -219,8 +223,8 @@ impl ConfigurationFigure<'_> {
         &self,
         area: &DrawingArea<DB, Shift>,
         panel: &Panel,
+        k: f64,
     ) -> Result<(), String> {
-        let k = self.text;
         let title_h = fs(48.0, k);
         let (title_area, area) = area.split_vertically(title_h);
         let (tw, _) = title_area.dim_in_pixel();
@@ -369,8 +373,11 @@ impl ConfigurationFigure<'_> {
         Ok(())
     }
 
-    fn draw_legend<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let k = self.text;
+    fn draw_legend<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        k: f64,
+    ) -> Result<(), String> {
         let font = (FONT, fs(20.0, k)).into_font().color(&BLACK);
         let (w, h) = area.dim_in_pixel();
         let y = (h / 2) as i32;
@@ -399,7 +406,7 @@ impl ConfigurationFigure<'_> {
                     .map(|s| s.0 as i32)
                     .unwrap_or(150)
                     + swatch
-                    + 8
+                    + px(8.0, k)
             })
             .collect();
         let total: i32 = widths.iter().sum::<i32>() + gap * (items.len() as i32 - 1);
@@ -420,14 +427,14 @@ impl ConfigurationFigure<'_> {
                     .map_err(de)?,
                 2 => {
                     area.draw(&Rectangle::new(
-                        [(x, y - 10), (x + swatch, y + 10)],
+                        [(x, y - px(10.0, k)), (x + swatch, y + px(10.0, k))],
                         self.scale
                             .fill(0.5 * (self.scale.lo + self.scale.hi))
                             .filled(),
                     ))
                     .map_err(de)?;
                     area.draw(&Rectangle::new(
-                        [(x, y - 10), (x + swatch, y + 10)],
+                        [(x, y - px(10.0, k)), (x + swatch, y + px(10.0, k))],
                         BLACK.stroke_width(s),
                     ))
                     .map_err(de)?
@@ -448,7 +455,7 @@ impl ConfigurationFigure<'_> {
                     .map_err(de)?,
                 _ => area
                     .draw(&Rectangle::new(
-                        [(x, y - 10), (x + swatch, y + 10)],
+                        [(x, y - px(10.0, k)), (x + swatch, y + px(10.0, k))],
                         RGBColor(150, 150, 150).filled(),
                     ))
                     .map_err(de)?,
@@ -459,7 +466,7 @@ impl ConfigurationFigure<'_> {
                 .unwrap_or(16);
             area.draw(&Text::new(
                 text.to_string(),
-                (x + swatch + 8, y - th / 2),
+                (x + swatch + px(8.0, k), y - th / 2),
                 font.clone(),
             ))
             .map_err(de)?;
@@ -638,10 +645,14 @@ impl Figure for LineFigure {
         self.size
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        scale: f64,
+    ) -> Result<(), String> {
         let areas = root.split_evenly((1, self.panels.len().max(1)));
         for (area, panel) in areas.iter().zip(&self.panels) {
-            draw_line_panel(area, panel)?;
+            draw_line_panel(area, panel, scale)?;
         }
         Ok(())
     }
@@ -650,6 +661,7 @@ impl Figure for LineFigure {
 fn draw_line_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &LinePanel,
+    k: f64,
 ) -> Result<(), String> {
     let xs = || {
         panel
@@ -673,36 +685,38 @@ fn draw_line_panel<DB: DrawingBackend>(
     // Room for the legend.
     yr.1 += 0.12 * (yr.1 - yr.0);
     let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, (FONT, 30))
-        .margin(22)
-        .margin_right(44)
-        .x_label_area_size(64)
-        .y_label_area_size(96)
+        .caption(&panel.title, (FONT, fs(30.0, k)))
+        .margin(lw(22.0, k))
+        .margin_right(lw(44.0, k))
+        .x_label_area_size(lw(64.0, k))
+        .y_label_area_size(lw(96.0, k))
         .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
         .map_err(de)?;
     chart
         .configure_mesh()
         .light_line_style(WHITE)
-        .bold_line_style(RGBColor(225, 225, 225))
+        .bold_line_style(RGBColor(225, 225, 225).stroke_width(lw(1.0, k)))
+        .axis_style(BLACK.stroke_width(lw(1.0, k)))
+        .set_all_tick_mark_size(px(5.0, k))
         .x_desc(panel.x_desc.as_str())
         .y_desc(panel.y_desc.as_str())
         .x_labels(8)
         .y_labels(7)
         .x_label_formatter(&tick)
         .y_label_formatter(&tick)
-        .label_style((FONT, 22))
-        .axis_desc_style((FONT, 24))
+        .label_style((FONT, fs(22.0, k)))
+        .axis_desc_style((FONT, fs(24.0, k)))
         .draw()
         .map_err(de)?;
     let mut any_label = false;
     for s in &panel.series {
-        let style = s.color.stroke_width(s.width);
+        let style = s.color.stroke_width(lw(s.width as f64, k));
         let anno = if s.dashed {
             chart
                 .draw_series(DashedLineSeries::new(
                     s.points.iter().copied(),
-                    10,
-                    6,
+                    px(10.0, k),
+                    px(6.0, k),
                     style,
                 ))
                 .map_err(de)?
@@ -717,9 +731,9 @@ fn draw_line_panel<DB: DrawingBackend>(
             anno.label(label.as_str()).legend(move |(x, y)| {
                 // Two-point swatches: only data lines have three or more points.
                 if dashed {
-                    PathElement::new(vec![(x, y), (x + 14, y)], style)
+                    PathElement::new(vec![(x, y), (x + px(14.0, k), y)], style)
                 } else {
-                    PathElement::new(vec![(x, y), (x + 28, y)], style)
+                    PathElement::new(vec![(x, y), (x + px(28.0, k), y)], style)
                 }
             });
         }
@@ -728,11 +742,11 @@ fn draw_line_panel<DB: DrawingBackend>(
         chart
             .configure_series_labels()
             .position(emptiest_corner(&panel.series, xr, yr))
-            .margin(14)
-            .legend_area_size(36)
+            .margin(lw(14.0, k))
+            .legend_area_size(lw(36.0, k))
             .background_style(WHITE.mix(0.92))
-            .border_style(RGBColor(120, 120, 120))
-            .label_font((FONT, 22))
+            .border_style(RGBColor(120, 120, 120).stroke_width(lw(1.0, k)))
+            .label_font((FONT, fs(22.0, k)))
             .draw()
             .map_err(de)?;
     }

@@ -477,7 +477,7 @@ fn animate(scene: &RunScene, max_frames: usize) -> Result<Vec<u8>, VizError> {
                 text: 0.75,
                 legend: false,
             };
-            render::render_rgb(&fig).map_err(|m| VizError::Render(format!("animation: {m}")))
+            render::render_rgb(&fig, 1).map_err(|m| VizError::Render(format!("animation: {m}")))
         })
         .collect::<Result<Vec<_>, VizError>>()?;
     let delay = (800 / idx.len().max(1)).clamp(4, 50) as u16;

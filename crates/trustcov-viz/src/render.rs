@@ -28,8 +28,13 @@ pub fn ensure_font() {
 pub trait Figure {
     /// Size in pixels (PNG) or user units (SVG).
     fn size(&self) -> (u32, u32);
-    /// Draws the figure on `root` (already white).
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+    /// Draws the figure on `root` (already white), every length multiplied by
+    /// `scale` (1 for SVG; the supersampling factor for PNG).
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        scale: f64,
+    ) -> Result<(), String>;
 }
 
 /// Converts a plotters error to text.
@@ -37,19 +42,51 @@ pub fn de<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> Str
     e.to_string()
 }
 
-/// Renders `fig` into an RGB buffer (`w * h * 3` bytes).
-pub fn render_rgb<F: Figure>(fig: &F) -> Result<Vec<u8>, String> {
+/// Renders `fig` into an RGB buffer (`w * h * 3` bytes) at its size, drawn
+/// `supersample` times larger and averaged down (anti-aliased lines and
+/// polygon edges; 1 draws at the size directly).
+pub fn render_rgb<F: Figure>(fig: &F, supersample: u32) -> Result<Vec<u8>, String> {
     ensure_font();
     let (w, h) = fig.size();
-    let mut buf = vec![255u8; (w as usize) * (h as usize) * 3];
+    let s = supersample.max(1);
+    let (bw, bh) = (w * s, h * s);
+    let mut buf = vec![255u8; (bw as usize) * (bh as usize) * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        let root = BitMapBackend::with_buffer(&mut buf, (bw, bh)).into_drawing_area();
         root.fill(&WHITE).map_err(de)?;
-        fig.draw(&root)?;
+        fig.draw(&root, s as f64)?;
         root.present().map_err(de)?;
     }
-    Ok(buf)
+    if s == 1 {
+        return Ok(buf);
+    }
+    let (w, h, s) = (w as usize, h as usize, s as usize);
+    let bw = bw as usize;
+    let mut out = vec![0u8; w * h * 3];
+    let area = (s * s) as u32;
+    for y in 0..h {
+        for x in 0..w {
+            let mut acc = [0u32; 3];
+            for dy in 0..s {
+                let row = (y * s + dy) * bw;
+                for dx in 0..s {
+                    let i = (row + x * s + dx) * 3;
+                    acc[0] += buf[i] as u32;
+                    acc[1] += buf[i + 1] as u32;
+                    acc[2] += buf[i + 2] as u32;
+                }
+            }
+            let o = (y * w + x) * 3;
+            for c in 0..3 {
+                out[o + c] = ((acc[c] + area / 2) / area) as u8;
+            }
+        }
+    }
+    Ok(out)
 }
+
+/// The supersampling factor of saved PNG figures.
+pub const PNG_SUPERSAMPLE: u32 = 2;
 
 /// Renders `fig` as an SVG document.
 pub fn render_svg<F: Figure>(fig: &F) -> Result<String, String> {
@@ -58,7 +95,7 @@ pub fn render_svg<F: Figure>(fig: &F) -> Result<String, String> {
     {
         let root = SVGBackend::with_string(&mut svg, fig.size()).into_drawing_area();
         root.fill(&WHITE).map_err(de)?;
-        fig.draw(&root)?;
+        fig.draw(&root, 1.0)?;
         root.present().map_err(de)?;
     }
     Ok(svg)
@@ -105,7 +142,7 @@ pub fn save_figure<F: Figure>(
 ) -> Result<(Vec<PathBuf>, Vec<u8>), VizError> {
     let render_err = |m: String| VizError::Render(format!("{stem}: {m}"));
     let svg = render_svg(fig).map_err(render_err)?;
-    let rgb = render_rgb(fig).map_err(render_err)?;
+    let rgb = render_rgb(fig, PNG_SUPERSAMPLE).map_err(render_err)?;
     let png = encode_png(&rgb, fig.size()).map_err(render_err)?;
     let svg_path = dir.join(format!("{stem}.svg"));
     let png_path = dir.join(format!("{stem}.png"));
