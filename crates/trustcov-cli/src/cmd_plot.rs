@@ -50,6 +50,7 @@ pub fn execute(args: PlotArgs) -> Result<(), CliError> {
         voronoi_overlay: !args.no_voronoi,
         highlight,
         max_frames: args.max_frames,
+        ..trustcov_viz::PlotOptions::default()
     };
     let files = trustcov_viz::plot_dir(&args.dir, &options).map_err(|e| {
         if e.is_input() {

@@ -84,6 +84,10 @@ pub struct PlotOptions {
     pub highlight: Option<Vec<usize>>,
     /// Upper bound on the animation's frames (default 100).
     pub max_frames: usize,
+    /// Upper bound on the size of `animation.gif` in bytes (default 3 MB):
+    /// when the frames do not fit, every other frame is dropped (first and
+    /// last kept) until they do.
+    pub max_animation_bytes: usize,
 }
 
 impl Default for PlotOptions {
@@ -93,6 +97,7 @@ impl Default for PlotOptions {
             voronoi_overlay: true,
             highlight: None,
             max_frames: 100,
+            max_animation_bytes: 3_000_000,
         }
     }
 }
@@ -431,11 +436,11 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
     figs.push(ReportFigure { title: "w - h over time".into(), caption: format!("w_i - h_i over time, one line per robot; Theorem 1 predicts a common value (Fig. 9 right). {hl_text}"), mime: "image/png", bytes: png, files: vec!["w_minus_h.svg".into(), "w_minus_h.png".into()] });
 
     if options.animation {
-        let gif = animate(&scene, options.max_frames)?;
+        let (gif, shown) = animate(&scene, options.max_frames, options.max_animation_bytes)?;
         let path = dir.join("animation.gif");
         write_atomic(&path, &gif)?;
         written.push(path);
-        figs.push(ReportFigure { title: "Animation".into(), caption: format!("Power cells (coloured by w) and robots over the run, at most {} frames; robots labelled 1..{n}.", options.max_frames), mime: "image/gif", bytes: gif, files: vec!["animation.gif".into()] });
+        figs.push(ReportFigure { title: "Animation".into(), caption: format!("Power cells (coloured by w) and robots over the run, {shown} frames; robots labelled 1..{n}."), mime: "image/gif", bytes: gif, files: vec!["animation.gif".into()] });
     }
 
     let report = run_report(&scene, figs);
@@ -447,7 +452,12 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
 
 const RGBA_GREY: plotters::style::RGBColor = plotters::style::RGBColor(110, 110, 110);
 
-fn animate(scene: &RunScene, max_frames: usize) -> Result<Vec<u8>, VizError> {
+/// The animation GIF and its number of frames.
+fn animate(
+    scene: &RunScene,
+    max_frames: usize,
+    max_bytes: usize,
+) -> Result<(Vec<u8>, usize), VizError> {
     let frames = &scene.data.frames;
     let idx = frame_indices(frames.len(), max_frames);
     let scale = ColorScale::spanning(frames.iter().flat_map(|f| f.w.iter().copied()));
@@ -480,9 +490,23 @@ fn animate(scene: &RunScene, max_frames: usize) -> Result<Vec<u8>, VizError> {
             render::render_rgb(&fig, 1).map_err(|m| VizError::Render(format!("animation: {m}")))
         })
         .collect::<Result<Vec<_>, VizError>>()?;
-    let delay = (800 / idx.len().max(1)).clamp(4, 50) as u16;
-    animation::encode_gif(&rgb_frames, size, delay)
-        .map_err(|m| VizError::Render(format!("animation: {m}")))
+    let mut rgb_frames = rgb_frames;
+    loop {
+        // About eight seconds of animation, whatever the number of frames.
+        let delay = (800 / rgb_frames.len().max(1)).clamp(4, 50) as u16;
+        let gif = animation::encode_gif(&rgb_frames, size, delay)
+            .map_err(|m| VizError::Render(format!("animation: {m}")))?;
+        if gif.len() <= max_bytes || rgb_frames.len() <= 2 {
+            return Ok((gif, rgb_frames.len()));
+        }
+        let last = rgb_frames.len() - 1;
+        rgb_frames = rgb_frames
+            .into_iter()
+            .enumerate()
+            .filter(|(k, _)| k % 2 == 0 || *k == last)
+            .map(|(_, f)| f)
+            .collect();
+    }
 }
 
 fn scenario_description(toml_text: &str) -> Option<String> {

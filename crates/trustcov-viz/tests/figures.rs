@@ -426,3 +426,28 @@ fn a_single_robot_and_a_single_recorded_step_still_plot() {
     let lines = polyline_lengths(&svg(tmp.path(), "weights.svg"));
     assert!(!lines.is_empty());
 }
+
+#[test]
+fn animation_drops_frames_to_fit_its_size_bound() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write_run_fixture(dir, &small_spec(6, 30)).unwrap();
+    plot_run_with(dir, &opts(31)).unwrap();
+    let full = std::fs::metadata(dir.join("animation.gif")).unwrap().len() as usize;
+    let (_, _, frames_full) = decode_gif(&dir.join("animation.gif"));
+    assert_eq!(frames_full, 31);
+    let limit = full / 3;
+    let o = PlotOptions {
+        max_frames: 31,
+        max_animation_bytes: limit,
+        ..PlotOptions::default()
+    };
+    plot_run_with(dir, &o).unwrap();
+    let size = std::fs::metadata(dir.join("animation.gif")).unwrap().len() as usize;
+    let (_, _, frames) = decode_gif(&dir.join("animation.gif"));
+    assert!(
+        size <= limit || frames == 2,
+        "{size} bytes > {limit} with {frames} frames"
+    );
+    assert!(frames < frames_full);
+}
