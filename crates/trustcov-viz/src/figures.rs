@@ -225,6 +225,12 @@ impl ConfigurationFigure<'_> {
         panel: &Panel,
         k: f64,
     ) -> Result<(), String> {
+        // Smaller markers and thinner edges for large swarms.
+        let crowd = match panel.p.len() {
+            0..=40 => 1.0,
+            41..=150 => 0.7,
+            _ => 0.45,
+        };
         let title_h = fs(48.0, k);
         let (title_area, area) = area.split_vertically(title_h);
         let (tw, _) = title_area.dim_in_pixel();
@@ -301,7 +307,7 @@ impl ConfigurationFigure<'_> {
                     }),
             )
             .map_err(de)?;
-        let edge = BLACK.stroke_width(lw(2.0, k));
+        let edge = BLACK.stroke_width(lw(2.0 * crowd, k));
         chart
             .draw_series(
                 panel
@@ -347,7 +353,7 @@ impl ConfigurationFigure<'_> {
                 )
                 .map_err(de)?;
         }
-        let cross = px(7.0, k);
+        let cross = px(7.0 * crowd, k);
         chart
             .draw_series(
                 panel
@@ -357,19 +363,29 @@ impl ConfigurationFigure<'_> {
                     .map(|c| Cross::new((c.x, c.y), cross, CENTROID.stroke_width(lw(3.0, k)))),
             )
             .map_err(de)?;
-        let r = px(6.0, k);
-        let label_font = (FONT, fs(20.0, k)).into_font().color(&BLACK);
+        let r = px(6.0 * crowd, k);
         chart
-            .draw_series(panel.p.iter().enumerate().map(|(i, p)| {
-                EmptyElement::at((p.x, p.y))
-                    + Circle::new((0, 0), r, BLACK.filled())
-                    + Text::new(
-                        format!("{}", i + 1),
-                        (r + 2, -3 * r - 4),
-                        label_font.clone(),
-                    )
-            }))
+            .draw_series(
+                panel
+                    .p
+                    .iter()
+                    .map(|p| Circle::new((p.x, p.y), r, BLACK.filled())),
+            )
             .map_err(de)?;
+        // Index labels while they stay legible.
+        if panel.p.len() <= 60 {
+            let label_font = (FONT, fs(20.0, k)).into_font().color(&BLACK);
+            chart
+                .draw_series(panel.p.iter().enumerate().map(|(i, p)| {
+                    EmptyElement::at((p.x, p.y))
+                        + Text::new(
+                            format!("{}", i + 1),
+                            (r + px(2.0, k), -3 * r - px(4.0, k)),
+                            label_font.clone(),
+                        )
+                }))
+                .map_err(de)?;
+        }
         Ok(())
     }
 

@@ -268,16 +268,17 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
     let last = scene.data.frames.len() - 1;
     let panels = vec![
         scene.snapshot_panel(
-            format!("initial, t = {} s", fmt_short(s.initial.t)),
+            format!("initial, t = {} s", figures::tick(&s.initial.t)),
             &s.initial,
             false,
             None,
         ),
         scene.snapshot_panel(
-            format!("final, t = {} s", fmt_short(s.final_state.t)),
+            format!("final, t = {} s", figures::tick(&s.final_state.t)),
             &s.final_state,
             options.voronoi_overlay,
-            Some(scene.trails(last, 600)),
+            // Trajectories while they stay legible.
+            (n <= 60).then(|| scene.trails(last, 600)),
         ),
     ];
     let scale = ColorScale::spanning(s.initial.w.iter().chain(&s.final_state.w).copied());
@@ -293,9 +294,12 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
     let (files, png) = save_figure(&fig, dir, "configuration")?;
     written.extend(files);
     let mut cap = format!(
-        "Initial (left) and final (right) configurations, law '{}'. Power cells W_i (eq. 1) are coloured by trust weight w_i; robots are labelled 1..{n} (robot index + 1, as in the paper); red crosses are the cell centroids C_Wi; grey lines on the right are the trajectories.",
+        "Initial (left) and final (right) configurations, law '{}'. Power cells W_i (eq. 1) are coloured by trust weight w_i; robots are labelled 1..{n} (robot index + 1, as in the paper); red crosses are the cell centroids C_Wi.",
         s.law
     );
+    if n <= 60 {
+        cap.push_str(" Grey lines on the right are the trajectories (circles: start).");
+    }
     if options.voronoi_overlay {
         cap.push_str(" Dashed red: the ordinary Voronoi cells of the final positions (equal weights), as in Fig. 1.");
     }
@@ -350,7 +354,8 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
     figs.push(ReportFigure { title: "Cost over time".into(), caption: "The cost W of eq. 4 (with the trust weights), the sensing cost S (eq. 4 with the true health h in place of w) and H of eq. 2 on the ordinary Voronoi cells, over time (Figs. 5, 7, 9 left).".into(), mime: "image/png", bytes: png, files: vec!["cost.svg".into(), "cost.png".into()] });
 
     // Weights and w - h over time.
-    let frames = thin(&scene.data.frames, 1500);
+    // At most ~200k points over all lines (1500 per line for small swarms).
+    let frames = thin(&scene.data.frames, (200_000 / n.max(1)).clamp(100, 1500));
     let equal_health = s
         .initial
         .h
@@ -476,7 +481,7 @@ fn animate(
                 centroid: f.centroid.clone(),
                 cells: power_cells(&f.p, &f.w, &scene.data.environment),
                 voronoi: None,
-                trails: Some(scene.trails(k, 200)),
+                trails: (scene.data.summary.n <= 60).then(|| scene.trails(k, 200)),
             };
             let fig = ConfigurationFigure {
                 env: &scene.data.environment,
@@ -654,7 +659,7 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
                 format!("{kind} (law '{}'), final", law_of(k)),
                 &sc.data.summary.final_state,
                 false,
-                Some(sc.trails(last, 600)),
+                (sc.data.summary.n <= 60).then(|| sc.trails(last, 600)),
             )
         })
         .collect();
