@@ -18,6 +18,8 @@
 //! adaptive final configurations, Figs. 4, 6), `compare_cost.{svg,png}` and
 //! `report.html`, besides each run folder's own figures.
 
+#![warn(missing_docs)]
+
 mod animation;
 mod colormap;
 mod data;
