@@ -680,24 +680,37 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
     figs.push(ReportFigure { title: "Final configurations: fixed vs adaptive".into(), caption: "Final configurations without (left) and with (right) adaptive trust weights (Figs. 4, 6); cells coloured by w on a common scale, robots labelled 1-based, red crosses the centroids, grey lines the trajectories.".into(), mime: "image/png", bytes: png, files: vec!["compare_configuration.svg".into(), "compare_configuration.png".into()] });
 
     let series_of = |f: &dyn Fn(&trustcov::simulation::records::MetricsRow) -> f64| -> Vec<Series> {
-        scenes
+        let mut series: Vec<(bool, Series)> = scenes
             .iter()
             .enumerate()
             .map(|(k, sc)| {
                 let m = thin(&sc.data.metrics, 2000);
-                Series {
-                    label: Some(format!("law '{}'", law_of(k))),
-                    points: m.iter().map(|r| (r.t, f(r))).collect(),
-                    color: if k == 0 {
-                        figures::BLUE
-                    } else {
-                        figures::PALETTE[(k - 1) % figures::PALETTE.len()]
+                // The oracle is the reference: a wide, light line drawn
+                // first, so that a law that matches it stays visible on top.
+                let oracle = law_of(k) == "oracle";
+                let color = if k == 0 {
+                    figures::BLUE
+                } else {
+                    figures::PALETTE[(k - 1) % figures::PALETTE.len()]
+                };
+                (
+                    !oracle,
+                    Series {
+                        label: Some(format!("law '{}'", law_of(k))),
+                        points: m.iter().map(|r| (r.t, f(r))).collect(),
+                        color: if oracle {
+                            colormap::lighten(color, 0.45)
+                        } else {
+                            color
+                        },
+                        width: if oracle { 7 } else { 3 },
+                        dashed: false,
                     },
-                    width: 3,
-                    dashed: false,
-                }
+                )
             })
-            .collect()
+            .collect();
+        series.sort_by_key(|(on_top, _)| *on_top);
+        series.into_iter().map(|(_, s)| s).collect()
     };
     let t_end = scenes
         .iter()
@@ -728,7 +741,7 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
     };
     let (files, png) = save_figure(&cost, dir, "compare_cost")?;
     written.extend(files);
-    figs.push(ReportFigure { title: "Costs per law".into(), caption: "The sensing cost S, measured with the robots' true health, over time, one line per trust law: the whole run (left) and its second half, zoomed (right). Each law's own cost W is in its report.".into(), mime: "image/png", bytes: png, files: vec!["compare_cost.svg".into(), "compare_cost.png".into()] });
+    figs.push(ReportFigure { title: "Costs per law".into(), caption: "The sensing cost S, measured with the robots' true health, over time, one line per trust law (the oracle, which knows the health, wide and light beneath the others): the whole run (left) and its second half, zoomed (right). Each law's own cost W is in its report.".into(), mime: "image/png", bytes: png, files: vec!["compare_cost.svg".into(), "compare_cost.png".into()] });
 
     let table = Table {
         header: [
