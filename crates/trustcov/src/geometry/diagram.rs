@@ -4,6 +4,7 @@
 use rayon::prelude::*;
 
 use super::power_cell::CellClipper;
+use super::spatial_index::distance_to_open_sides;
 use super::{ConvexPolygon, PowerCell, Site, SiteGrid, Vec2};
 
 /// The number of sites from which [`power_diagram`] computes cells on
@@ -89,11 +90,14 @@ pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(),
 /// number of threads.
 ///
 /// Candidates for cell i come from a [`SiteGrid`], ring by ring outwards.
-/// The search stops by this rule: if `R` is the largest distance from `p_i` to
-/// a vertex of the current cell and `w_max` the largest weight, a site at
-/// distance `d` can cut the cell only if `2 d R > d^2 + w_i - w_max`, that is
-/// `d < R + sqrt(R^2 + w_max - w_i)`; once every site nearer than that bound
-/// has been clipped, the cell is final. With weights small next to the squared
+/// The search stops by this rule: a site j can cut the cell only if some
+/// vertex v of the current cell is nearer to it in power distance,
+/// `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i`; every site not yet seen lies
+/// beyond the square of rings searched so far, at least `D_v` (v's distance
+/// to that square's open sides) from v, with `w_j <= w_max`; so once
+/// `D_v^2 - w_max >= |v - p_i|^2 - w_i` holds at every vertex, the cell is
+/// final. (It implies the coarser rule `d < R + sqrt(R^2 + w_max - w_i)`
+/// for a site at distance d, R being the cell's largest vertex distance.) With weights small next to the squared
 /// spacing of the sites, each cell needs O(1) candidates and the diagram costs
 /// O(n) after an O(n) bucketing.
 ///
@@ -214,8 +218,11 @@ impl Search<'_> {
         clipper.clip(j, other)
     }
 
-    /// The stopping rule: every site outside rings `0..=ring` is at least
-    /// `grid.distance_beyond(..)` away, and none that far can cut.
+    /// The stopping rule: a site j cuts the cell only if some vertex v has
+    /// `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i`. Every site outside rings
+    /// `0..=ring` is at least `D_v = grid.distance_beyond(v, ..)` from v and
+    /// has `w_j <= w_max`, so none can cut once every vertex satisfies
+    /// `D_v^2 - w_max >= |v - p_i|^2 - w_i`.
     fn search_is_complete(
         &self,
         clipper: &CellClipper<'_>,
@@ -223,13 +230,12 @@ impl Search<'_> {
         bucket: (usize, usize),
         ring: usize,
     ) -> bool {
-        let radius = clipper.radius();
-        let slack = radius * radius + self.max_weight - site.weight;
-        if slack < 0.0 {
-            return true;
-        }
-        let reach = radius + slack.sqrt();
-        self.grid.distance_beyond(site.position, bucket, ring) >= reach
+        let slack = self.max_weight - site.weight;
+        let square = self.grid.ring_square(bucket, ring);
+        clipper.vertices().all(|v| {
+            let reach = distance_to_open_sides(site.position + v, &square);
+            reach * reach >= v.norm_squared() + slack
+        })
     }
 }
 

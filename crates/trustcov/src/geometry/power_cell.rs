@@ -171,9 +171,9 @@ impl<'a> CellClipper<'a> {
         self.polygon.len() < 3
     }
 
-    /// The largest distance R from the site to a vertex of the current cell.
-    pub(crate) fn radius(&self) -> f64 {
-        self.radius
+    /// The vertices of the current cell, relative to the site.
+    pub(crate) fn vertices(&self) -> impl Iterator<Item = Vec2> + '_ {
+        self.polygon.iter().map(|&(v, _)| v)
     }
 
     /// False when a site at `distance` with weight `weight` provably cannot
@@ -248,6 +248,12 @@ impl<'a> CellClipper<'a> {
             return cell;
         }
         let m = self.polygon.len();
+        let shared = self
+            .polygon
+            .iter()
+            .filter(|(_, label)| matches!(label, EdgeLabel::Site(_)))
+            .count();
+        cell.neighbors.reserve_exact(shared);
         for k in 0..m {
             if let EdgeLabel::Site(j) = self.polygon[k].1 {
                 let start = self.polygon[k].0;

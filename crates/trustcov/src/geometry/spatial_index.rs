@@ -152,31 +152,50 @@ impl SiteGrid {
         }
     }
 
-    /// A lower bound on the distance from `p`, which lies in `bucket`, to any
-    /// site outside rings `0..=ring`: the distance from `p` to the nearest side
-    /// of the square those rings cover that still has buckets beyond it
-    /// (infinite when the rings cover the whole grid).
-    pub fn distance_beyond(&self, p: Vec2, bucket: (usize, usize), ring: usize) -> f64 {
+    /// The square covered by rings `0..=ring` around `bucket`, as the
+    /// coordinates of its sides `[left, right, bottom, top]`; a side with no
+    /// bucket beyond it (the grid ends there) is `None`. Every site outside
+    /// those rings lies beyond one of the open sides.
+    pub fn ring_square(&self, bucket: (usize, usize), ring: usize) -> [Option<f64>; 4] {
         let s = self.bucket_size;
-        let mut bound = f64::INFINITY;
-        if bucket.0 > ring {
-            let left = self.origin.x + (bucket.0 - ring) as f64 * s;
-            bound = bound.min(p.x - left);
-        }
-        if bucket.0 + ring + 1 < self.columns {
-            let right = self.origin.x + (bucket.0 + ring + 1) as f64 * s;
-            bound = bound.min(right - p.x);
-        }
-        if bucket.1 > ring {
-            let bottom = self.origin.y + (bucket.1 - ring) as f64 * s;
-            bound = bound.min(p.y - bottom);
-        }
-        if bucket.1 + ring + 1 < self.rows {
-            let top = self.origin.y + (bucket.1 + ring + 1) as f64 * s;
-            bound = bound.min(top - p.y);
-        }
-        bound.max(0.0)
+        let (cx, cy) = bucket;
+        [
+            (cx > ring).then(|| self.origin.x + (cx - ring) as f64 * s),
+            (cx + ring + 1 < self.columns).then(|| self.origin.x + (cx + ring + 1) as f64 * s),
+            (cy > ring).then(|| self.origin.y + (cy - ring) as f64 * s),
+            (cy + ring + 1 < self.rows).then(|| self.origin.y + (cy + ring + 1) as f64 * s),
+        ]
     }
+
+    /// A lower bound on the distance from `q` to any site outside rings
+    /// `0..=ring` around `bucket`: the distance from `q` to the nearest open
+    /// side of [`ring_square`](Self::ring_square) (0 when `q` lies beyond it,
+    /// infinite when the rings cover the whole grid).
+    pub fn distance_beyond(&self, q: Vec2, bucket: (usize, usize), ring: usize) -> f64 {
+        distance_to_open_sides(q, &self.ring_square(bucket, ring))
+    }
+}
+
+/// The distance from `q` to the nearest open side of a square given as
+/// `[left, right, bottom, top]` (see [`SiteGrid::ring_square`]): 0 when `q`
+/// lies beyond one, infinite when no side is open.
+#[inline]
+pub(crate) fn distance_to_open_sides(q: Vec2, square: &[Option<f64>; 4]) -> f64 {
+    let [left, right, bottom, top] = *square;
+    let mut bound = f64::INFINITY;
+    if let Some(x) = left {
+        bound = bound.min(q.x - x);
+    }
+    if let Some(x) = right {
+        bound = bound.min(x - q.x);
+    }
+    if let Some(y) = bottom {
+        bound = bound.min(q.y - y);
+    }
+    if let Some(y) = top {
+        bound = bound.min(y - q.y);
+    }
+    bound.max(0.0)
 }
 
 #[cfg(test)]
