@@ -23,21 +23,9 @@ pub struct RunArgs {
     /// Trust law: point (eq. 14), boundary (eq. 9), fixed or oracle.
     #[arg(long)]
     pub law: Option<TrustLaw>,
-    /// End time, seconds.
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    pub t_end: Option<f64>,
-    /// Time step, seconds.
-    #[arg(long, value_name = "DT", allow_hyphen_values = true)]
-    pub dt: Option<f64>,
-    /// Seed of the random initial placement.
-    #[arg(long, value_name = "S")]
-    pub seed: Option<u64>,
-    /// No progress bar and no summary.
-    #[arg(long)]
-    pub quiet: bool,
-    /// Do not draw the figures.
-    #[arg(long)]
-    pub no_plots: bool,
+    /// Options shared with `compare`.
+    #[command(flatten)]
+    pub options: RunOptions,
 }
 
 /// Arguments of `trustcov compare`.
@@ -49,6 +37,14 @@ pub struct CompareArgs {
     /// (`point/`, `fixed/`, `oracle/`) and `compare.json`.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Options shared with `run`.
+    #[command(flatten)]
+    pub options: RunOptions,
+}
+
+/// The options `run` and `compare` share.
+#[derive(clap::Args, Debug)]
+pub struct RunOptions {
     /// End time, seconds.
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub t_end: Option<f64>,
@@ -58,7 +54,7 @@ pub struct CompareArgs {
     /// Seed of the random initial placement.
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
-    /// No progress bar and no table on the terminal.
+    /// No progress bar and no summary on the terminal.
     #[arg(long)]
     pub quiet: bool,
     /// Do not draw the figures.
@@ -150,6 +146,15 @@ fn print_summary(s: &Summary, dir: &Path) {
         if m.converged { "yes" } else { "no" }
     );
     println!("  outputs       {}", dir.display());
+    print_report_line(dir, "  report        ");
+}
+
+/// Points at the HTML report when the run drew one.
+fn print_report_line(dir: &Path, label: &str) {
+    let report = dir.join("report.html");
+    if report.exists() {
+        println!("{label}{} (open it in a browser)", report.display());
+    }
 }
 
 /// Runs `trustcov run`.
@@ -158,24 +163,28 @@ pub fn execute_run(args: RunArgs) -> Result<(), CliError> {
         &args.scenario,
         &Overrides {
             law: args.law,
-            t_end: args.t_end,
-            dt: args.dt,
-            seed: args.seed,
+            t_end: args.options.t_end,
+            dt: args.options.dt,
+            seed: args.options.seed,
         },
     )?;
     let setup = scenario.prepare().map_err(input)?;
     let dir = args.out.unwrap_or_else(|| default_out_dir(&scenario.name));
-    let bar = progress_bar(setup.steps, args.quiet, setup.simulator.control.law.name());
+    let bar = progress_bar(
+        setup.steps,
+        args.options.quiet,
+        setup.simulator.control.law.name(),
+    );
     let out = run(&setup, &mut |step, _| bar.set_position(step));
     bar.finish_and_clear();
     write_atomically(&dir, |tmp| -> Result<(), CliError> {
         write_run_files(tmp, &out)?;
-        if !args.no_plots {
+        if !args.options.no_plots {
             plot_warning("run", trustcov_viz::plot_run(tmp));
         }
         Ok(())
     })?;
-    if !args.quiet {
+    if !args.options.quiet {
         print_summary(&out.summary, &dir);
     }
     Ok(())
@@ -187,9 +196,9 @@ pub fn execute_compare(args: CompareArgs) -> Result<(), CliError> {
         &args.scenario,
         &Overrides {
             law: None,
-            t_end: args.t_end,
-            dt: args.dt,
-            seed: args.seed,
+            t_end: args.options.t_end,
+            dt: args.options.dt,
+            seed: args.options.seed,
         },
     )?;
     // Validate every law's setup before running any of them.
@@ -208,7 +217,7 @@ pub fn execute_compare(args: CompareArgs) -> Result<(), CliError> {
     let total = scenario.prepare().map_err(input)?.steps;
     let bars: Vec<ProgressBar> = COMPARE_LAWS
         .iter()
-        .map(|l| progress_bar(total, args.quiet, l.name()))
+        .map(|l| progress_bar(total, args.options.quiet, l.name()))
         .collect();
     let result = compare(&scenario, &COMPARE_LAWS, &mut |k, step, _| {
         bars[k].set_position(step);
@@ -227,12 +236,12 @@ pub fn execute_compare(args: CompareArgs) -> Result<(), CliError> {
             write_run_files(&sub, out)?;
         }
         write_compare_file(tmp, &result.summary)?;
-        if !args.no_plots {
+        if !args.options.no_plots {
             plot_warning("comparison", trustcov_viz::plot_compare(tmp));
         }
         Ok(())
     })?;
-    if !args.quiet {
+    if !args.options.quiet {
         println!(
             "{} compared under {} laws:",
             result.summary.scenario,
@@ -249,6 +258,7 @@ pub fn execute_compare(args: CompareArgs) -> Result<(), CliError> {
             );
         }
         println!("  outputs   {}", dir.display());
+        print_report_line(&dir, "  report    ");
     }
     Ok(())
 }

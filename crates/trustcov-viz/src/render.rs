@@ -117,19 +117,9 @@ pub fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, String> {
 /// Writes `bytes` to `path` through a temporary file in the same folder and a
 /// rename, so that a reader never sees half a file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), VizError> {
-    let out_err = |e: std::io::Error| VizError::Output {
+    trustcov::io::write_atomically(path, bytes).map_err(|e| VizError::Output {
         path: path.to_path_buf(),
         message: e.to_string(),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
-    std::fs::write(&tmp, bytes).map_err(out_err)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        out_err(e)
     })
 }
 

@@ -2,7 +2,7 @@
 //! reference to compare the exact integrals against.
 
 use super::{Density, Moments};
-use crate::geometry::{ConvexPolygon, Site, Vec2};
+use crate::geometry::{bounding_box, ConvexPolygon, Site, Vec2};
 
 /// True when `q` is in the closed convex polygon `vertices` (counter-clockwise).
 fn inside(vertices: &[Vec2], q: Vec2) -> bool {
@@ -12,18 +12,6 @@ fn inside(vertices: &[Vec2], q: Vec2) -> bool {
         let b = vertices[(k + 1) % n];
         (b - a).cross(q - a) >= 0.0
     })
-}
-
-fn bbox(vertices: &[Vec2]) -> (Vec2, Vec2) {
-    let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
-    let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
-    for v in vertices {
-        lo.x = lo.x.min(v.x);
-        lo.y = lo.y.min(v.y);
-        hi.x = hi.x.max(v.x);
-        hi.y = hi.y.max(v.y);
-    }
-    (lo, hi)
 }
 
 /// The pixel-centre points of an `n x n` grid over the box `[lo, hi]` and the
@@ -47,7 +35,7 @@ pub fn riemann_moments(
     if vertices.len() < 3 || n == 0 {
         return Moments::ZERO;
     }
-    let (lo, hi) = bbox(vertices);
+    let (lo, hi) = bounding_box(vertices);
     let da = (hi.x - lo.x) * (hi.y - lo.y) / (n * n) as f64;
     let mut total = Moments::ZERO;
     for j in 0..n {

@@ -10,7 +10,7 @@ mod vec2;
 
 pub use clip::{clip_convex, EdgeLabel, HalfPlane};
 pub use diagram::{power_diagram, validate_sites, PowerDiagram, SiteError};
-pub use polygon::{polygon_signed_area, ConvexPolygon};
+pub use polygon::{bounding_box, polygon_signed_area, ConvexPolygon};
 pub use power_cell::{power_cell, NeighborEdge, PowerCell, Site};
 pub use spatial_index::SiteGrid;
 pub use vec2::Vec2;

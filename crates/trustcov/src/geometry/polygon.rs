@@ -31,7 +31,7 @@ impl ConvexPolygon {
             return Err(GeometryError::NonFiniteVertex(k));
         }
         let signed_area = polygon_signed_area(&vertices);
-        let (lo, hi) = bounds(&vertices);
+        let (lo, hi) = bounding_box(&vertices);
         let scale = (hi - lo).norm();
         if scale == 0.0 || signed_area.abs() <= 1e-14 * scale * scale {
             return Err(GeometryError::Degenerate);
@@ -94,7 +94,7 @@ impl ConvexPolygon {
 
     /// Lower-left and upper-right corners of the bounding box.
     pub fn bounding_box(&self) -> (Vec2, Vec2) {
-        bounds(&self.vertices)
+        bounding_box(&self.vertices)
     }
 
     /// The length of the bounding box's diagonal: the length scale used for
@@ -131,10 +131,12 @@ pub fn polygon_signed_area(vertices: &[Vec2]) -> f64 {
     0.5 * twice
 }
 
-fn bounds(vertices: &[Vec2]) -> (Vec2, Vec2) {
+/// Lower-left and upper-right corners of the bounding box of `points`
+/// (infinite corners for no points).
+pub fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
     let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
     let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
-    for v in vertices {
+    for v in points {
         lo.x = lo.x.min(v.x);
         lo.y = lo.y.min(v.y);
         hi.x = hi.x.max(v.x);

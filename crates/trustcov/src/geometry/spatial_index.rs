@@ -2,7 +2,7 @@
 //! site so that candidates come nearest-first with a distance bound for all
 //! that have not come yet.
 
-use super::Vec2;
+use super::{bounding_box, Vec2};
 
 /// Sites bucketed on a uniform grid of square buckets (about one site per
 /// bucket), stored in compressed rows: the sites of bucket `b` are
@@ -24,16 +24,11 @@ impl SiteGrid {
     /// Buckets `positions` (finite coordinates) in O(n).
     pub fn new(positions: &[Vec2]) -> Self {
         let n = positions.len().max(1);
-        let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
-        let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
-        for p in positions {
-            lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
-            hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
-        }
-        if positions.is_empty() {
-            lo = Vec2::ZERO;
-            hi = Vec2::ZERO;
-        }
+        let (lo, hi) = if positions.is_empty() {
+            (Vec2::ZERO, Vec2::ZERO)
+        } else {
+            bounding_box(positions)
+        };
         let (width, height) = (hi.x - lo.x, hi.y - lo.y);
         let longest = width.max(height);
         let bucket_size = if longest > 0.0 {
