@@ -373,7 +373,7 @@ impl ConfigurationFigure<'_> {
             )
             .map_err(de)?;
         // Index labels while they stay legible.
-        if panel.p.len() <= 60 {
+        if panel.p.len() <= crate::MAX_DETAILED_ROBOTS {
             let label_font = (FONT, fs(20.0, k)).into_font().color(&BLACK);
             chart
                 .draw_series(panel.p.iter().enumerate().map(|(i, p)| {

@@ -72,6 +72,10 @@ impl VizError {
     }
 }
 
+/// Beyond this many robots the configuration figures drop what would clutter
+/// them: index labels, trajectories and the ordinary-Voronoi overlay.
+pub const MAX_DETAILED_ROBOTS: usize = 60;
+
 /// Options of the figures.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlotOptions {
@@ -278,9 +282,9 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
         scene.snapshot_panel(
             format!("final, t = {} s", figures::tick(&s.final_state.t)),
             &s.final_state,
-            options.voronoi_overlay,
+            options.voronoi_overlay && n <= MAX_DETAILED_ROBOTS,
             // Trajectories while they stay legible.
-            (n <= 60).then(|| scene.trails(last, 600)),
+            (n <= MAX_DETAILED_ROBOTS).then(|| scene.trails(last, 600)),
         ),
     ];
     let scale = ColorScale::spanning(s.initial.w.iter().chain(&s.final_state.w).copied());
@@ -299,10 +303,10 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
         "Initial (left) and final (right) configurations, law '{}'. Power cells W_i (eq. 1) are coloured by trust weight w_i; robots are labelled 1..{n} (robot index + 1, as in the paper); red crosses are the cell centroids C_Wi.",
         s.law
     );
-    if n <= 60 {
+    if n <= MAX_DETAILED_ROBOTS {
         cap.push_str(" Grey lines on the right are the trajectories (circles: start).");
     }
-    if options.voronoi_overlay {
+    if options.voronoi_overlay && n <= MAX_DETAILED_ROBOTS {
         cap.push_str(" Dashed red: the ordinary Voronoi cells of the final positions (equal weights), as in Fig. 1.");
     }
     if scene.density.is_some() {
@@ -483,7 +487,7 @@ fn animate(
                 centroid: f.centroid.clone(),
                 cells: power_cells(&f.p, &f.w, &scene.data.environment),
                 voronoi: None,
-                trails: (scene.data.summary.n <= 60).then(|| scene.trails(k, 200)),
+                trails: (scene.data.summary.n <= MAX_DETAILED_ROBOTS).then(|| scene.trails(k, 200)),
             };
             let fig = ConfigurationFigure {
                 env: &scene.data.environment,
@@ -661,7 +665,7 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
                 format!("{kind} (law '{}'), final", law_of(k)),
                 &sc.data.summary.final_state,
                 false,
-                (sc.data.summary.n <= 60).then(|| sc.trails(last, 600)),
+                (sc.data.summary.n <= MAX_DETAILED_ROBOTS).then(|| sc.trails(last, 600)),
             )
         })
         .collect();
