@@ -10,6 +10,13 @@ mod error;
 use clap::{Parser, Subcommand};
 use error::CliError;
 
+// Every simulation step allocates one vertex list and one neighbour list per
+// cell on rayon's threads and frees the previous step's; mimalloc's
+// thread-local heaps make that ~15% faster than the system allocator for
+// large swarms (docs/performance.md).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Multi-robot sensor coverage with adaptive inter-robot trust.
 #[derive(Parser, Debug)]
 #[command(name = "trustcov", version, about, long_about = None)]

@@ -6,6 +6,11 @@
 //! `cargo bench -p trustcov --bench pipeline`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+
+// The allocator the `trustcov` binary uses (docs/performance.md has the
+// figures with the system allocator too).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;

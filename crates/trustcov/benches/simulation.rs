@@ -6,6 +6,10 @@
 //! short measurement).
 
 use criterion::{criterion_group, criterion_main, Criterion};
+
+// The allocator the `trustcov` binary uses.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use std::time::Duration;
 use trustcov::simulation::{run, Scenario};
 
