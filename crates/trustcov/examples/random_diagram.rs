@@ -2,6 +2,8 @@
 //! statistics of its cells and the time per diagram.
 //!
 //! `cargo run --release -p trustcov --example random_diagram -- 100000 10`
+//! (a third argument `clustered` puts 90% of the sites in a small Gaussian
+//! blob; a fourth, `unweighted`, makes every weight 0).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -14,14 +16,26 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(100_000);
     let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5);
+    let clustered = args.next().as_deref() == Some("clustered");
+    let unweighted = args.next().as_deref() == Some("unweighted");
     let q = ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).expect("unit square");
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let sites: Vec<Site> = (0..n)
-        .map(|_| {
-            Site::new(
-                Vec2::new(rng.gen(), rng.gen()),
-                rng.gen::<f64>() * 0.5 / n as f64,
-            )
+        .map(|k| {
+            let position = if clustered && k % 10 != 0 {
+                // Box-Muller around (0.3, 0.6), sigma 0.02, clamped into Q.
+                let (u, v): (f64, f64) = (rng.gen::<f64>().max(1e-300), rng.gen());
+                let r = 0.02 * (-2.0 * u.ln()).sqrt();
+                let a = std::f64::consts::TAU * v;
+                Vec2::new(
+                    (0.3 + r * a.cos()).clamp(0.0, 1.0),
+                    (0.6 + r * a.sin()).clamp(0.0, 1.0),
+                )
+            } else {
+                Vec2::new(rng.gen(), rng.gen())
+            };
+            let weight = rng.gen::<f64>() * 0.5 / n as f64;
+            Site::new(position, if unweighted { 0.0 } else { weight })
         })
         .collect();
     let density = Uniform::default();
