@@ -2,7 +2,8 @@
 //! of points to the site of least power distance, the area of Q, the symmetry
 //! of the neighbour relation, invariance under a common weight offset, the
 //! per-cell function with every site as candidate (which checks the spatial
-//! index and its stopping rule), and cases worked out by hand.
+//! index and its stopping rule, for spread-out and clustered sites), and cases
+//! worked out by hand.
 
 use proptest::prelude::*;
 use trustcov::geometry::{power_cell, power_diagram, PowerCell, PowerDiagram, Site};
@@ -226,6 +227,36 @@ proptest! {
                 same_polygon(&cell.vertices, &brute.vertices, 1e-9),
                 "cell {} differs from brute force:\n{:?}\n{:?}", i, cell.vertices, brute.vertices
             );
+        }
+    }
+
+    #[test]
+    fn indexed_search_gives_the_brute_force_cells_for_clustered_sites(
+        cluster in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64), 20..150),
+        centre in (1.0..9.0f64, 1.0..9.0f64),
+        spread in prop_oneof![Just(0.0), Just(0.01), Just(1.0)],
+    ) {
+        // Most sites in a blob of radius ~0.05 at `centre`, a few spread over
+        // Q, weights up to `spread`: the hard case for the index's bounds.
+        let q = unit_box(10.0);
+        let sites: Vec<Site> = cluster
+            .iter()
+            .enumerate()
+            .map(|(k, &(a, b, w))| {
+                let position = if k % 8 == 0 {
+                    Vec2::new(10.0 * a, 10.0 * b)
+                } else {
+                    let angle = std::f64::consts::TAU * b;
+                    Vec2::new(centre.0 + 0.05 * a * angle.cos(), centre.1 + 0.05 * a * angle.sin())
+                };
+                Site::new(position, w * spread)
+            })
+            .collect();
+        let diagram = power_diagram(&sites, &q);
+        check_diagram(&sites, &q, &diagram);
+        for (i, cell) in diagram.cells.iter().enumerate() {
+            let brute = brute_force_cell(i, &sites, &q);
+            prop_assert!(same_polygon(&cell.vertices, &brute.vertices, 1e-9), "cell {}", i);
         }
     }
 

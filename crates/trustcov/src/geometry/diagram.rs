@@ -4,8 +4,7 @@
 use rayon::prelude::*;
 
 use super::power_cell::CellClipper;
-use super::spatial_index::distance_to_open_sides;
-use super::{ConvexPolygon, PowerCell, Site, SiteGrid, Vec2};
+use super::{ConvexPolygon, PowerCell, Site, SiteTree, Vec2};
 
 /// The number of sites from which [`power_diagram`] computes cells on
 /// several threads.
@@ -89,17 +88,20 @@ pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(),
 /// cell per site in parallel (rayon); the result does not depend on the
 /// number of threads.
 ///
-/// Candidates for cell i come from a [`SiteGrid`], ring by ring outwards.
-/// The search stops by this rule: a site j can cut the cell only if some
-/// vertex v of the current cell is nearer to it in power distance,
-/// `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i`; every site not yet seen lies
-/// beyond the square of rings searched so far, at least `D_v` (v's distance
-/// to that square's open sides) from v, with `w_j <= w_max`; so once
-/// `D_v^2 - w_max >= |v - p_i|^2 - w_i` holds at every vertex, the cell is
-/// final. (It implies the coarser rule `d < R + sqrt(R^2 + w_max - w_i)`
-/// for a site at distance d, R being the cell's largest vertex distance.) With weights small next to the squared
-/// spacing of the sites, each cell needs O(1) candidates and the diagram costs
-/// O(n) after an O(n) bucketing.
+/// Candidates for cell i come from a [`SiteTree`], a k-d tree whose nodes
+/// know the bounding box of their sites and their largest weight. The cell is
+/// first clipped by the sites of the smallest tree node around `p_i` holding
+/// at least 16 sites, nearest first; then the tree is searched from the root,
+/// nearer child first, and a node is skipped by this rule: a site j cuts the
+/// cell only if some vertex v of the current cell is nearer to it in power
+/// distance, `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i`; every site of the node
+/// is at least `dist(v, box)` from v and has `w_j <= w_max(node)`, so if
+/// `dist(v, box)^2 - w_max(node) >= |v - p_i|^2 - w_i` at every vertex, none
+/// of them can cut. (A coarser form, `dist(p_i, box) >= R + sqrt(R^2 +
+/// w_max(node) - w_i)` with R the cell's largest vertex distance, is tried
+/// first.) Since the bounds are per node, the search stays local for
+/// clustered sites and for weights that vary from place to place: each cell
+/// visits O(log n) nodes and the diagram costs O(n log n).
 ///
 /// Shared edges shorter than the clipping tolerance (`1e-12` times the
 /// diameter of Q) are dropped, and an edge that only one of its two cells
@@ -108,35 +110,33 @@ pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(),
 /// Sites are expected to be finite (see [`validate_sites`]); non-finite input
 /// gives meaningless cells but never a panic.
 pub fn power_diagram(sites: &[Site], environment: &ConvexPolygon) -> PowerDiagram {
-    let positions: Vec<Vec2> = sites.iter().map(|s| s.position).collect();
-    let grid = SiteGrid::new(&positions);
-    // Sites copied in bucket order, so that a ring's sites sit together in
-    // memory; cells are computed in that order too and put back in place.
-    let ordered: Vec<(usize, Site)> = (0..grid.len())
-        .map(|slot| {
-            let i = grid.site_at(slot);
-            (i, sites[i])
-        })
-        .collect();
-    let max_weight = sites
-        .iter()
-        .map(|s| s.weight)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let tree = SiteTree::new(sites);
     let search = Search {
-        grid: &grid,
-        ordered: &ordered,
-        max_weight,
+        tree: &tree,
+        tolerance: 1e-12 * environment.diameter(),
     };
-    let scratch = || (CellClipper::new(environment), Vec::with_capacity(64));
-    let one = |(clipper, candidates): &mut (CellClipper<'_>, Vec<(f64, usize)>),
-               &(i, site): &(usize, Site)| search.cell(i, site, clipper, candidates);
-    // Below a few dozen sites, handing cells to other threads costs more than
-    // computing them; the cells are the same either way.
+    let scratch = || {
+        (
+            CellClipper::new(environment),
+            Vec::with_capacity(64),
+            Vec::with_capacity(64),
+        )
+    };
+    let one = |(clipper, candidates, stack): &mut Scratch<'_>, slot: usize| {
+        search.cell(slot, clipper, candidates, stack)
+    };
+    // Cells are computed in tree order (neighbours sit together in memory)
+    // and put back in input order. Below a few dozen sites, handing cells to
+    // other threads costs more than computing them; the cells are the same
+    // either way.
     let computed: Vec<PowerCell> = if sites.len() >= PARALLEL_MIN_SITES {
-        ordered.par_iter().map_init(scratch, one).collect()
+        (0..tree.len())
+            .into_par_iter()
+            .map_init(scratch, one)
+            .collect()
     } else {
         let mut state = scratch();
-        ordered.iter().map(|entry| one(&mut state, entry)).collect()
+        (0..tree.len()).map(|slot| one(&mut state, slot)).collect()
     };
     let mut cells = vec![PowerCell::default(); sites.len()];
     for cell in computed {
@@ -147,61 +147,79 @@ pub fn power_diagram(sites: &[Site], environment: &ConvexPolygon) -> PowerDiagra
     PowerDiagram { cells }
 }
 
+/// Per-thread buffers of the search: the clipper, the first candidates and
+/// the stack of tree nodes still to visit.
+type Scratch<'a> = (CellClipper<'a>, Vec<(f64, usize)>, Vec<usize>);
+
+/// The number of sites around a cell's own site that are clipped first,
+/// nearest first, before the tree is searched.
+const FIRST_CANDIDATES: usize = 16;
+
 /// What the candidate search of every cell shares.
 struct Search<'a> {
-    grid: &'a SiteGrid,
-    ordered: &'a [(usize, Site)],
-    max_weight: f64,
+    tree: &'a SiteTree,
+    tolerance: f64,
 }
 
 impl Search<'_> {
-    /// Cell `i`, clipped by candidates from the grid ring by ring until the
-    /// stopping rule of [`power_diagram`] says no farther site can cut.
+    /// The cell of the site in `slot`: first clipped by the sites of the
+    /// smallest tree node around it with at least [`FIRST_CANDIDATES`] sites,
+    /// nearest first, then by every other site of every tree node that the
+    /// stopping rule of [`power_diagram`] cannot rule out.
     fn cell(
         &self,
-        i: usize,
-        site: Site,
+        slot: usize,
         clipper: &mut CellClipper<'_>,
         candidates: &mut Vec<(f64, usize)>,
+        stack: &mut Vec<usize>,
     ) -> PowerCell {
-        let grid = self.grid;
+        let tree = self.tree;
+        let (i, site) = tree.slots[slot];
         clipper.start(i, site);
-        let bucket = grid.bucket_of(site.position);
-        let last_ring = grid.last_ring(bucket);
-        // Rings 0 and 1 first, nearest first: they hold the nearest
-        // neighbours, which cut the cell down to nearly its final size.
+        let first = &tree.nodes[tree.node_around(slot, FIRST_CANDIDATES)];
+        let seen = first.start..first.end;
         candidates.clear();
-        for ring in 0..=1.min(last_ring) {
-            grid.visit_ring(bucket, ring, |slots| {
-                for slot in slots {
-                    let (j, other) = self.ordered[slot];
-                    if j != i {
-                        let d2 = (other.position - site.position).norm_squared();
-                        candidates.push((d2, slot));
-                    }
-                }
-            });
-        }
+        candidates.extend(seen.clone().filter(|&s| s != slot).map(|s| {
+            let d2 = (tree.slots[s].1.position - site.position).norm_squared();
+            (d2, s)
+        }));
         candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        for &(d2, slot) in candidates.iter() {
-            if !self.try_clip(clipper, d2, slot) {
+        for &(d2, s) in candidates.iter() {
+            if !self.try_clip(clipper, d2, s) {
                 return clipper.finish();
             }
         }
-        let mut ring = 1;
-        while ring < last_ring && !self.search_is_complete(clipper, site, bucket, ring) {
-            ring += 1;
-            let mut alive = true;
-            grid.visit_ring(bucket, ring, |slots| {
-                for slot in slots {
-                    if alive {
-                        let d2 = (self.ordered[slot].1.position - site.position).norm_squared();
-                        alive = self.try_clip(clipper, d2, slot);
+        stack.clear();
+        stack.push(0);
+        while let Some(n) = stack.pop() {
+            let node = &tree.nodes[n];
+            if (node.start >= seen.start && node.end <= seen.end) || !self.may_cut(clipper, site, n)
+            {
+                continue;
+            }
+            match node.children {
+                Some((left, right)) => {
+                    // Nearer child on top: it shrinks the cell first.
+                    let (l, r) = (&tree.nodes[left], &tree.nodes[right]);
+                    if l.distance_squared(site.position) <= r.distance_squared(site.position) {
+                        stack.push(right);
+                        stack.push(left);
+                    } else {
+                        stack.push(left);
+                        stack.push(right);
                     }
                 }
-            });
-            if !alive {
-                break;
+                None => {
+                    for s in node.start..node.end {
+                        if seen.contains(&s) {
+                            continue;
+                        }
+                        let d2 = (tree.slots[s].1.position - site.position).norm_squared();
+                        if !self.try_clip(clipper, d2, s) {
+                            return clipper.finish();
+                        }
+                    }
+                }
             }
         }
         clipper.finish()
@@ -211,30 +229,36 @@ impl Search<'_> {
     /// provably cannot cut; false once the cell is empty.
     #[inline]
     fn try_clip(&self, clipper: &mut CellClipper<'_>, d2: f64, slot: usize) -> bool {
-        let (j, other) = self.ordered[slot];
+        let (j, other) = self.tree.slots[slot];
         if d2 > 0.0 && !clipper.may_cut(d2.sqrt(), other.weight) {
             return true;
         }
         clipper.clip(j, other)
     }
 
-    /// The stopping rule: a site j cuts the cell only if some vertex v has
-    /// `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i`. Every site outside rings
-    /// `0..=ring` is at least `D_v = grid.distance_beyond(v, ..)` from v and
-    /// has `w_j <= w_max`, so none can cut once every vertex satisfies
-    /// `D_v^2 - w_max >= |v - p_i|^2 - w_i`.
-    fn search_is_complete(
-        &self,
-        clipper: &CellClipper<'_>,
-        site: Site,
-        bucket: (usize, usize),
-        ring: usize,
-    ) -> bool {
-        let slack = self.max_weight - site.weight;
-        let square = self.grid.ring_square(bucket, ring);
-        clipper.vertices().all(|v| {
-            let reach = distance_to_open_sides(site.position + v, &square);
-            reach * reach >= v.norm_squared() + slack
+    /// The stopping rule for a whole tree node: a site j cuts the cell only
+    /// if some vertex v has `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i`. Every
+    /// site of the node lies in its box, at least `dist(v, box)` from v, with
+    /// `w_j` at most the node's largest weight; if no vertex passes the test
+    /// with those bounds, no site of the node can cut.
+    fn may_cut(&self, clipper: &CellClipper<'_>, site: Site, node: usize) -> bool {
+        let node = &self.tree.nodes[node];
+        let slack = node.max_weight - site.weight;
+        let tol = self.tolerance;
+        // The coarse test first: with R the cell's largest vertex distance,
+        // a site at distance d can only cut if d < R + sqrt(R^2 + slack).
+        let radius = clipper.radius();
+        let coarse = radius * radius + slack;
+        if coarse < 0.0 {
+            return false;
+        }
+        let reach = radius + coarse.sqrt() + tol;
+        if node.distance_squared(site.position) > reach * reach {
+            return false;
+        }
+        clipper.vertices().any(|v| {
+            let reach = v.norm_squared() + slack;
+            node.distance_squared(site.position + v) < reach + 1e-9 * reach.abs() + tol * tol
         })
     }
 }

@@ -5,14 +5,14 @@ mod clip;
 mod diagram;
 mod polygon;
 mod power_cell;
-mod spatial_index;
+mod site_tree;
 mod vec2;
 
 pub use clip::{clip_convex, EdgeLabel, HalfPlane};
 pub use diagram::{power_diagram, validate_sites, PowerDiagram, SiteError};
 pub use polygon::{bounding_box, polygon_signed_area, ConvexPolygon};
 pub use power_cell::{power_cell, NeighborEdge, PowerCell, Site};
-pub use spatial_index::SiteGrid;
+pub use site_tree::SiteTree;
 pub use vec2::Vec2;
 
 /// Why a polygon or a set of sites was rejected.

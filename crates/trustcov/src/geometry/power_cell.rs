@@ -176,6 +176,11 @@ impl<'a> CellClipper<'a> {
         self.polygon.iter().map(|&(v, _)| v)
     }
 
+    /// The largest distance R from the site to a vertex of the current cell.
+    pub(crate) fn radius(&self) -> f64 {
+        self.radius
+    }
+
     /// False when a site at `distance` with weight `weight` provably cannot
     /// cut the current cell: it cuts only if `2 distance R > distance^2 +
     /// w_i - w_j` (the bisector's offset exceeds the cell's reach).
