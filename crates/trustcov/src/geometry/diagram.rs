@@ -4,7 +4,9 @@
 use rayon::prelude::*;
 
 use super::power_cell::CellClipper;
-use super::{ConvexPolygon, PowerCell, Site, SiteTree, Vec2};
+use super::site_tree::TreeSearch;
+use super::spatial_index::GridSearch;
+use super::{ConvexPolygon, PowerCell, Site, SiteGrid, SiteTree, Vec2};
 
 /// The number of sites from which [`power_diagram`] computes cells on
 /// several threads.
@@ -88,20 +90,25 @@ pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(),
 /// cell per site in parallel (rayon); the result does not depend on the
 /// number of threads.
 ///
-/// Candidates for cell i come from a [`SiteTree`], a k-d tree whose nodes
-/// know the bounding box of their sites and their largest weight. The cell is
-/// first clipped by the sites of the smallest tree node around `p_i` holding
-/// at least 16 sites, nearest first; then the tree is searched from the root,
-/// nearer child first, and a node is skipped by this rule: a site j cuts the
-/// cell only if some vertex v of the current cell is nearer to it in power
-/// distance, `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i`; every site of the node
-/// is at least `dist(v, box)` from v and has `w_j <= w_max(node)`, so if
-/// `dist(v, box)^2 - w_max(node) >= |v - p_i|^2 - w_i` at every vertex, none
-/// of them can cut. (A coarser form, `dist(p_i, box) >= R + sqrt(R^2 +
-/// w_max(node) - w_i)` with R the cell's largest vertex distance, is tried
-/// first.) Since the bounds are per node, the search stays local for
-/// clustered sites and for weights that vary from place to place: each cell
-/// visits O(log n) nodes and the diagram costs O(n log n).
+/// Each cell is Q clipped by the half-planes of its candidates, nearest
+/// first, until a stopping rule proves that no other site can cut it: a site
+/// j cuts the cell only if some vertex v of the current cell is nearer to it
+/// in power distance, `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i`, so a region
+/// whose sites are all at least `D_v` from every vertex v and have weights at
+/// most `w_max` is ruled out once `D_v^2 - w_max >= |v - p_i|^2 - w_i` at
+/// every vertex. Two indexes supply the candidates and the regions:
+///
+/// - a uniform bucket grid ([`SiteGrid`], rings of buckets around `p_i`, the
+///   region being everything beyond the rings searched so far, with the
+///   largest weight overall), the fastest for sites spread evenly with
+///   weights small next to the squared spacing, as in a running swarm;
+/// - a k-d tree ([`SiteTree`], whose nodes know their box and their own
+///   largest weight), which keeps the search local, O(log n) nodes per cell,
+///   for clustered sites and for weights that vary from place to place.
+///
+/// The grid is used when no bucket holds more than 12 sites and the weights
+/// span at most 4 squared bucket sizes; otherwise the tree. The cells are the
+/// same either way (up to round-off); the diagram costs O(n log n) at worst.
 ///
 /// Shared edges shorter than the clipping tolerance (`1e-12` times the
 /// diameter of Q) are dropped, and an edge that only one of its two cells
@@ -110,33 +117,19 @@ pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(),
 /// Sites are expected to be finite (see [`validate_sites`]); non-finite input
 /// gives meaningless cells but never a panic.
 pub fn power_diagram(sites: &[Site], environment: &ConvexPolygon) -> PowerDiagram {
-    let tree = SiteTree::new(sites);
-    let search = Search {
-        tree: &tree,
-        tolerance: 1e-12 * environment.diameter(),
-    };
-    let scratch = || {
-        (
-            CellClipper::new(environment),
-            Vec::with_capacity(64),
-            Vec::with_capacity(64),
-        )
-    };
-    let one = |(clipper, candidates, stack): &mut Scratch<'_>, slot: usize| {
-        search.cell(slot, clipper, candidates, stack)
-    };
-    // Cells are computed in tree order (neighbours sit together in memory)
-    // and put back in input order. Below a few dozen sites, handing cells to
-    // other threads costs more than computing them; the cells are the same
-    // either way.
-    let computed: Vec<PowerCell> = if sites.len() >= PARALLEL_MIN_SITES {
-        (0..tree.len())
-            .into_par_iter()
-            .map_init(scratch, one)
-            .collect()
+    let positions: Vec<Vec2> = sites.iter().map(|s| s.position).collect();
+    let grid = SiteGrid::new(&positions);
+    let (w_min, w_max) = sites
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+            (lo.min(s.weight), hi.max(s.weight))
+        });
+    let even = grid.max_occupancy() <= GRID_MAX_OCCUPANCY
+        && w_max - w_min <= GRID_MAX_WEIGHT_SPAN * grid.bucket_size().powi(2);
+    let computed = if even || sites.len() <= LEAF_ONLY {
+        compute_cells(&GridSearch::new(grid, sites), environment)
     } else {
-        let mut state = scratch();
-        (0..tree.len()).map(|slot| one(&mut state, slot)).collect()
+        compute_cells(&TreeSearch::new(SiteTree::new(sites)), environment)
     };
     let mut cells = vec![PowerCell::default(); sites.len()];
     for cell in computed {
@@ -147,120 +140,61 @@ pub fn power_diagram(sites: &[Site], environment: &ConvexPolygon) -> PowerDiagra
     PowerDiagram { cells }
 }
 
-/// Per-thread buffers of the search: the clipper, the first candidates and
-/// the stack of tree nodes still to visit.
-type Scratch<'a> = (CellClipper<'a>, Vec<(f64, usize)>, Vec<usize>);
+/// The grid is used only when no bucket holds more sites than this...
+const GRID_MAX_OCCUPANCY: usize = 12;
 
-/// The number of sites around a cell's own site that are clipped first,
-/// nearest first, before the tree is searched.
-const FIRST_CANDIDATES: usize = 16;
+/// ... and the weights span at most this many squared bucket sizes.
+const GRID_MAX_WEIGHT_SPAN: f64 = 4.0;
 
-/// What the candidate search of every cell shares.
-struct Search<'a> {
-    tree: &'a SiteTree,
-    tolerance: f64,
+/// Below this many sites the choice of index does not matter.
+const LEAF_ONLY: usize = 16;
+
+/// A candidate search: the cell of the site in each slot (slots are the
+/// index's own order of the sites).
+pub(crate) trait CellSearch: Sync {
+    /// The number of slots.
+    fn len(&self) -> usize;
+
+    /// The cell of the site in `slot`.
+    fn cell(&self, slot: usize, scratch: &mut Scratch<'_>) -> PowerCell;
 }
 
-impl Search<'_> {
-    /// The cell of the site in `slot`: first clipped by the sites of the
-    /// smallest tree node around it with at least [`FIRST_CANDIDATES`] sites,
-    /// nearest first, then by every other site of every tree node that the
-    /// stopping rule of [`power_diagram`] cannot rule out.
-    fn cell(
-        &self,
-        slot: usize,
-        clipper: &mut CellClipper<'_>,
-        candidates: &mut Vec<(f64, usize)>,
-        stack: &mut Vec<usize>,
-    ) -> PowerCell {
-        let tree = self.tree;
-        let (i, site) = tree.slots[slot];
-        clipper.start(i, site);
-        let first = &tree.nodes[tree.node_around(slot, FIRST_CANDIDATES)];
-        let seen = first.start..first.end;
-        candidates.clear();
-        candidates.extend(seen.clone().filter(|&s| s != slot).map(|s| {
-            let d2 = (tree.slots[s].1.position - site.position).norm_squared();
-            (d2, s)
-        }));
-        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        for &(d2, s) in candidates.iter() {
-            if !self.try_clip(clipper, d2, s) {
-                return clipper.finish();
-            }
-        }
-        stack.clear();
-        stack.push(0);
-        while let Some(n) = stack.pop() {
-            let node = &tree.nodes[n];
-            if (node.start >= seen.start && node.end <= seen.end) || !self.may_cut(clipper, site, n)
-            {
-                continue;
-            }
-            match node.children {
-                Some((left, right)) => {
-                    // Nearer child on top: it shrinks the cell first.
-                    let (l, r) = (&tree.nodes[left], &tree.nodes[right]);
-                    if l.distance_squared(site.position) <= r.distance_squared(site.position) {
-                        stack.push(right);
-                        stack.push(left);
-                    } else {
-                        stack.push(left);
-                        stack.push(right);
-                    }
-                }
-                None => {
-                    for s in node.start..node.end {
-                        if seen.contains(&s) {
-                            continue;
-                        }
-                        let d2 = (tree.slots[s].1.position - site.position).norm_squared();
-                        if !self.try_clip(clipper, d2, s) {
-                            return clipper.finish();
-                        }
-                    }
-                }
-            }
-        }
-        clipper.finish()
-    }
+/// Per-thread buffers of a search: the clipper, the first candidates and
+/// the stack of index nodes still to visit.
+pub(crate) type Scratch<'a> = (CellClipper<'a>, Vec<(f64, usize)>, Vec<usize>);
 
-    /// Clips by the site in `slot` (at squared distance `d2`) unless it
-    /// provably cannot cut; false once the cell is empty.
-    #[inline]
-    fn try_clip(&self, clipper: &mut CellClipper<'_>, d2: f64, slot: usize) -> bool {
-        let (j, other) = self.tree.slots[slot];
-        if d2 > 0.0 && !clipper.may_cut(d2.sqrt(), other.weight) {
-            return true;
-        }
-        clipper.clip(j, other)
+/// Every cell of `search`, in slot order (neighbours sit together in
+/// memory). Below a few dozen sites, handing cells to other threads costs more
+/// than computing them; the cells are the same either way.
+fn compute_cells(search: &impl CellSearch, environment: &ConvexPolygon) -> Vec<PowerCell> {
+    let scratch = || {
+        (
+            CellClipper::new(environment),
+            Vec::with_capacity(64),
+            Vec::with_capacity(64),
+        )
+    };
+    if search.len() >= PARALLEL_MIN_SITES {
+        (0..search.len())
+            .into_par_iter()
+            .map_init(scratch, |state, slot| search.cell(slot, state))
+            .collect()
+    } else {
+        let mut state = scratch();
+        (0..search.len())
+            .map(|slot| search.cell(slot, &mut state))
+            .collect()
     }
+}
 
-    /// The stopping rule for a whole tree node: a site j cuts the cell only
-    /// if some vertex v has `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i`. Every
-    /// site of the node lies in its box, at least `dist(v, box)` from v, with
-    /// `w_j` at most the node's largest weight; if no vertex passes the test
-    /// with those bounds, no site of the node can cut.
-    fn may_cut(&self, clipper: &CellClipper<'_>, site: Site, node: usize) -> bool {
-        let node = &self.tree.nodes[node];
-        let slack = node.max_weight - site.weight;
-        let tol = self.tolerance;
-        // The coarse test first: with R the cell's largest vertex distance,
-        // a site at distance d can only cut if d < R + sqrt(R^2 + slack).
-        let radius = clipper.radius();
-        let coarse = radius * radius + slack;
-        if coarse < 0.0 {
-            return false;
-        }
-        let reach = radius + coarse.sqrt() + tol;
-        if node.distance_squared(site.position) > reach * reach {
-            return false;
-        }
-        clipper.vertices().any(|v| {
-            let reach = v.norm_squared() + slack;
-            node.distance_squared(site.position + v) < reach + 1e-9 * reach.abs() + tol * tol
-        })
+/// Clips by the site `other` (index `j`, at squared distance `d2`) unless it
+/// provably cannot cut; false once the cell is empty.
+#[inline]
+pub(crate) fn try_clip(clipper: &mut CellClipper<'_>, d2: f64, j: usize, other: Site) -> bool {
+    if d2 > 0.0 && !clipper.may_cut(d2.sqrt(), other.weight) {
+        return true;
     }
+    clipper.clip(j, other)
 }
 
 /// Drops every shared edge that the cell on its other side did not find
@@ -285,5 +219,54 @@ fn symmetrize_neighbors(cells: &mut [PowerCell]) {
     };
     for (i, j) in drop {
         cells[i].neighbors.retain(|e| e.site != j);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Same cells up to round-off, whatever vertex each polygon starts at
+    /// (the two searches clip in different orders).
+    fn same_cells(a: &[PowerCell], b: &[PowerCell]) -> bool {
+        a.len() == b.len()
+            && a.iter().zip(b).all(|(x, y)| {
+                let (u, v) = (&x.vertices, &y.vertices);
+                x.site == y.site
+                    && u.len() == v.len()
+                    && (u.is_empty()
+                        || (0..v.len()).any(|shift| {
+                            (0..u.len()).all(|k| u[k].distance(v[(k + shift) % v.len()]) < 1e-9)
+                        }))
+            })
+    }
+
+    fn by_site(mut cells: Vec<PowerCell>) -> Vec<PowerCell> {
+        cells.sort_by_key(|c| c.site);
+        cells
+    }
+
+    #[test]
+    fn grid_and_tree_searches_give_the_same_cells() {
+        let q = ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap();
+        for (n, spread) in [(50, 0.0), (300, 0.05), (300, 3.0), (1000, 0.01)] {
+            let sites: Vec<Site> = (0..n)
+                .map(|k| {
+                    let t = k as f64;
+                    let p = Vec2::new(
+                        (t * 0.754_877).fract() * 10.0,
+                        (t * 0.569_84).fract() * 10.0,
+                    );
+                    Site::new(p, spread * (t * 2.3).sin())
+                })
+                .collect();
+            let positions: Vec<Vec2> = sites.iter().map(|s| s.position).collect();
+            let grid = by_site(compute_cells(
+                &GridSearch::new(SiteGrid::new(&positions), &sites),
+                &q,
+            ));
+            let tree = by_site(compute_cells(&TreeSearch::new(SiteTree::new(&sites)), &q));
+            assert!(same_cells(&grid, &tree), "n = {n}, spread = {spread}");
+        }
     }
 }

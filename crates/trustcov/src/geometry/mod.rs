@@ -6,6 +6,7 @@ mod diagram;
 mod polygon;
 mod power_cell;
 mod site_tree;
+mod spatial_index;
 mod vec2;
 
 pub use clip::{clip_convex, EdgeLabel, HalfPlane};
@@ -13,6 +14,7 @@ pub use diagram::{power_diagram, validate_sites, PowerDiagram, SiteError};
 pub use polygon::{bounding_box, polygon_signed_area, ConvexPolygon};
 pub use power_cell::{power_cell, NeighborEdge, PowerCell, Site};
 pub use site_tree::SiteTree;
+pub use spatial_index::SiteGrid;
 pub use vec2::Vec2;
 
 /// Why a polygon or a set of sites was rejected.

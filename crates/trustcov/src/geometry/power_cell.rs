@@ -176,6 +176,11 @@ impl<'a> CellClipper<'a> {
         self.polygon.iter().map(|&(v, _)| v)
     }
 
+    /// The clipping tolerance (a distance).
+    pub(crate) fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
     /// The largest distance R from the site to a vertex of the current cell.
     pub(crate) fn radius(&self) -> f64 {
         self.radius

@@ -4,7 +4,9 @@
 //! cut a cell is skipped whole, so the search adapts both to clustered sites
 //! and to weights that vary from place to place.
 
-use super::{bounding_box, Site, Vec2};
+use super::diagram::{try_clip, CellSearch, Scratch};
+use super::power_cell::CellClipper;
+use super::{bounding_box, PowerCell, Site, Vec2};
 
 /// The most sites a leaf holds.
 const LEAF_SIZE: usize = 8;
@@ -114,6 +116,131 @@ impl SiteTree {
             at = next;
         }
         at
+    }
+}
+
+/// The number of sites around a cell's own site that are clipped first,
+/// nearest first, before the tree is searched.
+const FIRST_CANDIDATES: usize = 16;
+
+/// The candidate search of [`power_diagram`](super::power_diagram) on a
+/// [`SiteTree`].
+pub(crate) struct TreeSearch {
+    tree: SiteTree,
+}
+
+impl TreeSearch {
+    /// The search over the sites of `tree`.
+    pub(crate) fn new(tree: SiteTree) -> Self {
+        TreeSearch { tree }
+    }
+
+    /// The cell of the site in `slot`: first clipped by the sites of the
+    /// smallest tree node around it with at least [`FIRST_CANDIDATES`] sites,
+    /// nearest first, then by every other site of every tree node that the
+    /// stopping rule of [`power_diagram`] cannot rule out.
+    fn search(
+        &self,
+        slot: usize,
+        clipper: &mut CellClipper<'_>,
+        candidates: &mut Vec<(f64, usize)>,
+        stack: &mut Vec<usize>,
+    ) -> PowerCell {
+        let tree = &self.tree;
+        let (i, site) = tree.slots[slot];
+        clipper.start(i, site);
+        let first = &tree.nodes[tree.node_around(slot, FIRST_CANDIDATES)];
+        let seen = first.start..first.end;
+        candidates.clear();
+        candidates.extend(seen.clone().filter(|&s| s != slot).map(|s| {
+            let d2 = (tree.slots[s].1.position - site.position).norm_squared();
+            (d2, s)
+        }));
+        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for &(d2, s) in candidates.iter() {
+            if !self.try_clip(clipper, d2, s) {
+                return clipper.finish();
+            }
+        }
+        stack.clear();
+        stack.push(0);
+        while let Some(n) = stack.pop() {
+            let node = &tree.nodes[n];
+            if (node.start >= seen.start && node.end <= seen.end) || !self.may_cut(clipper, site, n)
+            {
+                continue;
+            }
+            match node.children {
+                Some((left, right)) => {
+                    // Nearer child on top: it shrinks the cell first.
+                    let (l, r) = (&tree.nodes[left], &tree.nodes[right]);
+                    if l.distance_squared(site.position) <= r.distance_squared(site.position) {
+                        stack.push(right);
+                        stack.push(left);
+                    } else {
+                        stack.push(left);
+                        stack.push(right);
+                    }
+                }
+                None => {
+                    for s in node.start..node.end {
+                        if seen.contains(&s) {
+                            continue;
+                        }
+                        let d2 = (tree.slots[s].1.position - site.position).norm_squared();
+                        if !self.try_clip(clipper, d2, s) {
+                            return clipper.finish();
+                        }
+                    }
+                }
+            }
+        }
+        clipper.finish()
+    }
+
+    /// Clips by the site in `slot` (at squared distance `d2`); false once
+    /// the cell is empty.
+    #[inline]
+    fn try_clip(&self, clipper: &mut CellClipper<'_>, d2: f64, slot: usize) -> bool {
+        let (j, other) = self.tree.slots[slot];
+        try_clip(clipper, d2, j, other)
+    }
+
+    /// The stopping rule for a whole tree node: a site j cuts the cell only
+    /// if some vertex v has `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i`. Every
+    /// site of the node lies in its box, at least `dist(v, box)` from v, with
+    /// `w_j` at most the node's largest weight; if no vertex passes the test
+    /// with those bounds, no site of the node can cut.
+    fn may_cut(&self, clipper: &CellClipper<'_>, site: Site, node: usize) -> bool {
+        let node = &self.tree.nodes[node];
+        let slack = node.max_weight - site.weight;
+        let tol = clipper.tolerance();
+        // The coarse test first: with R the cell's largest vertex distance,
+        // a site at distance d can only cut if d < R + sqrt(R^2 + slack).
+        let radius = clipper.radius();
+        let coarse = radius * radius + slack;
+        if coarse < 0.0 {
+            return false;
+        }
+        let reach = radius + coarse.sqrt() + tol;
+        if node.distance_squared(site.position) > reach * reach {
+            return false;
+        }
+        clipper.vertices().any(|v| {
+            let reach = v.norm_squared() + slack;
+            node.distance_squared(site.position + v) < reach + 1e-9 * reach.abs() + tol * tol
+        })
+    }
+}
+
+impl CellSearch for TreeSearch {
+    fn len(&self) -> usize {
+        self.tree.len()
+    }
+
+    fn cell(&self, slot: usize, scratch: &mut Scratch<'_>) -> PowerCell {
+        let (clipper, candidates, stack) = scratch;
+        self.search(slot, clipper, candidates, stack)
     }
 }
 

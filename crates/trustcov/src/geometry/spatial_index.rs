@@ -1,0 +1,383 @@
+//! A uniform bucket grid over the sites, searched ring by ring outwards from a
+//! site so that candidates come nearest-first with a distance bound for all
+//! that have not come yet.
+
+use super::diagram::{try_clip, CellSearch, Scratch};
+use super::power_cell::CellClipper;
+use super::{bounding_box, PowerCell, Site, Vec2};
+
+/// Sites bucketed on a uniform grid of square buckets (about one site per
+/// bucket), stored in compressed rows: the sites of bucket `b` are
+/// `items[starts[b]..starts[b + 1]]`, in increasing index order.
+#[derive(Clone, Debug)]
+pub struct SiteGrid {
+    origin: Vec2,
+    bucket_size: f64,
+    columns: usize,
+    rows: usize,
+    starts: Vec<u32>,
+    items: Vec<u32>,
+}
+
+/// The number of sites per bucket the grid aims for.
+const SITES_PER_BUCKET: f64 = 1.0;
+
+impl SiteGrid {
+    /// Buckets `positions` (finite coordinates) in O(n).
+    pub fn new(positions: &[Vec2]) -> Self {
+        let n = positions.len().max(1);
+        let (lo, hi) = if positions.is_empty() {
+            (Vec2::ZERO, Vec2::ZERO)
+        } else {
+            bounding_box(positions)
+        };
+        let (width, height) = (hi.x - lo.x, hi.y - lo.y);
+        let longest = width.max(height);
+        let bucket_size = if longest > 0.0 {
+            // Square buckets holding about SITES_PER_BUCKET sites each; for
+            // sites on a line, buckets along the line.
+            (width * height * SITES_PER_BUCKET / n as f64)
+                .sqrt()
+                .max(longest * SITES_PER_BUCKET / n as f64)
+        } else {
+            1.0
+        };
+        let columns = ((width / bucket_size) as usize + 1).max(1);
+        let rows = ((height / bucket_size) as usize + 1).max(1);
+        let mut grid = SiteGrid {
+            origin: lo,
+            bucket_size,
+            columns,
+            rows,
+            starts: vec![0; columns * rows + 1],
+            items: vec![0; positions.len()],
+        };
+        let buckets: Vec<usize> = positions
+            .iter()
+            .map(|&p| {
+                let (cx, cy) = grid.bucket_of(p);
+                cy * columns + cx
+            })
+            .collect();
+        for &b in &buckets {
+            grid.starts[b + 1] += 1;
+        }
+        for b in 0..columns * rows {
+            grid.starts[b + 1] += grid.starts[b];
+        }
+        let mut fill = grid.starts.clone();
+        for (i, &b) in buckets.iter().enumerate() {
+            grid.items[fill[b] as usize] = i as u32;
+            fill[b] += 1;
+        }
+        grid
+    }
+
+    /// The side length of a bucket.
+    pub fn bucket_size(&self) -> f64 {
+        self.bucket_size
+    }
+
+    /// The bucket (column, row) holding `p`, clamped to the grid.
+    pub fn bucket_of(&self, p: Vec2) -> (usize, usize) {
+        let clamp = |v: f64, count: usize| {
+            if v.is_nan() {
+                0
+            } else {
+                (v.max(0.0) as usize).min(count - 1)
+            }
+        };
+        (
+            clamp((p.x - self.origin.x) / self.bucket_size, self.columns),
+            clamp((p.y - self.origin.y) / self.bucket_size, self.rows),
+        )
+    }
+
+    /// The largest number of sites in one bucket.
+    pub fn max_occupancy(&self) -> usize {
+        self.starts
+            .windows(2)
+            .map(|w| (w[1] - w[0]) as usize)
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// The largest ring index that still holds buckets, seen from `bucket`.
+    pub fn last_ring(&self, bucket: (usize, usize)) -> usize {
+        let (cx, cy) = bucket;
+        cx.max(self.columns - 1 - cx)
+            .max(cy)
+            .max(self.rows - 1 - cy)
+    }
+
+    /// The site index stored in `slot` (slots are bucket-ordered).
+    pub fn site_at(&self, slot: usize) -> usize {
+        self.items[slot] as usize
+    }
+
+    /// The number of slots (sites).
+    pub fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    /// True when the grid holds no site.
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+
+    /// Calls `visit` with the slot range of every non-empty bucket at
+    /// Chebyshev distance exactly `ring` from `bucket`.
+    pub fn visit_ring(
+        &self,
+        bucket: (usize, usize),
+        ring: usize,
+        mut visit: impl FnMut(std::ops::Range<usize>),
+    ) {
+        let (cx, cy) = (bucket.0 as isize, bucket.1 as isize);
+        let r = ring as isize;
+        let mut visit_bucket = |x: isize, y: isize| {
+            if x >= 0 && y >= 0 && (x as usize) < self.columns && (y as usize) < self.rows {
+                let b = y as usize * self.columns + x as usize;
+                let range = self.starts[b] as usize..self.starts[b + 1] as usize;
+                if !range.is_empty() {
+                    visit(range);
+                }
+            }
+        };
+        if r == 0 {
+            visit_bucket(cx, cy);
+            return;
+        }
+        for x in cx - r..=cx + r {
+            visit_bucket(x, cy - r);
+            visit_bucket(x, cy + r);
+        }
+        for y in cy - r + 1..cy + r {
+            visit_bucket(cx - r, y);
+            visit_bucket(cx + r, y);
+        }
+    }
+
+    /// The square covered by rings `0..=ring` around `bucket`, as the
+    /// coordinates of its sides `[left, right, bottom, top]`; a side with no
+    /// bucket beyond it (the grid ends there) is `None`. Every site outside
+    /// those rings lies beyond one of the open sides.
+    pub fn ring_square(&self, bucket: (usize, usize), ring: usize) -> [Option<f64>; 4] {
+        let s = self.bucket_size;
+        let (cx, cy) = bucket;
+        [
+            (cx > ring).then(|| self.origin.x + (cx - ring) as f64 * s),
+            (cx + ring + 1 < self.columns).then(|| self.origin.x + (cx + ring + 1) as f64 * s),
+            (cy > ring).then(|| self.origin.y + (cy - ring) as f64 * s),
+            (cy + ring + 1 < self.rows).then(|| self.origin.y + (cy + ring + 1) as f64 * s),
+        ]
+    }
+
+    /// A lower bound on the distance from `q` to any site outside rings
+    /// `0..=ring` around `bucket`: the distance from `q` to the nearest open
+    /// side of [`ring_square`](Self::ring_square) (0 when `q` lies beyond it,
+    /// infinite when the rings cover the whole grid).
+    pub fn distance_beyond(&self, q: Vec2, bucket: (usize, usize), ring: usize) -> f64 {
+        distance_to_open_sides(q, &self.ring_square(bucket, ring))
+    }
+}
+
+/// The distance from `q` to the nearest open side of a square given as
+/// `[left, right, bottom, top]` (see [`SiteGrid::ring_square`]): 0 when `q`
+/// lies beyond one, infinite when no side is open.
+#[inline]
+pub(crate) fn distance_to_open_sides(q: Vec2, square: &[Option<f64>; 4]) -> f64 {
+    let [left, right, bottom, top] = *square;
+    let mut bound = f64::INFINITY;
+    if let Some(x) = left {
+        bound = bound.min(q.x - x);
+    }
+    if let Some(x) = right {
+        bound = bound.min(x - q.x);
+    }
+    if let Some(y) = bottom {
+        bound = bound.min(q.y - y);
+    }
+    if let Some(y) = top {
+        bound = bound.min(y - q.y);
+    }
+    bound.max(0.0)
+}
+
+/// The candidate search of [`power_diagram`](super::power_diagram) on a
+/// [`SiteGrid`]: rings of buckets around the cell's own site.
+pub(crate) struct GridSearch {
+    grid: SiteGrid,
+    /// The sites in bucket order, with their input index.
+    ordered: Vec<(usize, Site)>,
+    max_weight: f64,
+}
+
+impl GridSearch {
+    /// The search over `sites`, bucketed by `grid` (built from their positions).
+    pub(crate) fn new(grid: SiteGrid, sites: &[Site]) -> Self {
+        let ordered = (0..grid.len())
+            .map(|slot| {
+                let i = grid.site_at(slot);
+                (i, sites[i])
+            })
+            .collect();
+        let max_weight = sites
+            .iter()
+            .map(|s| s.weight)
+            .fold(f64::NEG_INFINITY, f64::max);
+        GridSearch {
+            grid,
+            ordered,
+            max_weight,
+        }
+    }
+
+    /// Clips by the site in `slot`; false once the cell is empty.
+    #[inline]
+    fn clip_slot(&self, clipper: &mut CellClipper<'_>, site: Site, slot: usize) -> bool {
+        let (j, other) = self.ordered[slot];
+        try_clip(
+            clipper,
+            (other.position - site.position).norm_squared(),
+            j,
+            other,
+        )
+    }
+
+    /// The stopping rule: every site outside rings `0..=ring` lies beyond an
+    /// open side of their square, at least `D_v` from vertex v, with
+    /// `w_j <= w_max`; none can cut once `D_v^2 - w_max >= |v - p_i|^2 - w_i`
+    /// at every vertex.
+    fn search_is_complete(
+        &self,
+        clipper: &CellClipper<'_>,
+        site: Site,
+        bucket: (usize, usize),
+        ring: usize,
+    ) -> bool {
+        let slack = self.max_weight - site.weight;
+        let square = self.grid.ring_square(bucket, ring);
+        clipper.vertices().all(|v| {
+            let reach = distance_to_open_sides(site.position + v, &square);
+            reach * reach >= v.norm_squared() + slack
+        })
+    }
+}
+
+impl CellSearch for GridSearch {
+    fn len(&self) -> usize {
+        self.ordered.len()
+    }
+
+    /// Rings 0 and 1 first, nearest first (they hold the nearest neighbours,
+    /// which cut the cell down to nearly its final size), then one ring at a
+    /// time until the stopping rule holds.
+    fn cell(&self, slot: usize, scratch: &mut Scratch<'_>) -> PowerCell {
+        let (clipper, candidates, _) = scratch;
+        let grid = &self.grid;
+        let (i, site) = self.ordered[slot];
+        clipper.start(i, site);
+        let bucket = grid.bucket_of(site.position);
+        let last_ring = grid.last_ring(bucket);
+        candidates.clear();
+        for ring in 0..=1.min(last_ring) {
+            grid.visit_ring(bucket, ring, |slots| {
+                for s in slots {
+                    let (j, other) = self.ordered[s];
+                    if j != i {
+                        candidates.push(((other.position - site.position).norm_squared(), s));
+                    }
+                }
+            });
+        }
+        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for &(_, s) in candidates.iter() {
+            if !self.clip_slot(clipper, site, s) {
+                return clipper.finish();
+            }
+        }
+        let mut ring = 1;
+        while ring < last_ring && !self.search_is_complete(clipper, site, bucket, ring) {
+            ring += 1;
+            let mut alive = true;
+            grid.visit_ring(bucket, ring, |slots| {
+                for s in slots {
+                    if alive {
+                        alive = self.clip_slot(clipper, site, s);
+                    }
+                }
+            });
+            if !alive {
+                break;
+            }
+        }
+        clipper.finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rings_visit_every_site_exactly_once() {
+        let positions: Vec<Vec2> = (0..200)
+            .map(|k| {
+                let t = k as f64;
+                Vec2::new((t * 0.618).fract() * 7.0, (t * 0.377).fract() * 3.0)
+            })
+            .collect();
+        let grid = SiteGrid::new(&positions);
+        let bucket = grid.bucket_of(positions[17]);
+        let mut seen = vec![0; positions.len()];
+        for ring in 0..=grid.last_ring(bucket) {
+            grid.visit_ring(bucket, ring, |slots| {
+                for slot in slots {
+                    seen[grid.site_at(slot)] += 1;
+                }
+            });
+        }
+        assert!(seen.iter().all(|&c| c == 1));
+    }
+
+    #[test]
+    fn sites_beyond_a_ring_are_farther_than_its_bound() {
+        let positions: Vec<Vec2> = (0..500)
+            .map(|k| {
+                let t = k as f64;
+                Vec2::new((t * 0.7548).fract(), (t * 0.5698).fract())
+            })
+            .collect();
+        let grid = SiteGrid::new(&positions);
+        for (i, &p) in positions.iter().enumerate().step_by(37) {
+            let bucket = grid.bucket_of(p);
+            let last = grid.last_ring(bucket);
+            assert_eq!(grid.distance_beyond(p, bucket, last), f64::INFINITY);
+            for ring in 0..last {
+                let bound = grid.distance_beyond(p, bucket, ring);
+                assert!(bound >= ring as f64 * grid.bucket_size() - 1e-12);
+                for later in ring + 1..=last {
+                    grid.visit_ring(bucket, later, |slots| {
+                        for slot in slots {
+                            let j = grid.site_at(slot);
+                            assert!(p.distance(positions[j]) >= bound, "site {i} ring {ring}");
+                        }
+                    });
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn collinear_and_coincident_sites_are_bucketed() {
+        let line: Vec<Vec2> = (0..10).map(|k| Vec2::new(k as f64, 2.0)).collect();
+        let grid = SiteGrid::new(&line);
+        assert!(grid.bucket_size() > 0.0);
+        let same = vec![Vec2::new(1.0, 1.0); 5];
+        let grid = SiteGrid::new(&same);
+        let mut count = 0;
+        grid.visit_ring(grid.bucket_of(same[0]), 0, |slots| count += slots.len());
+        assert_eq!(count, 5);
+    }
+}
