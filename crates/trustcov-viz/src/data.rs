@@ -162,23 +162,33 @@ fn csv_line(e: &csv::Error) -> String {
     }
 }
 
-/// Reads `trajectory.csv` into frames: rows grouped by time, each frame
-/// holding robots `0..n` exactly once.
-pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
+/// The rows of a CSV file with a header, each with its line number; errors
+/// name the file and the line.
+fn read_csv_rows<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<(u64, T)>, VizError> {
     let text = read_text(path)?;
     let mut reader = csv::Reader::from_reader(text.as_bytes());
     let headers = reader
         .headers()
         .map_err(|e| input(path, format!("{}: {e}", csv_line(&e))))?
         .clone();
-    let mut frames: Vec<Frame> = Vec::new();
-    let mut seen: Vec<bool> = Vec::new();
+    let mut rows = Vec::new();
     for record in reader.records() {
         let record = record.map_err(|e| input(path, format!("{}: {e}", csv_line(&e))))?;
         let line = record.position().map_or(0, |p| p.line());
-        let row: TrajectoryRow = record
+        let row: T = record
             .deserialize(Some(&headers))
             .map_err(|e| input(path, format!("line {line}: {e}")))?;
+        rows.push((line, row));
+    }
+    Ok(rows)
+}
+
+/// Reads `trajectory.csv` into frames: rows grouped by time, each frame
+/// holding robots `0..n` exactly once.
+pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
+    let mut frames: Vec<Frame> = Vec::new();
+    let mut seen: Vec<bool> = Vec::new();
+    for (line, row) in read_csv_rows::<TrajectoryRow>(path)? {
         let values = [row.t, row.x, row.y, row.w, row.h, row.mass];
         let cx_cy = [row.cx, row.cy];
         if values.iter().any(|v| !v.is_finite()) || cx_cy.iter().flatten().any(|v| !v.is_finite()) {
@@ -263,19 +273,8 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
 
 /// Reads `metrics.csv`.
 pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>, VizError> {
-    let text = read_text(path)?;
-    let mut reader = csv::Reader::from_reader(text.as_bytes());
-    let headers = reader
-        .headers()
-        .map_err(|e| input(path, format!("{}: {e}", csv_line(&e))))?
-        .clone();
     let mut rows: Vec<MetricsRow> = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| input(path, format!("{}: {e}", csv_line(&e))))?;
-        let line = record.position().map_or(0, |p| p.line());
-        let row: MetricsRow = record
-            .deserialize(Some(&headers))
-            .map_err(|e| input(path, format!("line {line}: {e}")))?;
+    for (line, row) in read_csv_rows::<MetricsRow>(path)? {
         let values = [
             row.t,
             row.cost_W,
