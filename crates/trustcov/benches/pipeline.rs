@@ -15,7 +15,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use trustcov::density::{Density, GaussianComponent, GaussianMixture, Raster, Uniform};
-use trustcov::geometry::{power_diagram, Site};
+use trustcov::geometry::{power_diagram, PowerDiagram, Site};
 use trustcov::{ConvexPolygon, Vec2};
 
 /// n sites uniform in the unit square, with weights uniform in
@@ -66,39 +66,46 @@ fn pipeline(c: &mut Criterion) {
     group.finish();
 }
 
-/// Moments of every cell of a 1,000-site diagram on [0,10]^2 under each
-/// density kind: what one step of a simulation pays for integration.
-fn moments_by_density(c: &mut Criterion) {
+/// Sites scaled from the unit square to [0,10]^2 (weights scaled with the
+/// squared length), and their diagram.
+fn diagram_on_ten_box(n: usize, seed: u64) -> (Vec<Site>, PowerDiagram) {
     let q = ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap();
-    let sites: Vec<Site> = random_sites(1_000, 11)
+    let sites: Vec<Site> = random_sites(n, seed)
         .into_iter()
         .map(|s| Site::new(s.position * 10.0, s.weight * 100.0))
         .collect();
     let diagram = power_diagram(&sites, &q);
-    let mixture = GaussianMixture::new(
+    (sites, diagram)
+}
+
+/// Scenario C's density: two Gaussians (sigma 1.5, peak 1) on a floor of 0.05.
+fn two_gaussians() -> GaussianMixture {
+    GaussianMixture::new(
         0.05,
         vec![
             GaussianComponent::isotropic(Vec2::new(7.5, 7.5), 1.5, 1.0).unwrap(),
             GaussianComponent::isotropic(Vec2::new(2.5, 2.5), 1.5, 1.0).unwrap(),
         ],
     )
-    .unwrap();
-    let values: Vec<f64> = (0..256 * 256).map(|k| 1.0 + (k % 7) as f64).collect();
-    let raster = Raster::new(256, 256, Vec2::new(0.0, 0.0), Vec2::new(10.0, 10.0), values).unwrap();
-    let densities: [(&str, &dyn Density); 3] = [
-        ("uniform", &Uniform::default()),
-        ("gaussian-mixture-2", &mixture),
-        ("raster-256", &raster),
-    ];
-    let mut group = c.benchmark_group("moments-1000-cells");
-    group.throughput(Throughput::Elements(1_000));
-    for (name, density) in densities {
+    .unwrap()
+}
+
+/// Benchmarks the total mass of every cell under each density.
+fn bench_cell_moments(
+    c: &mut Criterion,
+    group_name: &str,
+    (sites, diagram): &(Vec<Site>, PowerDiagram),
+    densities: &[(&str, &dyn Density)],
+) {
+    let mut group = c.benchmark_group(group_name);
+    group.throughput(Throughput::Elements(sites.len() as u64));
+    for &(name, density) in densities {
         group.bench_function(name, |b| {
             b.iter(|| {
                 diagram
                     .cells
                     .iter()
-                    .zip(&sites)
+                    .zip(sites)
                     .map(|(cell, site)| density.moments(&cell.vertices, site.position).mass)
                     .sum::<f64>()
             })
@@ -107,38 +114,31 @@ fn moments_by_density(c: &mut Criterion) {
     group.finish();
 }
 
-/// Moments of the ten big cells (area ~10) of a 10-site diagram on [0,10]^2
-/// under the same two-component mixture (sigma 1.5): the cells of a small
-/// swarm, where most cells take the polar reduction.
-fn moments_of_big_cells(c: &mut Criterion) {
-    let q = ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap();
-    let sites: Vec<Site> = random_sites(10, 13)
-        .into_iter()
-        .map(|s| Site::new(s.position * 10.0, s.weight * 100.0))
-        .collect();
-    let diagram = power_diagram(&sites, &q);
-    let mixture = GaussianMixture::new(
-        0.05,
-        vec![
-            GaussianComponent::isotropic(Vec2::new(7.5, 7.5), 1.5, 1.0).unwrap(),
-            GaussianComponent::isotropic(Vec2::new(2.5, 2.5), 1.5, 1.0).unwrap(),
+/// Moments of every cell of a 1,000-site diagram on [0,10]^2 under each
+/// density kind (what one step of a simulation pays for integration), and of
+/// the ten big cells (area ~10) of a 10-site diagram under the mixture (the
+/// cells of a small swarm, where most cells take the polar reduction).
+fn moments_by_density(c: &mut Criterion) {
+    let mixture = two_gaussians();
+    let values: Vec<f64> = (0..256 * 256).map(|k| 1.0 + (k % 7) as f64).collect();
+    let raster = Raster::new(256, 256, Vec2::new(0.0, 0.0), Vec2::new(10.0, 10.0), values).unwrap();
+    bench_cell_moments(
+        c,
+        "moments-1000-cells",
+        &diagram_on_ten_box(1_000, 11),
+        &[
+            ("uniform", &Uniform::default()),
+            ("gaussian-mixture-2", &mixture),
+            ("raster-256", &raster),
         ],
-    )
-    .unwrap();
-    let mut group = c.benchmark_group("moments-10-cells");
-    group.throughput(Throughput::Elements(10));
-    group.bench_function("gaussian-mixture-2", |b| {
-        b.iter(|| {
-            diagram
-                .cells
-                .iter()
-                .zip(&sites)
-                .map(|(cell, site)| mixture.moments(&cell.vertices, site.position).mass)
-                .sum::<f64>()
-        })
-    });
-    group.finish();
+    );
+    bench_cell_moments(
+        c,
+        "moments-10-cells",
+        &diagram_on_ten_box(10, 13),
+        &[("gaussian-mixture-2", &mixture)],
+    );
 }
 
-criterion_group!(benches, pipeline, moments_by_density, moments_of_big_cells);
+criterion_group!(benches, pipeline, moments_by_density);
 criterion_main!(benches);
