@@ -399,11 +399,17 @@ impl ConfigurationFigure<'_> {
         let y = (h / 2) as i32;
         let has_vor = self.panels.iter().any(|p| p.voronoi.is_some());
         let has_trail = self.panels.iter().any(|p| p.trails.is_some());
-        let mut items: Vec<(&str, u8)> = vec![
-            ("robot i (labels 1-based)", 0),
-            ("centroid C_Wi", 1),
-            ("power cell W_i", 2),
-        ];
+        let labelled = self
+            .panels
+            .iter()
+            .all(|p| p.p.len() <= crate::MAX_DETAILED_ROBOTS);
+        let robot = if labelled {
+            "robot i (labels 1-based)"
+        } else {
+            "robot"
+        };
+        let mut items: Vec<(&str, u8)> =
+            vec![(robot, 0), ("centroid C_Wi", 1), ("power cell W_i", 2)];
         if has_vor {
             items.push(("ordinary Voronoi cell", 3));
         }
