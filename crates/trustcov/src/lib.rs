@@ -32,6 +32,8 @@
 //! # Ok::<(), trustcov::geometry::GeometryError>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod density;
 pub mod geometry;
 pub mod io;
