@@ -136,7 +136,7 @@ pub fn power_diagram(sites: &[Site], environment: &ConvexPolygon) -> PowerDiagra
         let i = cell.site;
         cells[i] = cell;
     }
-    symmetrize_neighbors(&mut cells);
+    symmetrize_neighbors(&mut cells, 1e-12 * environment.diameter());
     PowerDiagram { cells }
 }
 
@@ -198,15 +198,22 @@ pub(crate) fn try_clip(clipper: &mut CellClipper<'_>, d2: f64, j: usize, other: 
 }
 
 /// Drops every shared edge that the cell on its other side did not find
-/// (an edge at the clipping tolerance can be seen from one side only).
-fn symmetrize_neighbors(cells: &mut [PowerCell]) {
+/// (an edge at the clipping tolerance can be seen from one side only);
+/// `tolerance` is the clipping tolerance.
+fn symmetrize_neighbors(cells: &mut [PowerCell], tolerance: f64) {
+    // Both cells compute a shared edge from the same bisector and the same
+    // neighbouring bisectors, so their endpoints agree to within a few
+    // clipping tolerances: an edge much longer than that is certainly seen
+    // from both sides, and only the short ones need looking up.
+    let sure = 1e4 * tolerance;
     let one_sided = |cell: &PowerCell| -> Vec<(usize, usize)> {
         cell.neighbors
             .iter()
             .filter(|edge| {
-                !cells
-                    .get(edge.site)
-                    .is_some_and(|other| other.neighbors.iter().any(|e| e.site == cell.site))
+                edge.length() < sure
+                    && !cells
+                        .get(edge.site)
+                        .is_some_and(|other| other.neighbors.iter().any(|e| e.site == cell.site))
             })
             .map(|edge| (cell.site, edge.site))
             .collect()
