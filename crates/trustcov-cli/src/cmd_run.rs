@@ -6,7 +6,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use trustcov::model::TrustLaw;
 use trustcov::simulation::output::{
-    write_atomically, write_compare_file, write_run_files, OutputError,
+    write_compare_file, write_folder_atomically, write_run_files, OutputError,
 };
 use trustcov::simulation::records::Summary;
 use trustcov::simulation::scenario::default_out_dir;
@@ -177,7 +177,7 @@ pub fn execute_run(args: RunArgs) -> Result<(), CliError> {
     );
     let out = run(&setup, &mut |step, _| bar.set_position(step));
     bar.finish_and_clear();
-    write_atomically(&dir, |tmp| -> Result<(), CliError> {
+    write_folder_atomically(&dir, |tmp| -> Result<(), CliError> {
         write_run_files(tmp, &out)?;
         if !args.options.no_plots {
             plot_warning("run", trustcov_viz::plot_run(tmp));
@@ -229,7 +229,7 @@ pub fn execute_compare(args: CompareArgs) -> Result<(), CliError> {
     for b in &bars {
         b.finish_and_clear();
     }
-    write_atomically(&dir, |tmp| -> Result<(), CliError> {
+    write_folder_atomically(&dir, |tmp| -> Result<(), CliError> {
         for (law, out) in &result.runs {
             let sub = tmp.join(law.name());
             std::fs::create_dir(&sub).map_err(|e| OutputError::new(&sub, e))?;

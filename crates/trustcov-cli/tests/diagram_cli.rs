@@ -136,36 +136,21 @@ fn a_gaussian_density_file_changes_mass_but_not_cells() {
 #[test]
 fn out_writes_the_file_and_bad_input_leaves_none() {
     let dir = tempfile::tempdir().unwrap();
+    let diagram_to = |sites: &Path, out: &Path| {
+        let mut cmd = trustcov();
+        cmd.args(["diagram", sites.to_str().unwrap(), "--box", "0,0,3,3"])
+            .args(["--out", out.to_str().unwrap()]);
+        cmd
+    };
     let sites = write(dir.path(), "sites.csv", "x,y\n1,1\n2,2\n");
     let target = dir.path().join("cells.json");
-    trustcov()
-        .args([
-            "diagram",
-            sites.to_str().unwrap(),
-            "--box",
-            "0,0,3,3",
-            "--out",
-            target.to_str().unwrap(),
-        ])
-        .assert()
-        .success()
-        .stdout("");
+    diagram_to(&sites, &target).assert().success().stdout("");
     let v: Value = serde_json::from_str(&std::fs::read_to_string(&target).unwrap()).unwrap();
     assert_eq!(v["cells"].as_array().unwrap().len(), 2);
 
     let bad = write(dir.path(), "bad.csv", "x,y\n1,1\n2,zz\n");
     let other = dir.path().join("other.json");
-    trustcov()
-        .args([
-            "diagram",
-            bad.to_str().unwrap(),
-            "--box",
-            "0,0,3,3",
-            "--out",
-            other.to_str().unwrap(),
-        ])
-        .assert()
-        .code(2);
+    diagram_to(&bad, &other).assert().code(2);
     assert!(!other.exists());
     let leftovers: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()

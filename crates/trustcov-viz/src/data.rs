@@ -183,6 +183,17 @@ fn read_csv_rows<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<(u64
     Ok(rows)
 }
 
+/// An error unless time `t` (on `line`) comes at or after the previous row's.
+fn check_time_order(path: &Path, line: u64, t: f64, previous: Option<f64>) -> Result<(), VizError> {
+    match previous {
+        Some(p) if t < p => Err(input(
+            path,
+            format!("line {line}: time goes backwards (t = {t} after t = {p})"),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Reads `trajectory.csv` into frames: rows grouped by time, each frame
 /// holding robots `0..n` exactly once.
 pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
@@ -206,21 +217,9 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
                 ),
             ));
         }
-        let new_frame = match frames.last() {
-            None => true,
-            Some(f) => {
-                if row.t < f.t {
-                    return Err(input(
-                        path,
-                        format!(
-                            "line {line}: time goes backwards (t = {} after t = {})",
-                            row.t, f.t
-                        ),
-                    ));
-                }
-                row.t > f.t
-            }
-        };
+        let previous = frames.last().map(|f| f.t);
+        check_time_order(path, line, row.t, previous)?;
+        let new_frame = previous.map_or(true, |t| row.t > t);
         if new_frame {
             if let Some(f) = frames.last() {
                 if let Some(k) = seen.iter().position(|s| !s) {
@@ -289,17 +288,7 @@ pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>, VizError> {
                 format!("line {line}: a value is not a finite number"),
             ));
         }
-        if let Some(prev) = rows.last() {
-            if row.t < prev.t {
-                return Err(input(
-                    path,
-                    format!(
-                        "line {line}: time goes backwards (t = {} after t = {})",
-                        row.t, prev.t
-                    ),
-                ));
-            }
-        }
+        check_time_order(path, line, row.t, rows.last().map(|r| r.t))?;
         rows.push(row);
     }
     if rows.is_empty() {

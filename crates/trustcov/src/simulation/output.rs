@@ -60,7 +60,7 @@ pub fn write_compare_file(dir: &Path, summary: &CompareSummary) -> Result<(), Ou
 /// Builds the folder `dest` atomically: `fill` writes into a fresh temporary
 /// folder next to `dest`, which then replaces `dest`. On any error the
 /// temporary folder is removed and `dest` is untouched.
-pub fn write_atomically<E: From<OutputError>>(
+pub fn write_folder_atomically<E: From<OutputError>>(
     dest: &Path,
     fill: impl FnOnce(&Path) -> Result<(), E>,
 ) -> Result<(), E> {
