@@ -2,6 +2,7 @@
 //! validation errors that name the field and the line.
 
 use trustcov::simulation::scenario::random_positions;
+use trustcov::simulation::scenario::Values;
 use trustcov::simulation::{Overrides, Positions, Scenario, ScenarioError};
 use trustcov::{ConvexPolygon, Vec2};
 
@@ -33,19 +34,19 @@ fn builtins_parse_and_have_the_papers_values() {
     assert_eq!(Scenario::builtin_names(), ["paper-a", "paper-b", "paper-c"]);
     let a = Scenario::builtin("paper-a").unwrap();
     assert_eq!(a.robots.n, 10);
-    assert_eq!(a.robots.w0, vec![1.0; 10]);
+    assert_eq!(a.robots.w0, Values::Each(vec![1.0; 10]));
     let mut h = vec![1.0; 10];
     h[1] = 0.2;
-    assert_eq!(a.robots.h, h);
+    assert_eq!(a.robots.h, Values::Each(h));
     assert_eq!(a.integration.dt, 0.01);
     assert_eq!(a.integration.t_end, 100.0);
     assert_eq!(a.environment.bbox, Some([0.0, 0.0, 10.0, 10.0]));
     let b = Scenario::builtin("paper-b").unwrap();
-    assert_eq!(b.robots.w0[2], 0.2);
-    assert_eq!(b.robots.h, vec![1.0; 10]);
+    assert_eq!(b.robots.w0.resolve(10, 0, 0)[2], 0.2);
+    assert_eq!(b.robots.h, Values::Each(vec![1.0; 10]));
     let c = Scenario::builtin("paper-c").unwrap();
-    assert_eq!(c.robots.w0[5], 0.98);
-    assert_eq!(c.robots.h[9], 0.94);
+    assert_eq!(c.robots.w0.resolve(10, 0, 0)[5], 0.98);
+    assert_eq!(c.robots.h.resolve(10, 0, 0)[9], 0.94);
 }
 
 #[test]

@@ -1,0 +1,116 @@
+//! Making a scenario ready to run, and the files it has already read.
+
+use super::error::ScenarioError;
+use super::schema::{EnvironmentSpec, Scenario};
+use super::validate;
+use crate::density::{Density, DensitySpec};
+use crate::geometry::{ConvexPolygon, Vec2};
+use crate::model::{Quadratic, TrustLaw};
+use crate::simulation::engine::{Simulator, SwarmState};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// A density built from `spec` over `environment`.
+#[derive(Debug)]
+pub(super) struct LoadedDensity {
+    pub environment: EnvironmentSpec,
+    pub spec: DensitySpec,
+    pub density: Arc<dyn Density>,
+}
+
+/// Positions read from a CSV file, with the CSV line of each.
+#[derive(Debug)]
+pub(super) struct LoadedCsv {
+    pub path: PathBuf,
+    pub points: Vec<Vec2>,
+    pub lines: Vec<usize>,
+}
+
+/// The files a scenario has read (a raster density, a positions CSV), kept
+/// so that validation, `prepare` and every law of `compare` read each file
+/// once. Each entry remembers what it was built from and is used only while
+/// that is unchanged. Not part of a scenario's value: always equal.
+#[derive(Clone, Debug, Default)]
+pub struct Loaded {
+    pub(super) density: Option<Arc<LoadedDensity>>,
+    pub(super) csv: Option<Arc<LoadedCsv>>,
+}
+
+impl PartialEq for Loaded {
+    fn eq(&self, _: &Loaded) -> bool {
+        true
+    }
+}
+
+impl Loaded {
+    /// The density built for `spec` over `environment`, if it was.
+    pub(super) fn density(
+        &self,
+        environment: &EnvironmentSpec,
+        spec: &DensitySpec,
+    ) -> Option<Arc<dyn Density>> {
+        self.density
+            .as_ref()
+            .filter(|d| d.environment == *environment && d.spec == *spec)
+            .map(|d| d.density.clone())
+    }
+
+    /// The positions read from `path`, if they were.
+    pub(super) fn csv(&self, path: &std::path::Path) -> Option<Arc<LoadedCsv>> {
+        self.csv.as_ref().filter(|c| c.path == path).cloned()
+    }
+}
+
+/// A scenario made ready to run: the environment, density, initial state and
+/// simulator.
+#[derive(Clone, Debug)]
+pub struct Setup {
+    /// The scenario (with every override applied).
+    pub scenario: Scenario,
+    /// The environment Q.
+    pub environment: ConvexPolygon,
+    /// The state at t = 0 (for `oracle`, the weights are the health values).
+    pub initial: SwarmState,
+    /// The simulator.
+    pub simulator: Simulator,
+    /// Number of steps to take ([`Scenario::steps`]).
+    pub steps: u64,
+    /// Record every this many steps.
+    pub record_stride: u64,
+}
+
+/// Validates `s` and builds its setup, reusing the files `s` has read.
+pub(super) fn prepare(s: &Scenario) -> Result<Setup, ScenarioError> {
+    let c = validate::check(s, &s.name, None)?;
+    let weights = if s.control.law == TrustLaw::Oracle {
+        c.h.clone()
+    } else {
+        c.w0
+    };
+    let initial = SwarmState {
+        t: 0.0,
+        step: 0,
+        positions: c.positions,
+        weights,
+        health: c.h,
+    };
+    let i = &s.integration;
+    let simulator = Simulator {
+        environment: c.environment.clone(),
+        density: c.density,
+        sensor: Arc::new(Quadratic {
+            alpha: s.control.alpha,
+        }),
+        control: s.control.params(),
+        method: i.method,
+        dt: i.dt,
+    };
+    Ok(Setup {
+        scenario: s.clone(),
+        environment: c.environment,
+        initial,
+        simulator,
+        steps: i.steps(),
+        record_stride: i.record_stride(),
+    })
+}
