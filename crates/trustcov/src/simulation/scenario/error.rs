@@ -8,7 +8,8 @@ fn at(line: &Option<usize>) -> String {
 }
 
 /// Why a scenario could not be loaded. Every variant names where the problem
-/// is; the lower error (I/O, TOML, density, CSV) is kept as the source.
+/// is; the lower error (I/O, TOML, density, CSV) is kept as the source (boxed,
+/// to keep `Result`s small).
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     /// Neither a built-in name nor an existing file.
@@ -36,7 +37,7 @@ pub enum ScenarioError {
         origin: String,
         /// toml's error.
         #[source]
-        source: toml::de::Error,
+        source: Box<toml::de::Error>,
     },
     /// A value that parses but is not acceptable.
     #[error("{origin}{}: `{field}` {message}", at(line))]
@@ -62,7 +63,7 @@ pub enum ScenarioError {
         field: String,
         /// The density's error.
         #[source]
-        source: DensityError,
+        source: Box<DensityError>,
     },
     /// A positions CSV (`positions = { csv = "..." }`) is malformed.
     #[error("{origin}{}: `robots.positions`: {path}: {source}", at(line))]
@@ -75,6 +76,6 @@ pub enum ScenarioError {
         path: String,
         /// The CSV reader's error (with the CSV's line).
         #[source]
-        source: SitesCsvError,
+        source: Box<SitesCsvError>,
     },
 }

@@ -134,7 +134,7 @@ impl Scenario {
     ) -> Result<Scenario, ScenarioError> {
         let mut s: Scenario = toml::from_str(text).map_err(|source| ScenarioError::Parse {
             origin: origin.to_string(),
-            source,
+            source: Box::new(source),
         })?;
         if let Some(base) = base_dir {
             if let DensitySpec::Raster { path, .. } = &mut s.density {

@@ -388,7 +388,7 @@ fn density_error(ctx: &Ctx, e: DensityError) -> ScenarioError {
         origin: ctx.origin.to_string(),
         line,
         field,
-        source: e,
+        source: Box::new(e),
     }
 }
 
@@ -610,7 +610,7 @@ fn read_csv(ctx: &Ctx, path: &std::path::Path) -> Result<LoadedCsv, ScenarioErro
             origin: ctx.origin.to_string(),
             line: ctx.line("robots", "positions"),
             path: path.display().to_string(),
-            source,
+            source: Box::new(source),
         }
     })?;
     Ok(LoadedCsv {

@@ -93,7 +93,7 @@ impl Distribution {
                 }
             }
             Distribution::Normal(p) => {
-                if !p.mean.is_finite() || !(p.sd.is_finite() && p.sd >= 0.0) {
+                if !(p.mean.is_finite() && p.sd.is_finite() && p.sd >= 0.0) {
                     return Err(format!(
                         "`normal` needs a finite mean and a finite sd >= 0, got mean = {}, sd = {}",
                         super::limits::fmt_num(p.mean),
