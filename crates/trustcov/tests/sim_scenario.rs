@@ -399,9 +399,11 @@ fn density_errors_keep_their_cause() {
         "{e}"
     );
     let cause = std::error::Error::source(&e).expect("a cause");
-    assert!(cause
-        .downcast_ref::<trustcov::density::DensityError>()
-        .is_some());
+    assert!(cause.to_string().starts_with("cannot read"), "{cause}");
+    assert!(
+        std::error::Error::source(cause).is_some(),
+        "and the io::Error below it"
+    );
     let e = Scenario::from_toml_str("name = = 1", "bad", None).unwrap_err();
     assert!(std::error::Error::source(&e).is_some());
 }
