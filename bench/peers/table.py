@@ -1,0 +1,45 @@
+"""Turns bench/peers/data/results.jsonl into the markdown of results.md."""
+
+import datetime
+import json
+import os
+import subprocess
+import sys
+
+
+def main():
+    rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+    cli_note = sys.argv[2] if len(sys.argv) > 2 else ""
+    lscpu = subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines()
+    model = next((l.split(":", 1)[1].strip() for l in lscpu if l.startswith("Model name")), "?")
+    cores = os.cpu_count()
+    load = open("/proc/loadavg").read().split()[:3]
+    print(f"# Peer benchmark results\n")
+    print(f"{datetime.date.today()}, {model}, {cores} cores; load average at the end "
+          f"{' '.join(load)} (other jobs share the cores: the CPU columns are the "
+          f"load-independent figures).\n")
+    print("trustcov: diagram + neighbor edges + mass and centroid of every cell (2 threads, and 1). "
+          "CGAL: `Regular_triangulation_2` range insertion only. Qhull: `scipy.spatial.ConvexHull` "
+          "of (x, y, x^2 + y^2 - w) only. voro++: container + insertion + every cell with "
+          "neighbors, volume, centroid (3-D slab). Best of K runs; file loading excluded. "
+          "`ratio` = trustcov / peer (below 1: trustcov faster): wall ratio with trustcov on 2 threads, "
+          "CPU ratio with trustcov on 1 thread.\n")
+    print("| sites | n | peer | threads | wall s | CPU s | µs/cell (wall) | peak MiB | ratio wall | ratio CPU | non-empty cells |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    key = lambda r: (r["dist"], r["n"])
+    for dist, n in sorted({key(r) for r in rows}, key=lambda k: (k[0] != "uniform", k[1])):
+        group = [r for r in rows if key(r) == (dist, n)]
+        tc = next(r for r in group if r["label"] == "trustcov")
+        tc1 = next(r for r in group if r["label"] == "trustcov-1t")
+        for r in group:
+            lab = r["label"]
+            rw = "" if lab.startswith("trustcov") else f"{tc['best_s'] / r['best_s']:.2f}"
+            rc = "" if lab.startswith("trustcov") else f"{tc1['best_cpu_s'] / r['best_cpu_s']:.2f}"
+            print(f"| {dist} | {n:,} | {lab} | {r['threads']} | {r['best_s']:.4f} | {r['best_cpu_s']:.4f} | "
+                  f"{r['best_s'] / n * 1e6:.2f} | {r['peak_mib']:.0f} | {rw} | {rc} | {r['nonempty_cells']:,} |")
+    if cli_note:
+        print(f"\n{cli_note}")
+
+
+if __name__ == "__main__":
+    main()
