@@ -29,12 +29,12 @@ def main():
     key = lambda r: (r["dist"], r["n"])
     for dist, n in sorted({key(r) for r in rows}, key=lambda k: (k[0] != "uniform", k[1])):
         group = [r for r in rows if key(r) == (dist, n)]
-        tc = next(r for r in group if r["label"] == "trustcov")
-        tc1 = next(r for r in group if r["label"] == "trustcov-1t")
+        tc = next((r for r in group if r["label"] == "trustcov"), None)
+        tc1 = next((r for r in group if r["label"] == "trustcov-1t"), None)
         for r in group:
             lab = r["label"]
-            rw = "" if lab.startswith("trustcov") else f"{tc['best_s'] / r['best_s']:.2f}"
-            rc = "" if lab.startswith("trustcov") else f"{tc1['best_cpu_s'] / r['best_cpu_s']:.2f}"
+            rw = "" if lab.startswith("trustcov") or not tc else f"{tc['best_s'] / r['best_s']:.2f}"
+            rc = "" if lab.startswith("trustcov") or not tc1 else f"{tc1['best_cpu_s'] / r['best_cpu_s']:.2f}"
             print(f"| {dist} | {n:,} | {lab} | {r['threads']} | {r['best_s']:.4f} | {r['best_cpu_s']:.4f} | "
                   f"{r['best_s'] / n * 1e6:.2f} | {r['peak_mib']:.0f} | {rw} | {rc} | {r['nonempty_cells']:,} |")
     if cli_note:

@@ -60,12 +60,13 @@ fn main_result() -> Result<(), String> {
             let sim_cap: f64 = arg(&args, 4, "simulated-time cap, s")?;
             let wall_cap: f64 = arg(&args, 5, "wall-time cap, s")?;
             let series: String = arg(&args, 6, "series CSV")?;
-            let summary =
-                convergence::run(n, tolerance, sim_cap, wall_cap, Path::new(&series));
+            let summary = convergence::run(n, tolerance, sim_cap, wall_cap, Path::new(&series));
             println!("{summary}");
             Ok(())
         }
-        _ => Err("usage: trustcov-peer sites|time|riemann|convergence ... (see src/main.rs)".into()),
+        _ => {
+            Err("usage: trustcov-peer sites|time|riemann|convergence ... (see src/main.rs)".into())
+        }
     }
 }
 

@@ -3,31 +3,29 @@
 //! (two Gaussians), the mass and centroid of every power cell, exactly
 //! (`Density::moments` on the clipped cells) and with an N x N grid, for
 //! N = 100, 200, 400, 800, with the errors and the time of one evaluation of
-//! the whole diagram's moments.
+//! the whole diagram's moments (CPU time, one thread).
 //!
 //! Two grid schemes: the paper's (one grid over Q, each pixel given to the
 //! site of least power distance: `riemann_diagram_moments`) and one grid per
 //! cell over the exact cell's bounding box (`riemann_moments`).
 
-use std::time::Instant;
+use crate::memory::cpu_s;
 use trustcov::density::{riemann_diagram_moments, riemann_moments, Moments};
 use trustcov::geometry::{power_diagram, Site};
 use trustcov::simulation::{Scenario, Setup, SwarmState};
 
-/// The best wall time of `f` over enough runs to fill ~`budget_s` (at least 3).
+/// The mean CPU time of `f` (seconds, from [`cpu_s`]) over enough runs to
+/// spend ~`budget_s` of CPU (at least 3 runs), and its last result. CPU time,
+/// not wall time: the cores are shared with other jobs.
 fn best_time<T>(budget_s: f64, mut f: impl FnMut() -> T) -> (f64, T) {
-    let mut best = f64::INFINITY;
-    let mut spent = 0.0;
+    let start = cpu_s();
     let mut runs = 0;
     loop {
-        let start = Instant::now();
         let out = f();
-        let dt = start.elapsed().as_secs_f64();
-        best = best.min(dt);
-        spent += dt;
         runs += 1;
+        let spent = cpu_s() - start;
         if runs >= 3 && spent >= budget_s {
-            return (best, out);
+            return (spent / runs as f64, out);
         }
     }
 }
