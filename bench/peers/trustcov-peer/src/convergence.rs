@@ -88,7 +88,7 @@ pub fn run(
         if diameter_initial.is_none() {
             diameter_initial = Some(hop_diameter(&e.diagram));
         }
-        if state.step % stride == 0 {
+        if state.step.is_multiple_of(stride) {
             writeln!(out, "{},{spread:e}", state.t).expect("write");
         }
         if spread < tolerance {
