@@ -1,0 +1,179 @@
+//! `run(scenario, ...)`: a whole run with the GIL released, Ctrl-C checked
+//! every [`CHECK_EVERY`], and its records as numpy arrays.
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::exceptions::PyOSError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use trustcov::simulation::output::{write_folder_atomically, write_run_files, OutputError};
+use trustcov::simulation::{run as core_run, RunOutput};
+
+use crate::callback::{abort, guarded, with_threads};
+use crate::scenario::PyScenario;
+use crate::setup::{prepare, RunOptions};
+
+/// How often a run takes the GIL to check for Ctrl-C and to report progress.
+pub const CHECK_EVERY: Duration = Duration::from_millis(50);
+
+/// The records of a finished run (wrapped by `trustcov.RunResult`).
+#[pyclass(name = "NativeRun", module = "trustcov._native", frozen)]
+pub struct NativeRun {
+    out: RunOutput,
+}
+
+fn os_error(e: OutputError) -> PyErr {
+    PyOSError::new_err(e.to_string())
+}
+
+#[pymethods]
+impl NativeRun {
+    /// `summary.json` of `trustcov run`, as JSON text.
+    fn summary_json(&self) -> PyResult<String> {
+        serde_json::to_string(&self.out.summary)
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
+    }
+
+    /// `trajectory.csv` as columns (`cx`, `cy` NaN for empty cells).
+    fn trajectory<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let rows = &self.out.trajectory;
+        let d = PyDict::new(py);
+        let col = |f: &dyn Fn(&trustcov::simulation::records::TrajectoryRow) -> f64| {
+            rows.iter().map(f).collect::<Vec<f64>>()
+        };
+        d.set_item("t", col(&|r| r.t).into_pyarray(py))?;
+        d.set_item(
+            "robot",
+            PyArray1::from_iter(py, rows.iter().map(|r| r.robot as i64)),
+        )?;
+        d.set_item("x", col(&|r| r.x).into_pyarray(py))?;
+        d.set_item("y", col(&|r| r.y).into_pyarray(py))?;
+        d.set_item("w", col(&|r| r.w).into_pyarray(py))?;
+        d.set_item("h", col(&|r| r.h).into_pyarray(py))?;
+        d.set_item("mass", col(&|r| r.mass).into_pyarray(py))?;
+        d.set_item("cx", col(&|r| r.cx.unwrap_or(f64::NAN)).into_pyarray(py))?;
+        d.set_item("cy", col(&|r| r.cy.unwrap_or(f64::NAN)).into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// `metrics.csv` as columns.
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let rows = &self.out.metrics;
+        let d = PyDict::new(py);
+        let col = |f: &dyn Fn(&trustcov::simulation::records::MetricsRow) -> f64| {
+            rows.iter().map(f).collect::<Vec<f64>>()
+        };
+        d.set_item("t", col(&|r| r.t).into_pyarray(py))?;
+        d.set_item(
+            "step",
+            PyArray1::from_iter(py, rows.iter().map(|r| r.step as i64)),
+        )?;
+        d.set_item("cost_W", col(&|r| r.cost_W).into_pyarray(py))?;
+        d.set_item("cost_H", col(&|r| r.cost_H).into_pyarray(py))?;
+        d.set_item("sensing_cost", col(&|r| r.sensing_cost).into_pyarray(py))?;
+        d.set_item(
+            "w_minus_h_spread",
+            col(&|r| r.w_minus_h_spread).into_pyarray(py),
+        )?;
+        d.set_item(
+            "max_centroid_distance",
+            col(&|r| r.max_centroid_distance).into_pyarray(py),
+        )?;
+        d.set_item(
+            "empty_cells",
+            PyArray1::from_iter(py, rows.iter().map(|r| r.empty_cells as i64)),
+        )?;
+        Ok(d)
+    }
+
+    /// Writes `summary.json`, `trajectory.csv` and `metrics.csv` into the
+    /// folder `dir` (replaced atomically, as `trustcov run --no-plots`).
+    fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
+        py.detach(|| write_folder_atomically(&dir, |tmp| write_run_files(tmp, &self.out)))
+            .map_err(os_error)
+    }
+
+    /// Writes the run folder and its figures, animation and report (as
+    /// `trustcov run`); returns the paths of the files drawn.
+    fn plot(&self, py: Python<'_>, dir: PathBuf) -> PyResult<Vec<PathBuf>> {
+        py.detach(|| {
+            write_folder_atomically(&dir, |tmp| write_run_files(tmp, &self.out))
+                .map_err(|e| e.to_string())?;
+            trustcov_viz::plot_run(&dir).map_err(|e| e.to_string())
+        })
+        .map_err(PyOSError::new_err)
+    }
+}
+
+/// The native `run`; see `trustcov.run` for the arguments.
+#[pyfunction]
+#[pyo3(signature = (scenario, law=None, t_end=None, dt=None, seed=None, progress=None, sensor=None, sensor_gain=None, density=None, order=crate::py_density::DEFAULT_ORDER))]
+#[allow(clippy::too_many_arguments)]
+pub fn run(
+    py: Python<'_>,
+    scenario: PyRef<'_, PyScenario>,
+    law: Option<String>,
+    t_end: Option<f64>,
+    dt: Option<f64>,
+    seed: Option<u64>,
+    progress: Option<Py<PyAny>>,
+    sensor: Option<Bound<'_, PyAny>>,
+    sensor_gain: Option<f64>,
+    density: Option<Bound<'_, PyAny>>,
+    order: usize,
+) -> PyResult<NativeRun> {
+    let prepared = prepare(
+        py,
+        &scenario,
+        RunOptions {
+            law,
+            t_end,
+            dt,
+            seed,
+            sensor,
+            sensor_gain,
+            density,
+            order,
+        },
+    )?;
+    let progress = progress.filter(|p| !p.is_none(py));
+    let mut stopped: Option<PyErr> = None;
+    let out = py.detach(|| {
+        with_threads(prepared.sequential(), || {
+            guarded(|| {
+                let mut last = Instant::now();
+                let mut check = |step: u64, total: u64| {
+                    if prepared.failed() {
+                        abort();
+                    }
+                    if step == total || last.elapsed() >= CHECK_EVERY {
+                        last = Instant::now();
+                        let r = Python::attach(|py| -> PyResult<()> {
+                            py.check_signals()?;
+                            if let Some(p) = &progress {
+                                p.call1(py, (step, total))?;
+                            }
+                            Ok(())
+                        });
+                        if let Err(e) = r {
+                            stopped = Some(e);
+                            abort();
+                        }
+                    }
+                };
+                core_run(&prepared.setup, &mut check)
+            })
+        })
+    });
+    if let Some(e) = prepared.take_error().or(stopped) {
+        return Err(e);
+    }
+    match out {
+        Some(out) => Ok(NativeRun { out }),
+        None => Err(pyo3::exceptions::PyRuntimeError::new_err(
+            "the run was stopped",
+        )),
+    }
+}
