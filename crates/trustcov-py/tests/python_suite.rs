@@ -5,9 +5,11 @@
 //!    `$TRUSTCOV_PYTHON` names another interpreter, 3.11 or newer);
 //! 2. installs the pinned tools and libraries of `requirements-test.txt`
 //!    from PyPI (skipped when the venv already has exactly that file's pins);
-//! 3. builds and installs the package with `maturin develop --release`, and
-//!    builds the `trustcov` CLI, both in their own target folder
-//!    `target/py-build` (the outer cargo holds the lock on `target/`);
+//! 3. builds and installs the package with `maturin develop --release` in
+//!    its own target folder `target/py-build` (the outer cargo holds the lock
+//!    on `target/`); the tests compare with `target/release/trustcov`, which
+//!    `cargo test --workspace` builds (when it is missing, the CLI is built
+//!    in `target/py-build` too);
 //! 4. runs pytest and fails with its output when a test fails.
 //!
 //! Every child process is bounded by a timeout. `TRUSTCOV_SKIP_PYTHON=1`
@@ -128,16 +130,22 @@ fn python_test_suite() {
         30 * minute,
         &logs.join("maturin.log"),
     );
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    run(
-        "cargo build --release -p trustcov-cli",
-        Command::new(cargo)
-            .args(["build", "--release", "-p", "trustcov-cli"])
-            .current_dir(&root)
-            .env("CARGO_TARGET_DIR", &build_dir),
-        30 * minute,
-        &logs.join("cli.log"),
-    );
+    // The CLI that the tests compare with: the one `cargo test --workspace`
+    // has just built (trustcov-cli's own tests need it), else built here.
+    let mut cli = target.join("release/trustcov");
+    if !cli.exists() {
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        run(
+            "cargo build --release -p trustcov-cli",
+            Command::new(cargo)
+                .args(["build", "--release", "-p", "trustcov-cli"])
+                .current_dir(&root)
+                .env("CARGO_TARGET_DIR", &build_dir),
+            30 * minute,
+            &logs.join("cli.log"),
+        );
+        cli = build_dir.join("release/trustcov");
+    }
 
     // 4. pytest.
     let out = run(
@@ -146,7 +154,7 @@ fn python_test_suite() {
             .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
             .arg(crate_dir.join("tests/python"))
             .current_dir(&crate_dir)
-            .env("TRUSTCOV_CLI", build_dir.join("release/trustcov"))
+            .env("TRUSTCOV_CLI", &cli)
             .env("PATH", &path),
         15 * minute,
         &logs.join("pytest.log"),
