@@ -3,10 +3,10 @@
 
 use rayon::prelude::*;
 
-use super::power_cell::CellClipper;
-use super::site_tree::TreeSearch;
-use super::spatial_index::GridSearch;
-use super::{ConvexPolygon, PowerCell, Site, SiteGrid, SiteTree, Vec2};
+use super::cell_search::{CellSearch, SearchScratch};
+use super::site_grid::{GridSearch, SiteGrid};
+use super::site_tree::{SiteTree, TreeSearch};
+use super::{ConvexPolygon, PowerCell, Site, Vec2};
 
 /// The number of sites from which [`power_diagram`] computes cells on
 /// several threads.
@@ -21,8 +21,8 @@ pub struct PowerDiagram {
 }
 
 impl PowerDiagram {
-    /// The number of empty cells.
-    pub fn empty_cells(&self) -> usize {
+    /// The number of empty cells (sites that own no area).
+    pub fn empty_cell_count(&self) -> usize {
         self.cells.iter().filter(|c| c.is_empty()).count()
     }
 
@@ -98,11 +98,11 @@ pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(),
 /// most `w_max` is ruled out once `D_v^2 - w_max >= |v - p_i|^2 - w_i` at
 /// every vertex. Two indexes supply the candidates and the regions:
 ///
-/// - a uniform bucket grid ([`SiteGrid`], rings of buckets around `p_i`, the
+/// - a uniform bucket grid (`SiteGrid`, rings of buckets around `p_i`, the
 ///   region being everything beyond the rings searched so far, with the
 ///   largest weight overall), the fastest for sites spread evenly with
 ///   weights small next to the squared spacing, as in a running swarm;
-/// - a k-d tree ([`SiteTree`], whose nodes know their box and their own
+/// - a k-d tree (`SiteTree`, whose nodes know their box and their own
 ///   largest weight), which keeps the search local, O(log n) nodes per cell,
 ///   for clustered sites and for weights that vary from place to place.
 ///
@@ -117,6 +117,27 @@ pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(),
 /// Sites are expected to be finite (see [`validate_sites`]); non-finite input
 /// gives meaningless cells but never a panic.
 pub fn power_diagram(sites: &[Site], environment: &ConvexPolygon) -> PowerDiagram {
+    power_diagram_with_stats(sites, environment).0
+}
+
+/// How much searching a [`power_diagram`] took: the work counts that show
+/// the candidate search stays local (O(log n) per cell), whatever the
+/// layout of the sites.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DiagramStats {
+    /// Candidate sites offered to the clippers, over all cells.
+    pub candidates_examined: usize,
+    /// The most candidate sites offered for one cell.
+    pub max_candidates_per_cell: usize,
+    /// Index regions (tree nodes, bucket rings) examined, over all cells.
+    pub regions_examined: usize,
+}
+
+/// [`power_diagram`] with the work counts of its candidate search.
+pub fn power_diagram_with_stats(
+    sites: &[Site],
+    environment: &ConvexPolygon,
+) -> (PowerDiagram, DiagramStats) {
     let positions: Vec<Vec2> = sites.iter().map(|s| s.position).collect();
     let grid = SiteGrid::new(&positions);
     let (w_min, w_max) = sites
@@ -132,12 +153,17 @@ pub fn power_diagram(sites: &[Site], environment: &ConvexPolygon) -> PowerDiagra
         compute_cells(&TreeSearch::new(SiteTree::new(sites)), environment)
     };
     let mut cells = vec![PowerCell::default(); sites.len()];
-    for cell in computed {
+    let mut stats = DiagramStats::default();
+    for (cell, work) in computed {
+        stats.candidates_examined += work.candidates_examined;
+        stats.max_candidates_per_cell = stats.max_candidates_per_cell.max(work.candidates_examined);
+        stats.regions_examined += work.regions_examined;
         let i = cell.site;
         cells[i] = cell;
     }
+    relabel_coincident(&mut cells, sites);
     symmetrize_neighbors(&mut cells, 1e-12 * environment.diameter());
-    PowerDiagram { cells }
+    (PowerDiagram { cells }, stats)
 }
 
 /// The grid is used only when no bucket holds more sites than this...
@@ -149,52 +175,68 @@ const GRID_MAX_WEIGHT_SPAN: f64 = 4.0;
 /// Below this many sites the choice of index does not matter.
 const LEAF_ONLY: usize = 16;
 
-/// A candidate search: the cell of the site in each slot (slots are the
-/// index's own order of the sites).
-pub(crate) trait CellSearch: Sync {
-    /// The number of slots.
-    fn len(&self) -> usize;
-
-    /// The cell of the site in `slot`.
-    fn cell(&self, slot: usize, scratch: &mut Scratch<'_>) -> PowerCell;
-}
-
-/// Per-thread buffers of a search: the clipper, the first candidates and
-/// the stack of index nodes still to visit.
-pub(crate) type Scratch<'a> = (CellClipper<'a>, Vec<(f64, usize)>, Vec<usize>);
-
 /// Every cell of `search`, in slot order (neighbours sit together in
-/// memory). Below a few dozen sites, handing cells to other threads costs more
-/// than computing them; the cells are the same either way.
-fn compute_cells(search: &impl CellSearch, environment: &ConvexPolygon) -> Vec<PowerCell> {
-    let scratch = || {
-        (
-            CellClipper::new(environment),
-            Vec::with_capacity(64),
-            Vec::with_capacity(64),
-        )
+/// memory), with the work it took (`max_candidates_per_cell` unused).
+/// Below a few dozen sites, handing cells to other threads costs more than
+/// computing them; the cells are the same either way.
+fn compute_cells(
+    search: &impl CellSearch,
+    environment: &ConvexPolygon,
+) -> Vec<(PowerCell, DiagramStats)> {
+    let one = |scratch: &mut SearchScratch<'_>, slot: usize| {
+        let cell = search.cell(slot, scratch);
+        let work = DiagramStats {
+            candidates_examined: scratch.examined,
+            max_candidates_per_cell: 0,
+            regions_examined: scratch.regions,
+        };
+        (cell, work)
     };
     if search.len() >= PARALLEL_MIN_SITES {
         (0..search.len())
             .into_par_iter()
-            .map_init(scratch, |state, slot| search.cell(slot, state))
+            .map_init(|| SearchScratch::new(environment), one)
             .collect()
     } else {
-        let mut state = scratch();
+        let mut scratch = SearchScratch::new(environment);
         (0..search.len())
-            .map(|slot| search.cell(slot, &mut state))
+            .map(|slot| one(&mut scratch, slot))
             .collect()
     }
 }
 
-/// Clips by the site `other` (index `j`, at squared distance `d2`) unless it
-/// provably cannot cut; false once the cell is empty.
-#[inline]
-pub(crate) fn try_clip(clipper: &mut CellClipper<'_>, d2: f64, j: usize, other: Site) -> bool {
-    if d2 > 0.0 && !clipper.may_cut(d2.sqrt(), other.weight) {
-        return true;
+/// Coincident sites with equal weights have the same bisector with every
+/// other site, so a cell clipped by one of them before the others carries
+/// that one's label on the shared edge, whichever owns the common cell (the
+/// lowest index, see [`power_cell`](super::power_cell)); this gives such
+/// edges the owner's label. Only such ties make an edge to an empty cell.
+fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) {
+    let to_empty = |cell: &PowerCell| {
+        cell.neighbors
+            .iter()
+            .any(|e| cells.get(e.site).is_some_and(PowerCell::is_empty))
+    };
+    if !cells.iter().any(to_empty) {
+        return;
     }
-    clipper.clip(j, other)
+    let key = |s: &Site| {
+        (
+            s.position.x.to_bits(),
+            s.position.y.to_bits(),
+            s.weight.to_bits(),
+        )
+    };
+    let mut owner = std::collections::HashMap::new();
+    for (i, site) in sites.iter().enumerate() {
+        owner.entry(key(site)).or_insert(i);
+    }
+    for cell in cells.iter_mut() {
+        for edge in &mut cell.neighbors {
+            if let Some(site) = sites.get(edge.site) {
+                edge.site = owner[&key(site)];
+            }
+        }
+    }
 }
 
 /// Drops every shared edge that the cell on its other side did not find
@@ -248,7 +290,8 @@ mod tests {
             })
     }
 
-    fn by_site(mut cells: Vec<PowerCell>) -> Vec<PowerCell> {
+    fn by_site(cells: Vec<(PowerCell, DiagramStats)>) -> Vec<PowerCell> {
+        let mut cells: Vec<PowerCell> = cells.into_iter().map(|c| c.0).collect();
         cells.sort_by_key(|c| c.site);
         cells
     }

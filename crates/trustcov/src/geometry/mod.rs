@@ -1,20 +1,21 @@
 //! Plane geometry: vectors, convex polygons, half-plane clipping and the power
 //! diagram (weighted Voronoi partition, eq. 1 of the paper).
 
+mod cell_search;
 mod clip;
 mod diagram;
 mod polygon;
 mod power_cell;
+mod site_grid;
 mod site_tree;
-mod spatial_index;
 mod vec2;
 
 pub use clip::{clip_convex, EdgeLabel, HalfPlane};
-pub use diagram::{power_diagram, validate_sites, PowerDiagram, SiteError};
+pub use diagram::{
+    power_diagram, power_diagram_with_stats, validate_sites, DiagramStats, PowerDiagram, SiteError,
+};
 pub use polygon::{bounding_box, polygon_signed_area, ConvexPolygon};
 pub use power_cell::{power_cell, NeighborEdge, PowerCell, Site};
-pub use site_tree::SiteTree;
-pub use spatial_index::SiteGrid;
 pub use vec2::Vec2;
 
 /// Why a polygon or a set of sites was rejected.

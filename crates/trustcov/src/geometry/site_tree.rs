@@ -1,23 +1,93 @@
 //! A k-d tree over the sites with, in every node, the bounding box of its
-//! sites and their largest weight: the index of the power diagram's candidate
-//! search. A node whose box and weight bound show that none of its sites can
-//! cut a cell is skipped whole, so the search adapts both to clustered sites
-//! and to weights that vary from place to place.
+//! sites, their largest weight and a lower bound on their power distances
+//! that is linear in the lifted sites: the index of the power diagram's
+//! candidate search. A node whose bounds show that none of its sites can cut
+//! a cell is skipped whole, so the search adapts to clustered sites, to
+//! weights that vary from place to place and to degenerate layouts (sites in
+//! a row, on a circle).
 
-use super::diagram::{try_clip, CellSearch, Scratch};
-use super::power_cell::CellClipper;
+use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
 use super::{bounding_box, PowerCell, Site, Vec2};
 
 /// The most sites a leaf holds.
 const LEAF_SIZE: usize = 8;
 
-/// One node: the sites in slots `start..end`, their bounding box and their
-/// largest weight; `children` are node indices (none for a leaf).
+/// A plane below the lifted sites of a node. Lift site j to
+/// `z_j = |p_j - o|^2 - w_j` (o: the node's box centre); then for every
+/// site of the node `z_j >= slope . (p_j - o) + offset`. Power distances are
+/// linear in the lifted sites, `|v - p_j|^2 - w_j = |v - o|^2 - 2 (v - o) .
+/// (p_j - o) + z_j`, so the plane gives a lower bound on the power distance
+/// from any point to the node's sites. It is exact when the lifted sites are
+/// coplanar, as for sites on a circle (whose centre is a vertex of every
+/// cell, at the same power distance from every site: a bound from the box
+/// alone can never rule such a node out).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Lift {
+    pub(crate) origin: Vec2,
+    pub(crate) slope: Vec2,
+    pub(crate) offset: f64,
+    /// The largest `|z_j| + |slope . (p_j - o)|` (the round-off scale).
+    pub(crate) scale: f64,
+}
+
+impl Lift {
+    /// The least-squares plane through the lifted `sites` (slope zero when
+    /// their positions are collinear), lowered to lie below every one.
+    fn fit(sites: &[(usize, Site)], origin: Vec2) -> Self {
+        let n = sites.len() as f64;
+        let lifted = |s: &Site| {
+            let r = s.position - origin;
+            (r, r.norm_squared() - s.weight)
+        };
+        let (mut mr, mut mz) = (Vec2::ZERO, 0.0);
+        for (_, s) in sites {
+            let (r, z) = lifted(s);
+            mr += r;
+            mz += z;
+        }
+        mr = mr / n;
+        mz /= n;
+        let (mut sxx, mut sxy, mut syy, mut sxz, mut syz) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (_, s) in sites {
+            let (r, z) = lifted(s);
+            let (dr, dz) = (r - mr, z - mz);
+            sxx += dr.x * dr.x;
+            sxy += dr.x * dr.y;
+            syy += dr.y * dr.y;
+            sxz += dr.x * dz;
+            syz += dr.y * dz;
+        }
+        let det = sxx * syy - sxy * sxy;
+        let slope = if det > 1e-15 * (sxx + syy) * (sxx + syy) && det.is_finite() {
+            Vec2::new((syy * sxz - sxy * syz) / det, (sxx * syz - sxy * sxz) / det)
+        } else {
+            Vec2::ZERO
+        };
+        let (mut offset, mut scale) = (f64::INFINITY, 0.0f64);
+        for (_, s) in sites {
+            let (r, z) = lifted(s);
+            let along = slope.dot(r);
+            offset = offset.min(z - along);
+            scale = scale.max(z.abs() + along.abs());
+        }
+        Lift {
+            origin,
+            slope,
+            offset,
+            scale,
+        }
+    }
+}
+
+/// One node: the sites in slots `start..end`, their bounding box, their
+/// largest weight and the plane below their lifts; `children` are node
+/// indices (none for a leaf).
 #[derive(Clone, Debug)]
 pub(crate) struct Node {
     pub(crate) lo: Vec2,
     pub(crate) hi: Vec2,
     pub(crate) max_weight: f64,
+    pub(crate) lift: Lift,
     pub(crate) start: usize,
     pub(crate) end: usize,
     pub(crate) children: Option<(usize, usize)>,
@@ -27,9 +97,23 @@ impl Node {
     /// The squared distance from `q` to the node's box (0 inside).
     #[inline]
     pub(crate) fn distance_squared(&self, q: Vec2) -> f64 {
-        let dx = (self.lo.x - q.x).max(q.x - self.hi.x).max(0.0);
-        let dy = (self.lo.y - q.y).max(q.y - self.hi.y).max(0.0);
-        dx * dx + dy * dy
+        box_distance_squared(self.lo, self.hi, q)
+    }
+
+    /// A lower bound on `|q - p_j|^2 - w_j` over the node's sites from its
+    /// [`Lift`], and the size of its round-off.
+    #[inline]
+    fn lifted_bound(&self, q: Vec2) -> (f64, f64) {
+        let lift = &self.lift;
+        let u = q - lift.origin;
+        let half = (self.hi - self.lo) * 0.5;
+        let tilt = lift.slope - u * 2.0;
+        let spread = tilt.x.abs() * half.x + tilt.y.abs() * half.y;
+        let bound = u.norm_squared() + lift.offset - spread;
+        (
+            bound,
+            u.norm_squared() + lift.offset.abs() + spread + lift.scale,
+        )
     }
 }
 
@@ -37,14 +121,14 @@ impl Node {
 /// The sites are stored in tree order (`slots`), so a node's sites are
 /// contiguous; node 0 is the root.
 #[derive(Clone, Debug)]
-pub struct SiteTree {
+pub(crate) struct SiteTree {
     pub(crate) nodes: Vec<Node>,
     pub(crate) slots: Vec<(usize, Site)>,
 }
 
 impl SiteTree {
     /// Builds the tree in O(n log n).
-    pub fn new(sites: &[Site]) -> Self {
+    pub(crate) fn new(sites: &[Site]) -> Self {
         let mut tree = SiteTree {
             nodes: Vec::with_capacity(2 * sites.len() / LEAF_SIZE + 1),
             slots: sites.iter().copied().enumerate().collect(),
@@ -56,13 +140,8 @@ impl SiteTree {
     }
 
     /// The number of sites.
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.slots.len()
-    }
-
-    /// True when the tree holds no site.
-    pub fn is_empty(&self) -> bool {
-        self.slots.is_empty()
     }
 
     /// Builds the node of slots `start..end`; returns its index.
@@ -76,11 +155,13 @@ impl SiteTree {
             .iter()
             .map(|s| s.1.weight)
             .fold(f64::NEG_INFINITY, f64::max);
+        let lift = Lift::fit(&self.slots[start..end], lo.lerp(hi, 0.5));
         let index = self.nodes.len();
         self.nodes.push(Node {
             lo,
             hi,
             max_weight,
+            lift,
             start,
             end,
             children: None,
@@ -135,39 +216,24 @@ impl TreeSearch {
         TreeSearch { tree }
     }
 
-    /// The cell of the site in `slot`: first clipped by the sites of the
-    /// smallest tree node around it with at least [`FIRST_CANDIDATES`] sites,
-    /// nearest first, then by every other site of every tree node that the
-    /// stopping rule of [`power_diagram`] cannot rule out.
-    fn search(
+    /// Finishes the current cell of `scratch` (site `site`, already clipped
+    /// by the sites in slots `seen`): clips it by every other site of every
+    /// tree node that the stopping rule cannot rule out, nearer child first.
+    /// The index search of [`SiteGrid`](super::site_grid::SiteGrid) hands
+    /// its hard cells over to this.
+    pub(crate) fn complete(
         &self,
-        slot: usize,
-        clipper: &mut CellClipper<'_>,
-        candidates: &mut Vec<(f64, usize)>,
-        stack: &mut Vec<usize>,
+        site: Site,
+        seen: std::ops::Range<usize>,
+        scratch: &mut SearchScratch<'_>,
     ) -> PowerCell {
         let tree = &self.tree;
-        let (i, site) = tree.slots[slot];
-        clipper.start(i, site);
-        let first = &tree.nodes[tree.node_around(slot, FIRST_CANDIDATES)];
-        let seen = first.start..first.end;
-        candidates.clear();
-        candidates.extend(seen.clone().filter(|&s| s != slot).map(|s| {
-            let d2 = (tree.slots[s].1.position - site.position).norm_squared();
-            (d2, s)
-        }));
-        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        for &(d2, s) in candidates.iter() {
-            if !self.try_clip(clipper, d2, s) {
-                return clipper.finish();
-            }
-        }
-        stack.clear();
-        stack.push(0);
-        while let Some(n) = stack.pop() {
+        scratch.stack.clear();
+        scratch.stack.push(0);
+        while let Some(n) = scratch.stack.pop() {
             let node = &tree.nodes[n];
-            if (node.start >= seen.start && node.end <= seen.end) || !self.may_cut(clipper, site, n)
-            {
+            scratch.regions += 1;
+            if (node.start >= seen.start && node.end <= seen.end) || !may_cut(scratch, site, node) {
                 continue;
             }
             match node.children {
@@ -175,11 +241,11 @@ impl TreeSearch {
                     // Nearer child on top: it shrinks the cell first.
                     let (l, r) = (&tree.nodes[left], &tree.nodes[right]);
                     if l.distance_squared(site.position) <= r.distance_squared(site.position) {
-                        stack.push(right);
-                        stack.push(left);
+                        scratch.stack.push(right);
+                        scratch.stack.push(left);
                     } else {
-                        stack.push(left);
-                        stack.push(right);
+                        scratch.stack.push(left);
+                        scratch.stack.push(right);
                     }
                 }
                 None => {
@@ -187,50 +253,53 @@ impl TreeSearch {
                         if seen.contains(&s) {
                             continue;
                         }
-                        let d2 = (tree.slots[s].1.position - site.position).norm_squared();
-                        if !self.try_clip(clipper, d2, s) {
-                            return clipper.finish();
+                        let (j, other) = tree.slots[s];
+                        let d2 = (other.position - site.position).norm_squared();
+                        if !scratch.offer(d2, j, other) {
+                            return scratch.clipper.finish();
                         }
                     }
                 }
             }
         }
-        clipper.finish()
+        scratch.clipper.finish()
     }
+}
 
-    /// Clips by the site in `slot` (at squared distance `d2`); false once
-    /// the cell is empty.
-    #[inline]
-    fn try_clip(&self, clipper: &mut CellClipper<'_>, d2: f64, slot: usize) -> bool {
-        let (j, other) = self.tree.slots[slot];
-        try_clip(clipper, d2, j, other)
+/// The stopping rule for a whole tree node: a site j cuts the cell only if
+/// some vertex v has `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i` by more than
+/// `2 |p_j - p_i| tol` (the clipper ignores cuts within its tolerance). Two
+/// lower bounds on the left side hold for every site of the node: the
+/// distance from v to its box less its largest weight, and its [`Lift`]; if
+/// at no vertex both bounds fall short, no site of the node can cut.
+fn may_cut(scratch: &SearchScratch<'_>, site: Site, node: &Node) -> bool {
+    let clipper = &scratch.clipper;
+    let slack = node.max_weight - site.weight;
+    let tol = clipper.tolerance();
+    // The coarse test first: with R the cell's largest vertex distance,
+    // a site at distance d can only cut if d < R + sqrt(R^2 + slack).
+    let radius = clipper.radius();
+    let coarse = radius * radius + slack;
+    if coarse < 0.0 {
+        return false;
     }
-
-    /// The stopping rule for a whole tree node: a site j cuts the cell only
-    /// if some vertex v has `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i`. Every
-    /// site of the node lies in its box, at least `dist(v, box)` from v, with
-    /// `w_j` at most the node's largest weight; if no vertex passes the test
-    /// with those bounds, no site of the node can cut.
-    fn may_cut(&self, clipper: &CellClipper<'_>, site: Site, node: usize) -> bool {
-        let node = &self.tree.nodes[node];
-        let slack = node.max_weight - site.weight;
-        let tol = clipper.tolerance();
-        // The coarse test first: with R the cell's largest vertex distance,
-        // a site at distance d can only cut if d < R + sqrt(R^2 + slack).
-        let radius = clipper.radius();
-        let coarse = radius * radius + slack;
-        if coarse < 0.0 {
+    let reach = radius + coarse.sqrt() + tol;
+    let gap2 = node.distance_squared(site.position);
+    if gap2 > reach * reach {
+        return false;
+    }
+    // A cut within the tolerance is no cut: `2 |d| tol` in power distance.
+    let ignored = 2.0 * gap2.sqrt() * tol;
+    clipper.vertices().any(|v| {
+        let own = v.norm_squared() + slack;
+        let q = site.position + v;
+        if node.distance_squared(q) >= own + 1e-9 * own.abs() + tol * tol {
             return false;
         }
-        let reach = radius + coarse.sqrt() + tol;
-        if node.distance_squared(site.position) > reach * reach {
-            return false;
-        }
-        clipper.vertices().any(|v| {
-            let reach = v.norm_squared() + slack;
-            node.distance_squared(site.position + v) < reach + 1e-9 * reach.abs() + tol * tol
-        })
-    }
+        let (bound, scale) = node.lifted_bound(q);
+        let own_power = v.norm_squared() - site.weight;
+        bound - 1e-13 * (scale + own_power.abs()) < own_power - ignored
+    })
 }
 
 impl CellSearch for TreeSearch {
@@ -238,9 +307,35 @@ impl CellSearch for TreeSearch {
         self.tree.len()
     }
 
-    fn cell(&self, slot: usize, scratch: &mut Scratch<'_>) -> PowerCell {
-        let (clipper, candidates, stack) = scratch;
-        self.search(slot, clipper, candidates, stack)
+    /// First clipped by the sites of the smallest tree node around its site
+    /// with at least [`FIRST_CANDIDATES`] sites, nearest first, then
+    /// [`complete`](TreeSearch::complete)d from the root.
+    fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) -> PowerCell {
+        let tree = &self.tree;
+        let (i, site) = tree.slots[slot];
+        scratch.start(i, site);
+        let first = &tree.nodes[tree.node_around(slot, FIRST_CANDIDATES)];
+        let seen = first.start..first.end;
+        let mut candidates = std::mem::take(&mut scratch.candidates);
+        candidates.clear();
+        candidates.extend(seen.clone().filter(|&s| s != slot).map(|s| {
+            let d2 = (tree.slots[s].1.position - site.position).norm_squared();
+            (d2, s)
+        }));
+        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut alive = true;
+        for &(d2, s) in candidates.iter() {
+            let (j, other) = tree.slots[s];
+            if !scratch.offer(d2, j, other) {
+                alive = false;
+                break;
+            }
+        }
+        scratch.candidates = candidates;
+        if !alive {
+            return scratch.clipper.finish();
+        }
+        self.complete(site, seen, scratch)
     }
 }
 
@@ -292,6 +387,6 @@ mod tests {
             assert!(node.end - node.start >= 16);
         }
         let empty = SiteTree::new(&[]);
-        assert!(empty.is_empty());
+        assert_eq!(empty.len(), 0);
     }
 }

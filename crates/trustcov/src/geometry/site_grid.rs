@@ -2,16 +2,20 @@
 //! site so that candidates come nearest-first with a distance bound for all
 //! that have not come yet.
 
-use super::diagram::{try_clip, CellSearch, Scratch};
-use super::power_cell::CellClipper;
+use std::sync::OnceLock;
+
+use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
+use super::site_tree::{SiteTree, TreeSearch};
 use super::{bounding_box, PowerCell, Site, Vec2};
 
 /// Sites bucketed on a uniform grid of square buckets (about one site per
 /// bucket), stored in compressed rows: the sites of bucket `b` are
 /// `items[starts[b]..starts[b + 1]]`, in increasing index order.
 #[derive(Clone, Debug)]
-pub struct SiteGrid {
+pub(crate) struct SiteGrid {
     origin: Vec2,
+    /// The upper corner of the sites' bounding box (`origin` is the lower).
+    upper: Vec2,
     bucket_size: f64,
     columns: usize,
     rows: usize,
@@ -24,7 +28,7 @@ const SITES_PER_BUCKET: f64 = 1.0;
 
 impl SiteGrid {
     /// Buckets `positions` (finite coordinates) in O(n).
-    pub fn new(positions: &[Vec2]) -> Self {
+    pub(crate) fn new(positions: &[Vec2]) -> Self {
         let n = positions.len().max(1);
         let (lo, hi) = if positions.is_empty() {
             (Vec2::ZERO, Vec2::ZERO)
@@ -46,6 +50,7 @@ impl SiteGrid {
         let rows = ((height / bucket_size) as usize + 1).max(1);
         let mut grid = SiteGrid {
             origin: lo,
+            upper: hi,
             bucket_size,
             columns,
             rows,
@@ -74,12 +79,12 @@ impl SiteGrid {
     }
 
     /// The side length of a bucket.
-    pub fn bucket_size(&self) -> f64 {
+    pub(crate) fn bucket_size(&self) -> f64 {
         self.bucket_size
     }
 
     /// The bucket (column, row) holding `p`, clamped to the grid.
-    pub fn bucket_of(&self, p: Vec2) -> (usize, usize) {
+    pub(crate) fn bucket_of(&self, p: Vec2) -> (usize, usize) {
         let clamp = |v: f64, count: usize| {
             if v.is_nan() {
                 0
@@ -94,7 +99,7 @@ impl SiteGrid {
     }
 
     /// The largest number of sites in one bucket.
-    pub fn max_occupancy(&self) -> usize {
+    pub(crate) fn max_occupancy(&self) -> usize {
         self.starts
             .windows(2)
             .map(|w| (w[1] - w[0]) as usize)
@@ -103,7 +108,7 @@ impl SiteGrid {
     }
 
     /// The largest ring index that still holds buckets, seen from `bucket`.
-    pub fn last_ring(&self, bucket: (usize, usize)) -> usize {
+    pub(crate) fn last_ring(&self, bucket: (usize, usize)) -> usize {
         let (cx, cy) = bucket;
         cx.max(self.columns - 1 - cx)
             .max(cy)
@@ -111,23 +116,18 @@ impl SiteGrid {
     }
 
     /// The site index stored in `slot` (slots are bucket-ordered).
-    pub fn site_at(&self, slot: usize) -> usize {
+    pub(crate) fn site_at(&self, slot: usize) -> usize {
         self.items[slot] as usize
     }
 
     /// The number of slots (sites).
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.items.len()
-    }
-
-    /// True when the grid holds no site.
-    pub fn is_empty(&self) -> bool {
-        self.items.is_empty()
     }
 
     /// Calls `visit` with the slot range of every non-empty bucket at
     /// Chebyshev distance exactly `ring` from `bucket`.
-    pub fn visit_ring(
+    pub(crate) fn visit_ring(
         &self,
         bucket: (usize, usize),
         ring: usize,
@@ -148,13 +148,26 @@ impl SiteGrid {
             visit_bucket(cx, cy);
             return;
         }
-        for x in cx - r..=cx + r {
-            visit_bucket(x, cy - r);
-            visit_bucket(x, cy + r);
+        // Only the parts of the ring inside the grid: a ring of a grid one
+        // bucket high costs two buckets, not 8 r.
+        let (x_lo, x_hi) = ((cx - r).max(0), (cx + r).min(self.columns as isize - 1));
+        let (y_lo, y_hi) = (
+            (cy - r + 1).max(0),
+            (cy + r - 1).min(self.rows as isize - 1),
+        );
+        for y in [cy - r, cy + r] {
+            if y >= 0 && (y as usize) < self.rows {
+                for x in x_lo..=x_hi {
+                    visit_bucket(x, y);
+                }
+            }
         }
-        for y in cy - r + 1..cy + r {
-            visit_bucket(cx - r, y);
-            visit_bucket(cx + r, y);
+        for x in [cx - r, cx + r] {
+            if x >= 0 && (x as usize) < self.columns {
+                for y in y_lo..=y_hi {
+                    visit_bucket(x, y);
+                }
+            }
         }
     }
 
@@ -162,7 +175,7 @@ impl SiteGrid {
     /// coordinates of its sides `[left, right, bottom, top]`; a side with no
     /// bucket beyond it (the grid ends there) is `None`. Every site outside
     /// those rings lies beyond one of the open sides.
-    pub fn ring_square(&self, bucket: (usize, usize), ring: usize) -> [Option<f64>; 4] {
+    pub(crate) fn ring_square(&self, bucket: (usize, usize), ring: usize) -> [Option<f64>; 4] {
         let s = self.bucket_size;
         let (cx, cy) = bucket;
         [
@@ -174,48 +187,56 @@ impl SiteGrid {
     }
 
     /// A lower bound on the distance from `q` to any site outside rings
-    /// `0..=ring` around `bucket`: the distance from `q` to the nearest open
-    /// side of [`ring_square`](Self::ring_square) (0 when `q` lies beyond it,
-    /// infinite when the rings cover the whole grid).
-    pub fn distance_beyond(&self, q: Vec2, bucket: (usize, usize), ring: usize) -> f64 {
-        distance_to_open_sides(q, &self.ring_square(bucket, ring))
+    /// `0..=ring` around `bucket`: such a site lies in the sites' bounding
+    /// box beyond an open side of [`ring_square`](Self::ring_square), so at
+    /// least the distance from `q` to the nearest of those parts of the box
+    /// (infinite when the rings cover the whole grid). For sites in a row
+    /// the box is a thin strip, and the bound grows with the distance from
+    /// the row, not only along it.
+    pub(crate) fn distance_beyond(&self, q: Vec2, bucket: (usize, usize), ring: usize) -> f64 {
+        let [left, right, bottom, top] = self.ring_square(bucket, ring);
+        let (lo, hi) = (self.origin, self.upper);
+        let mut d2 = f64::INFINITY;
+        let mut part = |lo: Vec2, hi: Vec2| d2 = d2.min(box_distance_squared(lo, hi, q));
+        if let Some(x) = left {
+            part(lo, Vec2::new(x, hi.y));
+        }
+        if let Some(x) = right {
+            part(Vec2::new(x, lo.y), hi);
+        }
+        if let Some(y) = bottom {
+            part(lo, Vec2::new(hi.x, y));
+        }
+        if let Some(y) = top {
+            part(Vec2::new(lo.x, y), hi);
+        }
+        d2.sqrt()
     }
 }
 
-/// The distance from `q` to the nearest open side of a square given as
-/// `[left, right, bottom, top]` (see [`SiteGrid::ring_square`]): 0 when `q`
-/// lies beyond one, infinite when no side is open.
-#[inline]
-pub(crate) fn distance_to_open_sides(q: Vec2, square: &[Option<f64>; 4]) -> f64 {
-    let [left, right, bottom, top] = *square;
-    let mut bound = f64::INFINITY;
-    if let Some(x) = left {
-        bound = bound.min(q.x - x);
-    }
-    if let Some(x) = right {
-        bound = bound.min(x - q.x);
-    }
-    if let Some(y) = bottom {
-        bound = bound.min(q.y - y);
-    }
-    if let Some(y) = top {
-        bound = bound.min(y - q.y);
-    }
-    bound.max(0.0)
-}
+/// The ring past which a cell's search is handed over to the k-d tree:
+/// rings `0..=3` hold about 49 sites, more than any cell of evenly spread
+/// sites needs; a cell that is not complete by then is long and thin (sites
+/// in a row) or meets many others at a point (sites on a circle), and the
+/// tree's per-node bounds keep its search local.
+const TREE_AFTER_RING: usize = 3;
 
 /// The candidate search of [`power_diagram`](super::power_diagram) on a
 /// [`SiteGrid`]: rings of buckets around the cell's own site.
-pub(crate) struct GridSearch {
+pub(crate) struct GridSearch<'s> {
     grid: SiteGrid,
+    sites: &'s [Site],
     /// The sites in bucket order, with their input index.
     ordered: Vec<(usize, Site)>,
     max_weight: f64,
+    /// The search for cells that rings do not finish, built when first
+    /// needed.
+    tree: OnceLock<TreeSearch>,
 }
 
-impl GridSearch {
+impl<'s> GridSearch<'s> {
     /// The search over `sites`, bucketed by `grid` (built from their positions).
-    pub(crate) fn new(grid: SiteGrid, sites: &[Site]) -> Self {
+    pub(crate) fn new(grid: SiteGrid, sites: &'s [Site]) -> Self {
         let ordered = (0..grid.len())
             .map(|slot| {
                 let i = grid.site_at(slot);
@@ -228,60 +249,58 @@ impl GridSearch {
             .fold(f64::NEG_INFINITY, f64::max);
         GridSearch {
             grid,
+            sites,
             ordered,
             max_weight,
+            tree: OnceLock::new(),
         }
     }
 
-    /// Clips by the site in `slot`; false once the cell is empty.
+    /// Offers the site in `slot`; false once the cell is empty.
     #[inline]
-    fn clip_slot(&self, clipper: &mut CellClipper<'_>, site: Site, slot: usize) -> bool {
+    fn offer_slot(&self, scratch: &mut SearchScratch<'_>, site: Site, slot: usize) -> bool {
         let (j, other) = self.ordered[slot];
-        try_clip(
-            clipper,
-            (other.position - site.position).norm_squared(),
-            j,
-            other,
-        )
+        scratch.offer((other.position - site.position).norm_squared(), j, other)
     }
 
-    /// The stopping rule: every site outside rings `0..=ring` lies beyond an
-    /// open side of their square, at least `D_v` from vertex v, with
+    /// The stopping rule: every site outside rings `0..=ring` lies at least
+    /// `D_v` ([`SiteGrid::distance_beyond`]) from vertex v, with
     /// `w_j <= w_max`; none can cut once `D_v^2 - w_max >= |v - p_i|^2 - w_i`
     /// at every vertex.
     fn search_is_complete(
         &self,
-        clipper: &CellClipper<'_>,
+        scratch: &SearchScratch<'_>,
         site: Site,
         bucket: (usize, usize),
         ring: usize,
     ) -> bool {
         let slack = self.max_weight - site.weight;
-        let square = self.grid.ring_square(bucket, ring);
-        clipper.vertices().all(|v| {
-            let reach = distance_to_open_sides(site.position + v, &square);
+        scratch.clipper.vertices().all(|v| {
+            let reach = self.grid.distance_beyond(site.position + v, bucket, ring);
             reach * reach >= v.norm_squared() + slack
         })
     }
 }
 
-impl CellSearch for GridSearch {
+impl CellSearch for GridSearch<'_> {
     fn len(&self) -> usize {
         self.ordered.len()
     }
 
     /// Rings 0 and 1 first, nearest first (they hold the nearest neighbours,
     /// which cut the cell down to nearly its final size), then one ring at a
-    /// time until the stopping rule holds.
-    fn cell(&self, slot: usize, scratch: &mut Scratch<'_>) -> PowerCell {
-        let (clipper, candidates, _) = scratch;
+    /// time until the stopping rule holds, up to [`TREE_AFTER_RING`]; the
+    /// rest of a cell not finished by then comes from the k-d tree.
+    fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) -> PowerCell {
         let grid = &self.grid;
         let (i, site) = self.ordered[slot];
-        clipper.start(i, site);
+        scratch.start(i, site);
         let bucket = grid.bucket_of(site.position);
         let last_ring = grid.last_ring(bucket);
+        let mut candidates = std::mem::take(&mut scratch.candidates);
         candidates.clear();
         for ring in 0..=1.min(last_ring) {
+            scratch.regions += 1;
             grid.visit_ring(bucket, ring, |slots| {
                 for s in slots {
                     let (j, other) = self.ordered[s];
@@ -292,19 +311,32 @@ impl CellSearch for GridSearch {
             });
         }
         candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut alive = true;
         for &(_, s) in candidates.iter() {
-            if !self.clip_slot(clipper, site, s) {
-                return clipper.finish();
+            if !self.offer_slot(scratch, site, s) {
+                alive = false;
+                break;
             }
         }
+        scratch.candidates = candidates;
+        if !alive {
+            return scratch.clipper.finish();
+        }
         let mut ring = 1;
-        while ring < last_ring && !self.search_is_complete(clipper, site, bucket, ring) {
+        while ring < last_ring && !self.search_is_complete(scratch, site, bucket, ring) {
+            if ring >= TREE_AFTER_RING {
+                let tree = self
+                    .tree
+                    .get_or_init(|| TreeSearch::new(SiteTree::new(self.sites)));
+                return tree.complete(site, 0..0, scratch);
+            }
             ring += 1;
+            scratch.regions += 1;
             let mut alive = true;
             grid.visit_ring(bucket, ring, |slots| {
                 for s in slots {
                     if alive {
-                        alive = self.clip_slot(clipper, site, s);
+                        alive = self.offer_slot(scratch, site, s);
                     }
                 }
             });
@@ -312,7 +344,7 @@ impl CellSearch for GridSearch {
                 break;
             }
         }
-        clipper.finish()
+        scratch.clipper.finish()
     }
 }
 

@@ -1,0 +1,68 @@
+//! Times the power diagram of degenerate site layouts (sites in a row, on a
+//! circle, in a zig-zag, in two tight clusters far apart).
+//!
+//! `cargo run --release -p trustcov --example degenerate_layouts -- 100000`
+
+use std::time::Instant;
+use trustcov::geometry::{power_diagram_with_stats, Site};
+use trustcov::{ConvexPolygon, Vec2};
+
+fn main() {
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(10_000);
+    let q = ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap();
+    let t = |k: usize| (k as f64 + 0.5) / n as f64;
+    let layouts: Vec<(&str, Vec<Site>)> = vec![
+        (
+            "collinear",
+            (0..n)
+                .map(|k| Site::new(Vec2::new(10.0 * t(k), 5.0), 0.0))
+                .collect(),
+        ),
+        (
+            "circle",
+            (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * t(k);
+                    Site::new(Vec2::new(5.0 + 4.0 * a.cos(), 5.0 + 4.0 * a.sin()), 0.0)
+                })
+                .collect(),
+        ),
+        (
+            "zigzag",
+            (0..n)
+                .map(|k| Site::new(Vec2::new(10.0 * t(k), 5.0 + 0.1 * (k % 2) as f64), 0.0))
+                .collect(),
+        ),
+        (
+            "two-clusters",
+            (0..n)
+                .map(|k| {
+                    let c = if k % 2 == 0 { 0.5 } else { 9.5 };
+                    let u = t(k);
+                    Site::new(
+                        Vec2::new(
+                            c + 1e-3 * (u * 7919.0).fract(),
+                            c + 1e-3 * (u * 104729.0).fract(),
+                        ),
+                        0.0,
+                    )
+                })
+                .collect(),
+        ),
+    ];
+    for (name, sites) in layouts {
+        let start = Instant::now();
+        let (d, stats) = power_diagram_with_stats(&sites, &q);
+        println!(
+            "{name:>13} n={n}: {:.3} s, total area {:.6}, candidates per cell {:.1} (max {}), regions per cell {:.1}",
+            start.elapsed().as_secs_f64(),
+            d.total_area(),
+            stats.candidates_examined as f64 / n as f64,
+            stats.max_candidates_per_cell,
+            stats.regions_examined as f64 / n as f64,
+        );
+    }
+}

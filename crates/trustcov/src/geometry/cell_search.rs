@@ -1,0 +1,73 @@
+//! What the two site indexes ([`SiteGrid`](super::site_grid::SiteGrid) and
+//! [`SiteTree`](super::site_tree::SiteTree)) share: the candidate search
+//! that [`power_diagram`](super::power_diagram) maps over the cells, and the
+//! per-thread buffers it works in.
+
+use super::power_cell::CellClipper;
+use super::{ConvexPolygon, PowerCell, Site, Vec2};
+
+/// A candidate search over an index of sites: the cell of the site in each
+/// slot (slots are the index's own order of the sites).
+pub(crate) trait CellSearch: Sync {
+    /// The number of slots.
+    fn len(&self) -> usize;
+
+    /// The cell of the site in `slot`, computed in `scratch`.
+    fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) -> PowerCell;
+}
+
+/// Per-thread buffers of a search, reused from cell to cell.
+#[derive(Debug)]
+pub(crate) struct SearchScratch<'a> {
+    /// Clips the current cell.
+    pub(crate) clipper: CellClipper<'a>,
+    /// The first candidates of a cell: (squared distance, slot).
+    pub(crate) candidates: Vec<(f64, usize)>,
+    /// Index nodes still to visit.
+    pub(crate) stack: Vec<usize>,
+    /// Candidate sites offered to the clipper for the current cell (the
+    /// work count that [`DiagramStats`](super::DiagramStats) reports).
+    pub(crate) examined: usize,
+    /// Index nodes (or bucket rings) examined for the current cell.
+    pub(crate) regions: usize,
+}
+
+impl<'a> SearchScratch<'a> {
+    /// Empty buffers for cells of `environment`.
+    pub(crate) fn new(environment: &'a ConvexPolygon) -> Self {
+        SearchScratch {
+            clipper: CellClipper::new(environment),
+            candidates: Vec::with_capacity(64),
+            stack: Vec::with_capacity(64),
+            examined: 0,
+            regions: 0,
+        }
+    }
+
+    /// Starts the cell of site `index`: the whole of Q, work counts zero.
+    pub(crate) fn start(&mut self, index: usize, site: Site) {
+        self.clipper.start(index, site);
+        self.examined = 0;
+        self.regions = 0;
+    }
+
+    /// Offers candidate `j` (at squared distance `d2` from the cell's site)
+    /// to the clipper, which clips by it unless it provably cannot cut (see
+    /// [`CellClipper::may_cut`]); false once the cell is empty.
+    #[inline]
+    pub(crate) fn offer(&mut self, d2: f64, j: usize, other: Site) -> bool {
+        self.examined += 1;
+        if d2 > 0.0 && !self.clipper.may_cut(d2.sqrt(), other.weight) {
+            return true;
+        }
+        self.clipper.clip(j, other)
+    }
+}
+
+/// The squared distance from `q` to the box `[lo, hi]` (0 inside).
+#[inline]
+pub(crate) fn box_distance_squared(lo: Vec2, hi: Vec2, q: Vec2) -> f64 {
+    let dx = (lo.x - q.x).max(q.x - hi.x).max(0.0);
+    let dy = (lo.y - q.y).max(q.y - hi.y).max(0.0);
+    dx * dx + dy * dy
+}
