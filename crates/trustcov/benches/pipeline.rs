@@ -1,5 +1,5 @@
 //! The per-step geometric pipeline: power diagram of n random sites with
-//! random weights (all cells and neighbour edges), then mass, centroid and
+//! random weights (all cells and neighbor edges), then mass, centroid and
 //! second moment of every cell under the uniform density, on all cores; and
 //! the cost of the moments alone under each kind of density.
 //!
@@ -140,5 +140,49 @@ fn moments_by_density(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, pipeline, moments_by_density);
+/// 1e5 sites in degenerate layouts on [0,10]^2: in a row, on a circle, in
+/// a zig-zag of two rows 0.1 apart, in two tight clusters in opposite
+/// corners (before the search fix, a row of 1e4 sites took over 2 minutes).
+fn degenerate_layouts(c: &mut Criterion) {
+    let q = ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap();
+    let n = 100_000usize;
+    let t = |k: usize| (k as f64 + 0.5) / n as f64;
+    let layouts: [(&str, Box<dyn Fn(usize) -> Vec2>); 4] = [
+        ("collinear", Box::new(|k| Vec2::new(10.0 * t(k), 5.0))),
+        (
+            "circle",
+            Box::new(|k| {
+                let a = std::f64::consts::TAU * t(k);
+                Vec2::new(5.0 + 4.0 * a.cos(), 5.0 + 4.0 * a.sin())
+            }),
+        ),
+        (
+            "zigzag",
+            Box::new(|k| Vec2::new(10.0 * t(k), 5.0 + 0.1 * (k % 2) as f64)),
+        ),
+        (
+            "two-clusters",
+            Box::new(|k| {
+                let c = if k % 2 == 0 { 0.5 } else { 9.5 };
+                let u = t(k);
+                Vec2::new(
+                    c + 1e-3 * (u * 7919.0).fract(),
+                    c + 1e-3 * (u * 104_729.0).fract(),
+                )
+            }),
+        ),
+    ];
+    let mut group = c.benchmark_group("degenerate");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(n as u64));
+    for (name, place) in &layouts {
+        let sites: Vec<Site> = (0..n).map(|k| Site::new(place(k), 0.0)).collect();
+        group.bench_with_input(BenchmarkId::new(*name, n), &sites, |b, sites| {
+            b.iter(|| power_diagram(sites, &q))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, pipeline, moments_by_density, degenerate_layouts);
 criterion_main!(benches);

@@ -55,9 +55,9 @@ fn main() {
     let vertices: usize = diagram.cells.iter().map(|c| c.vertices.len()).sum();
     let edges: usize = diagram.cells.iter().map(|c| c.neighbors.len()).sum();
     println!(
-        "n = {n}: {:.4} s per diagram; {} empty cells; {:.2} vertices and {:.2} neighbours per cell; total mass {mass:.15}",
+        "n = {n}: {:.4} s per diagram; {} empty cells; {:.2} vertices and {:.2} neighbors per cell; total mass {mass:.15}",
         per,
-        diagram.empty_cells(),
+        diagram.empty_cell_count(),
         vertices as f64 / n as f64,
         edges as f64 / n as f64,
     );

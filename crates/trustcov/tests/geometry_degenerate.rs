@@ -70,7 +70,7 @@ proptest! {
                 "layout {kind}, n {n}: cell {} area {} vs brute force {area}", cell.site, cell.area());
         }
         prop_assert!((diagram.total_area() - q.area()).abs() <= 1e-9 * q.area());
-        // Every neighbour relation is symmetric (not checked for the two
+        // Every neighbor relation is symmetric (not checked for the two
         // clusters: bisectors between the clusters are nearly parallel, and
         // an edge there can be seen from one side only, as before this
         // search; see docs/geometry.md).

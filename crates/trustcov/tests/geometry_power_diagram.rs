@@ -1,6 +1,6 @@
 //! Power diagrams checked against independent truths: brute-force assignment
 //! of points to the site of least power distance, the area of Q, the symmetry
-//! of the neighbour relation, invariance under a common weight offset, the
+//! of the neighbor relation, invariance under a common weight offset, the
 //! per-cell function with every site as candidate (which checks the spatial
 //! index and its stopping rule, for spread-out and clustered sites), and cases
 //! worked out by hand.
@@ -73,7 +73,7 @@ fn check_diagram(sites: &[Site], q: &ConvexPolygon, diagram: &PowerDiagram) {
                 );
             }
         }
-        // Neighbour edges lie on the bisector, inside Q, and are not degenerate.
+        // Neighbor edges lie on the bisector, inside Q, and are not degenerate.
         for edge in &cell.neighbors {
             assert_ne!(edge.site, i);
             assert!(edge.length() > 0.0);
@@ -96,14 +96,14 @@ fn check_diagram(sites: &[Site], q: &ConvexPolygon, diagram: &PowerDiagram) {
             assert_eq!(back.len(), 1, "edge {i}-{j} has no unique reverse");
             assert!((back[0].length() - edge.length()).abs() <= 1e-9 * scale);
         }
-        // A site appears at most once in a neighbour list.
+        // A site appears at most once in a neighbor list.
         let mut ids: Vec<usize> = cell.neighbors.iter().map(|e| e.site).collect();
         ids.sort_unstable();
         ids.dedup();
         assert_eq!(
             ids.len(),
             cell.neighbors.len(),
-            "cell {i} lists a neighbour twice"
+            "cell {i} lists a neighbor twice"
         );
     }
     // Every sample point lies in the cell of a site of least power distance.
@@ -346,7 +346,7 @@ fn three_sites_meet_at_the_power_centre() {
 }
 
 #[test]
-fn a_dominated_site_has_an_empty_cell_and_no_neighbours() {
+fn a_dominated_site_has_an_empty_cell_and_no_neighbors() {
     let q = unit_box(10.0);
     let sites = [
         Site::new(Vec2::new(2.0, 5.0), 0.0),

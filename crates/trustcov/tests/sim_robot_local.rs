@@ -1,6 +1,6 @@
 //! The controller is decentralized: a robot's update computed from only its
-//! own cell (built from its neighbours' positions and weights) and its
-//! neighbours' readings equals the one inside the full-diagram step. And the
+//! own cell (built from its neighbors' positions and weights) and its
+//! neighbors' readings equals the one inside the full-diagram step. And the
 //! two trust laws have the closed forms of the paper's proof (eq. 13): with the
 //! quadratic sensor (7), `point` gives `alpha k_w / (2 M_i) sum_j (x_j - x_i)`
 //! and `boundary` the same with each term weighted by `d_ij`, `x = w - h`.
@@ -11,19 +11,19 @@ use std::sync::Arc;
 use trustcov::density::{Density, Uniform};
 use trustcov::geometry::{power_cell, Site};
 use trustcov::model::{
-    robot_update, ControlParams, Neighbourhood, Quadratic, SensorContext, SensorModel, TrustLaw,
+    robot_update, ControlParams, Neighborhood, Quadratic, SensorContext, SensorModel, TrustLaw,
 };
 use trustcov::simulation::{Method, Simulator, SwarmState};
 use trustcov::{ConvexPolygon, Vec2};
 
-/// What robot i knows: its neighbours' readings, answered from their own
+/// What robot i knows: its neighbors' readings, answered from their own
 /// (position, health) and sensor model, and nothing else.
-struct LocalNeighbours {
+struct LocalNeighbors {
     sensor: Quadratic,
     known: HashMap<usize, SensorContext>,
 }
 
-impl Neighbourhood for LocalNeighbours {
+impl Neighborhood for LocalNeighbors {
     fn reading(&self, j: usize, q: Vec2) -> f64 {
         self.sensor.reading(&self.known[&j], q)
     }
@@ -80,9 +80,9 @@ proptest! {
         let full = sim.evaluate(&state);
         let sensor = Quadratic { alpha: 1.0 };
         for i in 0..state.len() {
-            // Robot i hears from its neighbours: their positions and weights
+            // Robot i hears from its neighbors: their positions and weights
             // (for its cell) and their sensors (for the readings).
-            // A robot whose cell is empty has no neighbours; it learns that it is
+            // A robot whose cell is empty has no neighbors; it learns that it is
             // dominated from the robots within its communication range (all of
             // them here).
             let ids: Vec<usize> = if full.diagram.cells[i].is_empty() {
@@ -97,7 +97,7 @@ proptest! {
             let own = Site::new(state.positions[i], state.weights[i]);
             let cell = power_cell(i, own, &candidates, &sim.environment);
             let known = ids.iter().map(|&j| (j, state.sensor_context(j))).collect();
-            let hood = LocalNeighbours { sensor, known };
+            let hood = LocalNeighbors { sensor, known };
             let local = robot_update(
                 &state.sensor_context(i),
                 &cell,

@@ -60,8 +60,8 @@ fn trace_scenario(scenario: Scenario) -> Trace {
     };
     for _ in 0..setup.steps {
         let e = sim.evaluate(&state);
-        t.limited_steps += usize::from(e.limited() > 0);
-        t.empty_steps += usize::from(e.empty_cells() > 0);
+        t.limited_steps += usize::from(e.limited_count() > 0);
+        t.empty_steps += usize::from(e.massless_cell_count() > 0);
         let w = e.cost_w(&state.weights);
         t.all_finite &= w.is_finite()
             && state.weights.iter().all(|w| w.is_finite())

@@ -100,6 +100,10 @@ pub enum GaussianError {
     Amplitude(f64),
 }
 
+/// The largest supported condition number of a covariance (ratio of its
+/// eigenvalues): a standard deviation ratio of 1e4.
+pub const MAX_CONDITION: f64 = 1e8;
+
 impl GaussianComponent {
     /// An isotropic component with standard deviation `sigma` and peak value
     /// `amplitude`.
@@ -115,7 +119,8 @@ impl GaussianComponent {
     }
 
     /// A component with a general covariance matrix (symmetric positive
-    /// definite) and peak value `amplitude`.
+    /// definite, condition number at most [`MAX_CONDITION`]) and peak value
+    /// `amplitude`.
     pub fn with_covariance(
         mean: Vec2,
         covariance: [[f64; 2]; 2],
@@ -140,6 +145,18 @@ impl GaussianComponent {
             return Err(GaussianError::Covariance(
                 covariance,
                 "not positive definite (need sxx > 0, syy > 0, sxx syy - sxy^2 > 0)",
+            ));
+        }
+        // Eigenvalues of Sigma: beyond MAX_CONDITION, whitening maps a cell
+        // to a needle the quadrature must resolve at ever finer depths.
+        let half_trace = 0.5 * (s11 + s22);
+        let gap = (0.25 * (s11 - s22) * (s11 - s22) + s12 * s12).sqrt();
+        let (large, small) = (half_trace + gap, det / (half_trace + gap));
+        if large > MAX_CONDITION * small {
+            return Err(GaussianError::Covariance(
+                covariance,
+                "condition number (largest / smallest eigenvalue) above 1e8: \
+                 the density is nearly degenerate along one direction",
             ));
         }
         let l11 = s11.sqrt();

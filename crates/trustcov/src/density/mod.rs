@@ -23,7 +23,7 @@ mod spec;
 mod uniform;
 
 pub use error::DensityError;
-pub use gaussian::{FloorError, GaussianComponent, GaussianError, GaussianMixture};
+pub use gaussian::{FloorError, GaussianComponent, GaussianError, GaussianMixture, MAX_CONDITION};
 pub use raster::{parse_csv, parse_pgm, parse_png, read_raster_file, Raster, RasterGrid};
 pub use riemann::{riemann_diagram_moments, riemann_moments};
 pub use spec::{DensitySpec, GaussianSpec};

@@ -112,7 +112,7 @@ pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(),
 ///
 /// Shared edges shorter than the clipping tolerance (`1e-12` times the
 /// diameter of Q) are dropped, and an edge that only one of its two cells
-/// found is dropped too, so that the neighbour relation is symmetric.
+/// found is dropped too, so that the neighbor relation is symmetric.
 ///
 /// Sites are expected to be finite (see [`validate_sites`]); non-finite input
 /// gives meaningless cells but never a panic.
@@ -175,7 +175,7 @@ const GRID_MAX_WEIGHT_SPAN: f64 = 4.0;
 /// Below this many sites the choice of index does not matter.
 const LEAF_ONLY: usize = 16;
 
-/// Every cell of `search`, in slot order (neighbours sit together in
+/// Every cell of `search`, in slot order (neighbors sit together in
 /// memory), with the work it took (`max_candidates_per_cell` unused).
 /// Below a few dozen sites, handing cells to other threads costs more than
 /// computing them; the cells are the same either way.
@@ -244,7 +244,7 @@ fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) {
 /// `tolerance` is the clipping tolerance.
 fn symmetrize_neighbors(cells: &mut [PowerCell], tolerance: f64) {
     // Both cells compute a shared edge from the same bisector and the same
-    // neighbouring bisectors, so their endpoints agree to within a few
+    // neighboring bisectors, so their endpoints agree to within a few
     // clipping tolerances: an edge much longer than that is certainly seen
     // from both sides, and only the short ones need looking up.
     let sure = 1e4 * tolerance;

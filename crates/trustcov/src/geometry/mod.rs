@@ -14,7 +14,7 @@ pub use clip::{clip_convex, EdgeLabel, HalfPlane};
 pub use diagram::{
     power_diagram, power_diagram_with_stats, validate_sites, DiagramStats, PowerDiagram, SiteError,
 };
-pub use polygon::{bounding_box, polygon_signed_area, ConvexPolygon};
+pub use polygon::{bounding_box, polygon_signed_area, project_into, ConvexPolygon};
 pub use power_cell::{power_cell, NeighborEdge, PowerCell, Site};
 pub use vec2::Vec2;
 
@@ -36,8 +36,8 @@ pub enum GeometryError {
     /// A right turn at a vertex.
     #[error("the polygon is not convex at vertex {0}")]
     NotConvex(usize),
-    /// A vertex on the line through its neighbours (or repeated).
-    #[error("vertex {0} is repeated or collinear with its neighbours; remove it")]
+    /// A vertex on the line through its neighbors (or repeated).
+    #[error("vertex {0} is repeated or collinear with its neighbors; remove it")]
     CollinearVertex(usize),
     /// A polygon that winds around more than once.
     #[error("the polygon intersects itself")]

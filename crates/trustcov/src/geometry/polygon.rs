@@ -144,3 +144,28 @@ pub fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
     }
     (lo, hi)
 }
+
+/// The point of the closed convex polygon `env` nearest to `p` (`p` itself
+/// when it is inside).
+pub fn project_into(env: &ConvexPolygon, p: Vec2) -> Vec2 {
+    if env.contains(p) {
+        return p;
+    }
+    let v = env.vertices();
+    let n = v.len();
+    let mut best = v[0];
+    let mut best_d = f64::INFINITY;
+    for k in 0..n {
+        let a = v[k];
+        let b = v[(k + 1) % n];
+        let e = b - a;
+        let t = ((p - a).dot(e) / e.norm_squared()).clamp(0.0, 1.0);
+        let q = a + e * t;
+        let d = (q - p).norm_squared();
+        if d < best_d {
+            best_d = d;
+            best = q;
+        }
+    }
+    best
+}

@@ -1,5 +1,5 @@
 //! One power cell (eq. 1), computed from its site and a set of candidate
-//! neighbours: the function every robot can call with what it knows.
+//! neighbors: the function every robot can call with what it knows.
 
 use super::clip::{clip_convex, EdgeLabel, HalfPlane};
 use super::{ConvexPolygon, Vec2};
@@ -25,10 +25,10 @@ impl Site {
     }
 }
 
-/// The boundary `b_ij` that cell i shares with neighbour j.
+/// The boundary `b_ij` that cell i shares with neighbor j.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NeighborEdge {
-    /// The neighbour's index j.
+    /// The neighbor's index j.
     pub site: usize,
     /// First endpoint (in the counter-clockwise order of cell i).
     pub start: Vec2,
@@ -55,7 +55,7 @@ pub struct PowerCell {
     pub site: usize,
     /// Vertices counter-clockwise; empty when the cell is empty.
     pub vertices: Vec<Vec2>,
-    /// The shared boundaries with neighbouring cells, counter-clockwise.
+    /// The shared boundaries with neighboring cells, counter-clockwise.
     pub neighbors: Vec<NeighborEdge>,
 }
 
@@ -76,7 +76,7 @@ impl PowerCell {
 /// of site `index` from the candidate sites `(j, site_j)`, clipping Q by one
 /// half-plane per candidate (an entry with `j == index` is skipped).
 ///
-/// This is the function a robot calls with what it knows of its neighbours;
+/// This is the function a robot calls with what it knows of its neighbors;
 /// [`power_diagram`](super::power_diagram) calls it for every site with
 /// candidates from a spatial index. The cell is exact up to floating-point
 /// round-off: vertices closer than `1e-12` times the diameter of Q to a
@@ -240,7 +240,7 @@ impl<'a> CellClipper<'a> {
         !self.is_empty()
     }
 
-    /// The finished cell in global coordinates, with its neighbour edges.
+    /// The finished cell in global coordinates, with its neighbor edges.
     pub(crate) fn finish(&mut self) -> PowerCell {
         merge_close_vertices(&mut self.polygon, self.tolerance);
         let origin = self.site.position;

@@ -287,7 +287,7 @@ impl CellSearch for GridSearch<'_> {
         self.ordered.len()
     }
 
-    /// Rings 0 and 1 first, nearest first (they hold the nearest neighbours,
+    /// Rings 0 and 1 first, nearest first (they hold the nearest neighbors,
     /// which cut the cell down to nearly its final size), then one ring at a
     /// time until the stopping rule holds, up to [`TREE_AFTER_RING`]; the
     /// rest of a cell not finished by then comes from the k-d tree.

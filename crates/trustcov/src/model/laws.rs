@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TrustLaw {
-    /// Eq. (14): neighbours' readings compared at the midpoint `q_c` of each
+    /// Eq. (14): neighbors' readings compared at the midpoint `q_c` of each
     /// shared edge.
     Point,
     /// Eq. (9): readings integrated along each shared edge.

@@ -3,7 +3,7 @@
 //! (eqs. 2 and 4).
 //!
 //! Everything a single robot computes lives in [`robot`]: [`robot::robot_update`]
-//! takes the robot's own power cell and what its neighbours report (readings at
+//! takes the robot's own power cell and what its neighbors report (readings at
 //! shared boundary points), and returns its velocity and weight rate. The
 //! simulator calls it for every robot; a distributed implementation calls the
 //! same function on each robot.
@@ -15,5 +15,5 @@ pub mod sensor;
 
 pub use cost::{cost_h, cost_w, sensing_cost};
 pub use laws::{position_rate, ControlParams, TrustLaw, UnknownLaw};
-pub use robot::{robot_update, Neighbourhood, RobotUpdate};
+pub use robot::{robot_update, Neighborhood, RobotUpdate};
 pub use sensor::{Quadratic, SensorContext, SensorModel};

@@ -1,15 +1,15 @@
-//! One robot's update: from its own power cell and what its neighbours report,
+//! One robot's update: from its own power cell and what its neighbors report,
 //! its velocity (eq. 8) and its weight rate (eq. 9 or 14).
 //!
 //! [`robot_update`] is the whole decentralized controller of one robot. It
 //! reads only
 //! - the robot's own cell `W_i` (with its shared edges `b_ij`), which the robot
-//!   computes from its neighbours' positions and weights
+//!   computes from its neighbors' positions and weights
 //!   ([`crate::geometry::power_cell`]);
 //! - its own sensor readings;
-//! - each neighbour's readings at the shared points, through [`Neighbourhood`].
+//! - each neighbor's readings at the shared points, through [`Neighborhood`].
 //!
-//! The simulator implements [`Neighbourhood`] by asking the neighbour's sensor
+//! The simulator implements [`Neighborhood`] by asking the neighbor's sensor
 //! model directly; a distributed implementation implements it with messages.
 //!
 //! # The vanishing-cell limiter
@@ -35,7 +35,7 @@
 //! only while a cell is collapsing. While it is active, `sum_i M_i w_dot_i` is
 //! no longer zero, so the weight part `W_2` of dW/dt (the paper's proof of
 //! Theorem 1) is no longer exactly zero. A robot whose cell is empty has no
-//! neighbours and no centroid: it stays still and keeps its weight
+//! neighbors and no centroid: it stays still and keeps its weight
 //! (`p_dot = 0`, `w_dot = 0`). [`ControlParams::mass_floor`] `= false` turns
 //! the limiter off, for experiments that show the instability.
 //!
@@ -51,12 +51,12 @@ use super::sensor::{SensorContext, SensorModel};
 use crate::density::{Density, Moments};
 use crate::geometry::{PowerCell, Vec2};
 
-/// What a robot learns from its neighbours: their sensor readings at points of
+/// What a robot learns from its neighbors: their sensor readings at points of
 /// the shared boundaries.
-pub trait Neighbourhood {
-    /// Neighbour j's reading `gamma_j(p_j, q)` at the point `q`.
+pub trait Neighborhood {
+    /// Neighbor j's reading `gamma_j(p_j, q)` at the point `q`.
     fn reading(&self, j: usize, q: Vec2) -> f64;
-    /// Neighbour j's reading integrated along the segment from `a` to `b`.
+    /// Neighbor j's reading integrated along the segment from `a` to `b`.
     fn edge_integral(&self, j: usize, a: Vec2, b: Vec2) -> f64;
 }
 
@@ -97,13 +97,13 @@ impl RobotUpdate {
 ///
 /// `own` describes the robot (its health is passed to its own sensor model,
 /// never read by the controller), `cell` is its power cell with its shared
-/// edges, `neighbours` reports the neighbours' readings.
+/// edges, `neighbors` reports the neighbors' readings.
 pub fn robot_update(
     own: &SensorContext,
     cell: &PowerCell,
     density: &dyn Density,
     sensor: &dyn SensorModel,
-    neighbours: &dyn Neighbourhood,
+    neighbors: &dyn Neighborhood,
     params: &ControlParams,
     dt: f64,
 ) -> RobotUpdate {
@@ -119,13 +119,13 @@ pub fn robot_update(
     let centroid = moments.centroid(p);
     let p_dot = position_rate(params.k_p, params.max_speed, p, centroid);
 
-    // Sum over neighbours of the reading differences, and the limiter's S_i.
+    // Sum over neighbors of the reading differences, and the limiter's S_i.
     let (disagreement, stencil) = match params.law {
         TrustLaw::Point => {
             let mut sum = 0.0;
             for e in &cell.neighbors {
                 let q = e.midpoint();
-                sum += sensor.reading(own, q) - neighbours.reading(e.site, q);
+                sum += sensor.reading(own, q) - neighbors.reading(e.site, q);
             }
             (sum, cell.neighbors.len() as f64)
         }
@@ -134,7 +134,7 @@ pub fn robot_update(
             let mut total_length = 0.0;
             for e in &cell.neighbors {
                 let own_int = sensor.edge_integral(own, e.start, e.end);
-                let their_int = neighbours.edge_integral(e.site, e.start, e.end);
+                let their_int = neighbors.edge_integral(e.site, e.start, e.end);
                 sum += own_int - their_int;
                 total_length += e.length();
             }

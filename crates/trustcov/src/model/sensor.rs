@@ -39,7 +39,7 @@ pub trait SensorModel: Send + Sync + std::fmt::Debug {
         gauss_legendre_segment(|q| self.reading(ctx, q), a, b)
     }
 
-    /// The gain `c` with which two neighbours' readings disagree on their shared
+    /// The gain `c` with which two neighbors' readings disagree on their shared
     /// boundary, `gamma_i - gamma_j = -c ((w_i - h_i) - (w_j - h_j))` (the
     /// paper's alpha for the quadratic model). The controller does not need it;
     /// the simulator uses it only to size the vanishing-cell limiter (see

@@ -1,10 +1,10 @@
 //! The swarm state, one evaluation of every robot's controller over the power
 //! diagram, and the time integrators.
 
-use crate::density::Density;
-use crate::geometry::{power_diagram, ConvexPolygon, PowerDiagram, Site, Vec2};
+use crate::density::{Density, Moments};
+use crate::geometry::{power_diagram, project_into, ConvexPolygon, PowerDiagram, Site, Vec2};
 use crate::model::{
-    robot_update, ControlParams, Neighbourhood, RobotUpdate, SensorContext, SensorModel,
+    robot_update, ControlParams, Neighborhood, RobotUpdate, SensorContext, SensorModel,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -109,14 +109,14 @@ impl SwarmState {
     }
 }
 
-/// The simulator's [`Neighbourhood`]: neighbour j's readings come from its own
+/// The simulator's [`Neighborhood`]: neighbor j's readings come from its own
 /// sensor model at its own position and health.
-struct SwarmNeighbourhood<'a> {
+struct SwarmNeighborhood<'a> {
     state: &'a SwarmState,
     sensor: &'a dyn SensorModel,
 }
 
-impl Neighbourhood for SwarmNeighbourhood<'_> {
+impl Neighborhood for SwarmNeighborhood<'_> {
     fn reading(&self, j: usize, q: Vec2) -> f64 {
         self.sensor.reading(&self.state.sensor_context(j), q)
     }
@@ -139,11 +139,8 @@ pub struct Evaluation {
 impl Evaluation {
     /// Cost W (eq. 4) at this state.
     pub fn cost_w(&self, weights: &[f64]) -> f64 {
-        self.updates
-            .iter()
-            .zip(weights)
-            .map(|(u, w)| 0.5 * (u.moments.second - w * u.moments.mass))
-            .sum()
+        let moments: Vec<Moments> = self.updates.iter().map(|u| u.moments).collect();
+        crate::model::cost_w(&moments, weights)
     }
 
     /// The sensing cost S (the cost W with the true health for weights).
@@ -151,8 +148,9 @@ impl Evaluation {
         self.cost_w(health)
     }
 
-    /// Number of empty cells (no area or no mass).
-    pub fn empty_cells(&self) -> usize {
+    /// Number of cells with no mass (no area, or phi zero on them): the
+    /// robots without a centroid.
+    pub fn massless_cell_count(&self) -> usize {
         self.updates.iter().filter(|u| u.centroid.is_none()).count()
     }
 
@@ -166,7 +164,7 @@ impl Evaluation {
     }
 
     /// Number of robots whose weight rate the vanishing-cell limiter changed.
-    pub fn limited(&self) -> usize {
+    pub fn limited_count(&self) -> usize {
         self.updates.iter().filter(|u| u.limited).count()
     }
 }
@@ -202,7 +200,7 @@ impl Simulator {
 
     /// Every robot's update on a given diagram of the state's sites.
     pub fn updates(&self, state: &SwarmState, diagram: &PowerDiagram) -> Vec<RobotUpdate> {
-        let hood = SwarmNeighbourhood {
+        let hood = SwarmNeighborhood {
             state,
             sensor: self.sensor.as_ref(),
         };
@@ -225,31 +223,31 @@ impl Simulator {
         }
     }
 
-    /// Advances `state` by one step of length `h`, with `base` the evaluation
-    /// at `state` (the first stage of every method); `state.t` grows by `h`
+    /// Advances `state` by one step of length `dt`, with `base` the evaluation
+    /// at `state` (the first stage of every method); `state.t` grows by `dt`
     /// and `state.step` by one. Positions that an
     /// intermediate or final stage would put outside Q (possible only with the
     /// higher-order methods or round-off) are projected back onto Q.
-    pub fn advance(&self, state: &mut SwarmState, base: &Evaluation, h: f64) {
+    pub fn advance(&self, state: &mut SwarmState, base: &Evaluation, dt: f64) {
         match self.method {
             Method::Euler => {
-                apply(state, &rates(base), h, &self.environment);
+                apply(state, &rates(base), dt, &self.environment);
             }
             Method::Heun => {
                 let k1 = rates(base);
                 let mut s2 = state.clone();
-                apply(&mut s2, &k1, h, &self.environment);
-                s2.t = state.t + h;
+                apply(&mut s2, &k1, dt, &self.environment);
+                s2.t = state.t + dt;
                 let k2 = rates(&self.evaluate(&s2));
                 let k = combine(&[(&k1, 0.5), (&k2, 0.5)]);
-                apply(state, &k, h, &self.environment);
+                apply(state, &k, dt, &self.environment);
             }
             Method::Rk4 => {
                 let k1 = rates(base);
                 let stage = |k: &Rates, c: f64| {
                     let mut s = state.clone();
-                    apply(&mut s, k, c * h, &self.environment);
-                    s.t = state.t + c * h;
+                    apply(&mut s, k, c * dt, &self.environment);
+                    s.t = state.t + c * dt;
                     rates(&self.evaluate(&s))
                 };
                 let k2 = stage(&k1, 0.5);
@@ -261,11 +259,11 @@ impl Simulator {
                     (&k3, 2.0 / 6.0),
                     (&k4, 1.0 / 6.0),
                 ]);
-                apply(state, &k, h, &self.environment);
+                apply(state, &k, dt, &self.environment);
             }
         }
         state.step += 1;
-        state.t += h;
+        state.t += dt;
     }
 }
 
@@ -291,35 +289,10 @@ fn combine(parts: &[(&Rates, f64)]) -> Rates {
         .collect()
 }
 
-fn apply(state: &mut SwarmState, k: &Rates, h: f64, env: &ConvexPolygon) {
+fn apply(state: &mut SwarmState, k: &Rates, dt: f64, env: &ConvexPolygon) {
     for (i, &(v, wd)) in k.iter().enumerate() {
-        let p = state.positions[i] + v * h;
+        let p = state.positions[i] + v * dt;
         state.positions[i] = project_into(env, p);
-        state.weights[i] += wd * h;
+        state.weights[i] += wd * dt;
     }
-}
-
-/// The point of the closed convex polygon `env` nearest to `p` (`p` itself
-/// when it is inside).
-pub fn project_into(env: &ConvexPolygon, p: Vec2) -> Vec2 {
-    if env.contains(p) {
-        return p;
-    }
-    let v = env.vertices();
-    let n = v.len();
-    let mut best = v[0];
-    let mut best_d = f64::INFINITY;
-    for k in 0..n {
-        let a = v[k];
-        let b = v[(k + 1) % n];
-        let e = b - a;
-        let t = ((p - a).dot(e) / e.norm_squared()).clamp(0.0, 1.0);
-        let q = a + e * t;
-        let d = (q - p).norm_squared();
-        if d < best_d {
-            best_d = d;
-            best = q;
-        }
-    }
-    best
 }

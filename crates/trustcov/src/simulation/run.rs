@@ -71,7 +71,7 @@ pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
     let cost_w_initial = eval.cost_w(&state.weights);
     let mut w_prev = cost_w_initial;
     let mut max_increase = 0.0f64;
-    let mut empty_steps = u64::from(eval.empty_cells() > 0);
+    let mut empty_steps = u64::from(eval.massless_cell_count() > 0);
     let mut trajectory = Vec::new();
     let mut metrics = Vec::new();
     let mut record = |state: &SwarmState, e: &Evaluation, w: f64| {
@@ -97,7 +97,7 @@ pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
             sensing_cost: e.sensing_cost(&state.health),
             w_minus_h_spread: state.w_minus_h_spread(),
             max_centroid_distance: e.max_centroid_distance(&state.positions),
-            empty_cells: e.empty_cells(),
+            empty_cells: e.massless_cell_count(),
         });
     };
     record(&state, &eval, cost_w_initial);
@@ -111,14 +111,14 @@ pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
             } else {
                 ((k + 1) as f64 * dt).min(t_end)
             };
-            let h = t_next - state.t;
-            sim.advance(&mut state, &eval, h);
+            let dt = t_next - state.t;
+            sim.advance(&mut state, &eval, dt);
             state.t = t_next;
             eval = sim.evaluate(&state);
             w_now = eval.cost_w(&state.weights);
             max_increase = max_increase.max(w_now - w_prev);
             w_prev = w_now;
-            if eval.empty_cells() > 0 {
+            if eval.massless_cell_count() > 0 {
                 empty_steps += 1;
             }
             converged = is_converged(setup, &state, &eval);
