@@ -140,6 +140,9 @@ fn moments_by_density(c: &mut Criterion) {
     );
 }
 
+/// Where site k of a layout goes.
+type Placement = Box<dyn Fn(usize) -> Vec2>;
+
 /// 1e5 sites in degenerate layouts on [0,10]^2: in a row, on a circle, in
 /// a zig-zag of two rows 0.1 apart, in two tight clusters in opposite
 /// corners (before the search fix, a row of 1e4 sites took over 2 minutes).
@@ -147,7 +150,7 @@ fn degenerate_layouts(c: &mut Criterion) {
     let q = ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap();
     let n = 100_000usize;
     let t = |k: usize| (k as f64 + 0.5) / n as f64;
-    let layouts: [(&str, Box<dyn Fn(usize) -> Vec2>); 4] = [
+    let layouts: [(&str, Placement); 4] = [
         ("collinear", Box::new(|k| Vec2::new(10.0 * t(k), 5.0))),
         (
             "circle",
