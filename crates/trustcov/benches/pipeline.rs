@@ -148,8 +148,11 @@ type Placement = Box<dyn Fn(usize) -> Vec2>;
 /// corners (before the search fix, a row of 1e4 sites took over 2 minutes).
 fn degenerate_layouts(c: &mut Criterion) {
     let q = ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap();
-    let n = 100_000usize;
-    let t = |k: usize| (k as f64 + 0.5) / n as f64;
+    const N: usize = 100_000;
+    let n = N;
+    fn t(k: usize) -> f64 {
+        (k as f64 + 0.5) / N as f64
+    }
     let layouts: [(&str, Placement); 4] = [
         ("collinear", Box::new(|k| Vec2::new(10.0 * t(k), 5.0))),
         (
