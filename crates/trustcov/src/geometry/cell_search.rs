@@ -51,6 +51,20 @@ impl<'a> SearchScratch<'a> {
         self.regions = 0;
     }
 
+    /// Sorts the first candidates (`candidates`: squared distance and slot)
+    /// nearest first, ties by slot, and offers each, `site_of(slot)` naming
+    /// its index and site; false once the cell is empty.
+    pub(crate) fn offer_nearest_first(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
+        let mut candidates = std::mem::take(&mut self.candidates);
+        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let alive = candidates.iter().all(|&(d2, slot)| {
+            let (j, other) = site_of(slot);
+            self.offer(d2, j, other)
+        });
+        self.candidates = candidates;
+        alive
+    }
+
     /// Offers candidate `j` (at squared distance `d2` from the cell's site)
     /// to the clipper, which clips by it unless it provably cannot cut (see
     /// [`CellClipper::may_cut`]); false once the cell is empty.

@@ -297,29 +297,20 @@ impl CellSearch for GridSearch<'_> {
         scratch.start(i, site);
         let bucket = grid.bucket_of(site.position);
         let last_ring = grid.last_ring(bucket);
-        let mut candidates = std::mem::take(&mut scratch.candidates);
-        candidates.clear();
+        scratch.candidates.clear();
         for ring in 0..=1.min(last_ring) {
             scratch.regions += 1;
             grid.visit_ring(bucket, ring, |slots| {
                 for s in slots {
                     let (j, other) = self.ordered[s];
                     if j != i {
-                        candidates.push(((other.position - site.position).norm_squared(), s));
+                        let d2 = (other.position - site.position).norm_squared();
+                        scratch.candidates.push((d2, s));
                     }
                 }
             });
         }
-        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut alive = true;
-        for &(_, s) in candidates.iter() {
-            if !self.offer_slot(scratch, site, s) {
-                alive = false;
-                break;
-            }
-        }
-        scratch.candidates = candidates;
-        if !alive {
+        if !scratch.offer_nearest_first(|s| self.ordered[s]) {
             return scratch.clipper.finish();
         }
         let mut ring = 1;

@@ -316,23 +316,14 @@ impl CellSearch for TreeSearch {
         scratch.start(i, site);
         let first = &tree.nodes[tree.node_around(slot, FIRST_CANDIDATES)];
         let seen = first.start..first.end;
-        let mut candidates = std::mem::take(&mut scratch.candidates);
-        candidates.clear();
-        candidates.extend(seen.clone().filter(|&s| s != slot).map(|s| {
-            let d2 = (tree.slots[s].1.position - site.position).norm_squared();
-            (d2, s)
-        }));
-        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut alive = true;
-        for &(d2, s) in candidates.iter() {
-            let (j, other) = tree.slots[s];
-            if !scratch.offer(d2, j, other) {
-                alive = false;
-                break;
-            }
-        }
-        scratch.candidates = candidates;
-        if !alive {
+        scratch.candidates.clear();
+        scratch
+            .candidates
+            .extend(seen.clone().filter(|&s| s != slot).map(|s| {
+                let d2 = (tree.slots[s].1.position - site.position).norm_squared();
+                (d2, s)
+            }));
+        if !scratch.offer_nearest_first(|s| tree.slots[s]) {
             return scratch.clipper.finish();
         }
         self.complete(site, seen, scratch)
