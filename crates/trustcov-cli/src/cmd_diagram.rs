@@ -7,7 +7,9 @@ use std::sync::Arc;
 use clap::ValueEnum;
 use trustcov::density::{Density, DensitySpec, Uniform};
 use trustcov::geometry::{power_diagram, validate_sites, SiteError};
-use trustcov::io::{diagram_geojson, diagram_json, parse_sites_csv_with_lines, write_atomically};
+use trustcov::io::{
+    diagram_geojson, diagram_json, fmt_number, parse_sites_csv_with_lines, AtomicFile,
+};
 use trustcov::{ConvexPolygon, Vec2};
 
 use crate::error::CliError;
@@ -28,10 +30,15 @@ pub struct DiagramArgs {
     /// reads standard input.
     pub sites: PathBuf,
     /// The environment as a box `x0,y0,x1,y1`.
-    #[arg(long = "box", value_name = "X0,Y0,X1,Y1", conflicts_with = "polygon")]
+    #[arg(
+        long = "box",
+        value_name = "X0,Y0,X1,Y1",
+        conflicts_with = "polygon",
+        allow_hyphen_values = true
+    )]
     pub bbox: Option<String>,
     /// The environment as a convex polygon `x,y;x,y;...`, counter-clockwise.
-    #[arg(long, value_name = "X,Y;X,Y;...")]
+    #[arg(long, value_name = "X,Y;X,Y;...", allow_hyphen_values = true)]
     pub polygon: Option<String>,
     /// A TOML file with a `[density]` table, as in scenario files (default:
     /// uniform density 1, so that mass = area).
@@ -44,7 +51,8 @@ pub struct DiagramArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = DiagramFormat::Json)]
     pub format: DiagramFormat,
-    /// Write to this file (atomically) instead of standard output.
+    /// Write to this file (atomically; a new path or a regular file) instead
+    /// of standard output; `-` is standard output.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Write JSON on one line instead of indented.
@@ -54,6 +62,13 @@ pub struct DiagramArgs {
 
 /// Runs `trustcov diagram`.
 pub fn execute(args: DiagramArgs) -> Result<(), CliError> {
+    // The destination is checked (and its temporary file created) first.
+    let out = match &args.out {
+        Some(path) if path.as_os_str() != "-" => {
+            Some(AtomicFile::begin(path).map_err(|e| CliError::Input(format!("--out {e}")))?)
+        }
+        _ => None,
+    };
     let environment = parse_environment(args.bbox.as_deref(), args.polygon.as_deref())?;
     let text = read_input(&args.sites)?;
     let (sites, lines) = parse_sites_csv_with_lines(&text)
@@ -79,9 +94,12 @@ pub fn execute(args: DiagramArgs) -> Result<(), CliError> {
     }
     .map_err(|e| CliError::Internal(format!("could not encode JSON: {e}")))?;
     bytes.push(b'\n');
-    match &args.out {
-        Some(path) => write_atomically(path, &bytes)
-            .map_err(|e| CliError::Input(format!("cannot write {}: {e}", path.display()))),
+    match out {
+        Some(file) => {
+            let path = args.out.as_deref().unwrap_or(Path::new("-"));
+            file.commit(&bytes)
+                .map_err(|e| CliError::Internal(format!("cannot write {}: {e}", path.display())))
+        }
         None => {
             use std::io::Write;
             let mut stdout = std::io::stdout().lock();
@@ -163,7 +181,10 @@ fn parse_numbers(text: &str, flag: &str) -> Result<Vec<f64>, CliError> {
             let t = t.trim();
             match t.parse::<f64>() {
                 Ok(v) if v.is_finite() => Ok(v),
-                Ok(v) => Err(CliError::Input(format!("{flag}: {v} is not finite"))),
+                Ok(v) => Err(CliError::Input(format!(
+                    "{flag}: {} is not finite",
+                    fmt_number(v)
+                ))),
                 Err(_) => Err(CliError::Input(format!("{flag}: `{t}` is not a number"))),
             }
         })

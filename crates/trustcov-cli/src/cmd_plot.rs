@@ -19,26 +19,28 @@ pub struct PlotArgs {
     /// Robots to highlight in the weights and w - h plots, 1-based as in the
     /// figures (e.g. `--highlight 2,3`); default: the robot whose health
     /// differs most from the others'.
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = crate::args::robot)]
     pub highlight: Option<Vec<usize>>,
     /// Largest number of animation frames.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, allow_hyphen_values = true, value_parser = crate::args::frame_count)]
     pub max_frames: usize,
 }
 
-/// Runs `trustcov plot`.
+fn viz_error(e: trustcov_viz::VizError) -> CliError {
+    if e.is_input() {
+        CliError::Input(e.to_string())
+    } else {
+        CliError::Internal(e.to_string())
+    }
+}
+
+/// Runs `trustcov plot`. Every input (each run of a comparison included) is
+/// read and checked, file digests too, before the first figure is written:
+/// a broken folder gets no figure at all.
 pub fn execute(args: PlotArgs) -> Result<(), CliError> {
-    let highlight = match args.highlight {
-        Some(list) => {
-            if let Some(bad) = list.iter().find(|&&i| i == 0) {
-                return Err(CliError::Input(format!(
-                    "--highlight {bad}: robots are numbered from 1"
-                )));
-            }
-            Some(list.iter().map(|i| i - 1).collect())
-        }
-        None => None,
-    };
+    let highlight = args
+        .highlight
+        .map(|list| list.iter().map(|i| i - 1).collect());
     if args.max_frames < 2 {
         return Err(CliError::Input(format!(
             "--max-frames {}: need at least 2",
@@ -52,13 +54,10 @@ pub fn execute(args: PlotArgs) -> Result<(), CliError> {
         max_frames: args.max_frames,
         ..trustcov_viz::PlotOptions::default()
     };
-    let files = trustcov_viz::plot_dir(&args.dir, &options).map_err(|e| {
-        if e.is_input() {
-            CliError::Input(e.to_string())
-        } else {
-            CliError::Internal(e.to_string())
-        }
-    })?;
+    if args.dir.is_dir() {
+        trustcov_viz::check_folder(&args.dir).map_err(viz_error)?;
+    }
+    let files = trustcov_viz::plot_dir(&args.dir, &options).map_err(viz_error)?;
     let report = files.iter().rev().find(|f| f.ends_with("report.html"));
     println!("wrote {} files", files.len());
     if let Some(r) = report {

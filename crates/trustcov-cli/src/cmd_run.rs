@@ -1,23 +1,34 @@
 //! `trustcov run`, `compare`, `scenarios` and `scenario show`.
 
+use crate::args;
 use crate::error::CliError;
+use crate::source::{self, Source};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use trustcov::io::fmt_number;
 use trustcov::model::TrustLaw;
 use trustcov::simulation::output::{
-    write_compare_file, write_folder_atomically, write_run_files, OutputError,
+    write_compare_file, write_marker, OutputError, PendingFolder, RunFilesWriter,
 };
-use trustcov::simulation::records::Summary;
-use trustcov::simulation::scenario::default_out_dir;
-use trustcov::simulation::{compare, run, Overrides, Scenario, ScenarioError, COMPARE_LAWS};
+use trustcov::simulation::records::{CompareSummary, Summary, TRUSTCOV_VERSION};
+use trustcov::simulation::{
+    compare_entry, run_into, with_law, Overrides, Scenario, ScenarioError, Setup, COMPARE_LAWS,
+};
+
+/// Runs longer than this many steps are refused unless `--max-steps` allows
+/// them.
+pub const DEFAULT_MAX_STEPS: u64 = 10_000_000;
 
 /// Arguments of `trustcov run`.
 #[derive(clap::Args, Debug)]
 pub struct RunArgs {
-    /// A built-in scenario (`trustcov scenarios` lists them) or a TOML file.
+    /// A built-in scenario, an example under `scenarios/` by name
+    /// (`trustcov scenarios` lists both) or a TOML file.
     pub scenario: String,
-    /// Output folder (default `out/NAME`). Replaced only when the run succeeds.
+    /// Output folder (default `out/NAME` for a built-in, `out/STEM` for a
+    /// file). Replaced only when the run succeeds, and only when it is empty or
+    /// holds an earlier output of the same scenario (see `--force`).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Trust law: point (eq. 14), boundary (eq. 9), fixed or oracle.
@@ -31,12 +42,15 @@ pub struct RunArgs {
 /// Arguments of `trustcov compare`.
 #[derive(clap::Args, Debug)]
 pub struct CompareArgs {
-    /// A built-in scenario or a TOML file.
+    /// A built-in scenario, an example by name or a TOML file.
     pub scenario: String,
     /// Output folder (default `out/NAME-compare`), with one subfolder per law
-    /// (`point/`, `fixed/`, `oracle/`) and `compare.json`.
+    /// and `compare.json`.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// The laws to compare, in order.
+    #[arg(long, value_delimiter = ',', default_values_t = COMPARE_LAWS)]
+    pub laws: Vec<TrustLaw>,
     /// Options shared with `run`.
     #[command(flatten)]
     pub options: RunOptions,
@@ -46,14 +60,25 @@ pub struct CompareArgs {
 #[derive(clap::Args, Debug)]
 pub struct RunOptions {
     /// End time, seconds.
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    #[arg(long, value_name = "T", allow_hyphen_values = true, value_parser = args::real)]
     pub t_end: Option<f64>,
     /// Time step, seconds.
-    #[arg(long, value_name = "DT", allow_hyphen_values = true)]
+    #[arg(long, value_name = "DT", allow_hyphen_values = true, value_parser = args::real)]
     pub dt: Option<f64>,
-    /// Seed of the random initial placement.
-    #[arg(long, value_name = "S")]
+    /// Seed of the random initial placement (a non-negative integer).
+    #[arg(long, value_name = "S", allow_hyphen_values = true, value_parser = args::seed)]
     pub seed: Option<u64>,
+    /// Refuse runs of more steps than this (t_end / dt); default 1e7.
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = args::step_count)]
+    pub max_steps: Option<u64>,
+    /// Replace the output folder even when it holds files trustcov did not
+    /// write, or the output of another scenario.
+    #[arg(long)]
+    pub force: bool,
+    /// Robots to highlight in the weights and w - h plots, numbered from 1 as
+    /// in the figures (e.g. `--highlight 2,3`).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = args::robot)]
+    pub highlight: Option<Vec<usize>>,
     /// No progress bar and no summary on the terminal.
     #[arg(long)]
     pub quiet: bool,
@@ -75,7 +100,7 @@ pub struct ScenarioArgs {
 pub enum ScenarioAction {
     /// Print a scenario as TOML, to copy and edit.
     Show {
-        /// A built-in scenario or a TOML file.
+        /// A built-in scenario, an example by name or a TOML file.
         name: String,
     },
 }
@@ -84,20 +109,67 @@ fn input(e: ScenarioError) -> CliError {
     CliError::Input(e.to_string())
 }
 
-fn internal(e: OutputError) -> CliError {
-    CliError::Internal(e.to_string())
-}
-
 impl From<OutputError> for CliError {
     fn from(e: OutputError) -> Self {
-        internal(e)
+        if e.refused {
+            CliError::Input(format!("--out {e}"))
+        } else {
+            CliError::Internal(e.to_string())
+        }
     }
 }
 
-fn load(name: &str, o: &Overrides) -> Result<Scenario, CliError> {
-    let mut s = Scenario::load(name).map_err(input)?;
-    s.apply_overrides(o).map_err(input)?;
-    Ok(s)
+fn load(name: &str, o: &Overrides) -> Result<Source, CliError> {
+    let mut src = source::load(name)?;
+    src.scenario.apply_overrides(o).map_err(input)?;
+    Ok(src)
+}
+
+fn overrides(o: &RunOptions, law: Option<TrustLaw>) -> Overrides {
+    Overrides {
+        law,
+        t_end: o.t_end,
+        dt: o.dt,
+        seed: o.seed,
+    }
+}
+
+/// Refuses a run longer than the step limit, naming dt and the step count.
+fn check_steps(setup: &Setup, o: &RunOptions) -> Result<(), CliError> {
+    let limit = o.max_steps.unwrap_or(DEFAULT_MAX_STEPS);
+    if setup.steps > limit {
+        let i = &setup.scenario.integration;
+        return Err(CliError::Input(format!(
+            "t_end = {} s with dt = {} s is {} steps, more than the limit of {}; \
+             use a larger dt or a smaller t_end, or allow it with --max-steps {}",
+            fmt_number(i.t_end),
+            fmt_number(i.dt),
+            setup.steps,
+            limit,
+            setup.steps
+        )));
+    }
+    Ok(())
+}
+
+/// The plot options of `run` and `compare`: `--highlight` (1-based, checked
+/// against the number of robots).
+fn plot_options(o: &RunOptions, n: usize) -> Result<trustcov_viz::PlotOptions, CliError> {
+    let highlight = match &o.highlight {
+        Some(list) => {
+            if let Some(bad) = list.iter().find(|&&i| i > n) {
+                return Err(CliError::Input(format!(
+                    "--highlight {bad}: there are {n} robots, numbered 1 to {n}"
+                )));
+            }
+            Some(list.iter().map(|i| i - 1).collect())
+        }
+        None => None,
+    };
+    Ok(trustcov_viz::PlotOptions {
+        highlight,
+        ..trustcov_viz::PlotOptions::default()
+    })
 }
 
 fn progress_bar(total: u64, quiet: bool, label: &str) -> ProgressBar {
@@ -118,6 +190,24 @@ fn plot_warning(what: &str, r: Result<Vec<PathBuf>, trustcov_viz::VizError>) {
     if let Err(e) = r {
         eprintln!("warning: the {what} figures could not be drawn: {e}");
     }
+}
+
+/// Runs one prepared setup into `dir`, streaming its records, with a
+/// progress bar of its own; returns the summary as written.
+fn run_to_folder(
+    setup: &Setup,
+    dir: &Path,
+    command: &str,
+    quiet: bool,
+) -> Result<Summary, CliError> {
+    let mut writer = RunFilesWriter::create(dir)?;
+    let bar = progress_bar(setup.steps, quiet, setup.simulator.control.law.name());
+    let result = run_into(setup, &mut writer, &mut |step, _| bar.set_position(step));
+    bar.finish_and_clear();
+    let mut summary = result.map_err(|e| CliError::Internal(format!("{}: {e}", dir.display())))?;
+    summary.command = command.to_string();
+    writer.finish(&mut summary)?;
+    Ok(summary)
 }
 
 fn print_summary(s: &Summary, dir: &Path) {
@@ -157,101 +247,101 @@ fn print_report_line(dir: &Path, label: &str) {
     }
 }
 
+fn drawing_line(quiet: bool) {
+    if !quiet {
+        eprintln!("drawing figures and the report...");
+    }
+}
+
 /// Runs `trustcov run`.
 pub fn execute_run(args: RunArgs) -> Result<(), CliError> {
-    let scenario = load(
-        &args.scenario,
-        &Overrides {
-            law: args.law,
-            t_end: args.options.t_end,
-            dt: args.options.dt,
-            seed: args.options.seed,
-        },
-    )?;
-    let setup = scenario.prepare().map_err(input)?;
-    let dir = args.out.unwrap_or_else(|| default_out_dir(&scenario.name));
-    let bar = progress_bar(
-        setup.steps,
-        args.options.quiet,
-        setup.simulator.control.law.name(),
-    );
-    let out = run(&setup, &mut |step, _| bar.set_position(step));
-    bar.finish_and_clear();
-    write_folder_atomically(&dir, |tmp| -> Result<(), CliError> {
-        write_run_files(tmp, &out)?;
-        if !args.options.no_plots {
-            plot_warning("run", trustcov_viz::plot_run(tmp));
-        }
-        Ok(())
-    })?;
-    if !args.options.quiet {
-        print_summary(&out.summary, &dir);
+    let o = &args.options;
+    let src = load(&args.scenario, &overrides(o, args.law))?;
+    let setup = src.scenario.prepare().map_err(input)?;
+    check_steps(&setup, o)?;
+    let plot = plot_options(o, setup.initial.len())?;
+    let dir = args.out.clone().unwrap_or_else(|| src.default_out_dir(""));
+    // The destination is checked, locked and given its temporary folder
+    // before the simulation starts.
+    let pending = PendingFolder::begin(&dir, &src.marker("run"), o.force)?;
+    let summary = run_to_folder(&setup, pending.path(), &args::command_line(), o.quiet)?;
+    if !o.no_plots {
+        drawing_line(o.quiet);
+        plot_warning("run", trustcov_viz::plot_run_with(pending.path(), &plot));
+    }
+    pending.commit()?;
+    if !o.quiet {
+        print_summary(&summary, &dir);
     }
     Ok(())
 }
 
 /// Runs `trustcov compare`.
 pub fn execute_compare(args: CompareArgs) -> Result<(), CliError> {
-    let scenario = load(
-        &args.scenario,
-        &Overrides {
-            law: None,
-            t_end: args.options.t_end,
-            dt: args.options.dt,
-            seed: args.options.seed,
-        },
-    )?;
-    // Validate every law's setup before running any of them.
-    for law in COMPARE_LAWS {
-        let mut s = scenario.clone();
-        s.apply_overrides(&Overrides {
-            law: Some(law),
-            ..Overrides::default()
-        })
-        .and_then(|()| s.prepare().map(|_| ()))
-        .map_err(input)?;
+    let o = &args.options;
+    let src = load(&args.scenario, &overrides(o, None))?;
+    for (k, law) in args.laws.iter().enumerate() {
+        if args.laws[..k].contains(law) {
+            return Err(CliError::Input(format!(
+                "--laws: `{law}` is given twice"
+            )));
+        }
     }
+    if args.laws.is_empty() {
+        return Err(CliError::Input("--laws: give at least one law".into()));
+    }
+    // Validate every law's setup before running any of them.
+    let mut setups = Vec::new();
+    for &law in &args.laws {
+        let setup = with_law(&src.scenario, law)
+            .and_then(|s| s.prepare())
+            .map_err(input)?;
+        check_steps(&setup, o)?;
+        setups.push(setup);
+    }
+    let plot = plot_options(o, setups[0].initial.len())?;
     let dir = args
         .out
-        .unwrap_or_else(|| default_out_dir(&format!("{}-compare", scenario.name)));
-    let total = scenario.prepare().map_err(input)?.steps;
-    let bars: Vec<ProgressBar> = COMPARE_LAWS
-        .iter()
-        .map(|l| progress_bar(total, args.options.quiet, l.name()))
-        .collect();
-    let result = compare(&scenario, &COMPARE_LAWS, &mut |k, step, _| {
-        bars[k].set_position(step);
-        if step == total {
-            bars[k].finish_and_clear();
-        }
-    })
-    .map_err(input)?;
-    for b in &bars {
-        b.finish_and_clear();
+        .clone()
+        .unwrap_or_else(|| src.default_out_dir("-compare"));
+    let pending = PendingFolder::begin(&dir, &src.marker("compare"), o.force)?;
+    let command = args::command_line();
+    let mut entries = Vec::new();
+    for setup in &setups {
+        let law = setup.simulator.control.law;
+        let sub = pending.path().join(law.name());
+        std::fs::create_dir(&sub).map_err(|e| OutputError::new(&sub, e))?;
+        let summary = run_to_folder(setup, &sub, &command, o.quiet)?;
+        write_marker(&sub, &src.marker("run"))?;
+        entries.push(compare_entry(&summary));
     }
-    write_folder_atomically(&dir, |tmp| -> Result<(), CliError> {
-        for (law, out) in &result.runs {
-            let sub = tmp.join(law.name());
-            std::fs::create_dir(&sub).map_err(|e| OutputError::new(&sub, e))?;
-            write_run_files(&sub, out)?;
-        }
-        write_compare_file(tmp, &result.summary)?;
-        if !args.options.no_plots {
-            plot_warning("comparison", trustcov_viz::plot_compare(tmp));
-        }
-        Ok(())
-    })?;
-    if !args.options.quiet {
+    let table = CompareSummary {
+        scenario: src.scenario.name.clone(),
+        runs: entries,
+        trustcov_version: TRUSTCOV_VERSION.to_string(),
+        command,
+        files: Default::default(),
+    };
+    write_compare_file(pending.path(), &table)?;
+    if !o.no_plots {
+        drawing_line(o.quiet);
+        plot_warning(
+            "comparison",
+            trustcov_viz::plot_compare_with(pending.path(), &plot),
+        );
+    }
+    pending.commit()?;
+    if !o.quiet {
         println!(
             "{} compared under {} laws:",
-            result.summary.scenario,
-            result.runs.len()
+            table.scenario,
+            table.runs.len()
         );
         println!(
             "  {:<9} {:>16} {:>16} {:>12}",
             "law", "sensing cost S", "cost W", "spread w-h"
         );
-        for e in &result.summary.runs {
+        for e in &table.runs {
             println!(
                 "  {:<9} {:>16.6} {:>16.6} {:>12.2e}",
                 e.law, e.sensing_cost_final, e.cost_W_final, e.w_minus_h_spread_final
@@ -263,11 +353,17 @@ pub fn execute_compare(args: CompareArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Runs `trustcov scenarios`.
+/// Runs `trustcov scenarios`: the built-ins, then the example files.
 pub fn execute_list() -> Result<(), CliError> {
     for name in Scenario::builtin_names() {
         let s = Scenario::builtin(name).map_err(|e| CliError::Internal(e.to_string()))?;
-        println!("{name:<10} {}", s.description);
+        println!("{name:<16} {}", s.description);
+    }
+    for (name, path) in source::examples() {
+        let description = Scenario::load(&path.to_string_lossy())
+            .map(|s| s.description)
+            .unwrap_or_else(|e| format!("(does not load: {e})"));
+        println!("{name:<16} {description} [{}]", path.display());
     }
     Ok(())
 }
@@ -279,8 +375,7 @@ pub fn execute_scenario(args: ScenarioArgs) -> Result<(), CliError> {
             if let Some(text) = Scenario::builtin_toml(&name) {
                 print!("{text}");
             } else {
-                let s = Scenario::load(&name).map_err(input)?;
-                print!("{}", s.to_toml());
+                print!("{}", source::load(&name)?.scenario.to_toml());
             }
             Ok(())
         }

@@ -2,10 +2,12 @@
 //! figures from the command line. A thin layer over the `trustcov` and
 //! `trustcov-viz` libraries: parse, call, report errors.
 
+mod args;
 mod cmd_diagram;
 mod cmd_plot;
 mod cmd_run;
 mod error;
+mod source;
 
 use clap::{Parser, Subcommand};
 use error::CliError;
@@ -31,9 +33,10 @@ enum Command {
     Diagram(cmd_diagram::DiagramArgs),
     /// Run a scenario (built-in name or TOML file) and write its outputs.
     Run(cmd_run::RunArgs),
-    /// Run a scenario under the point, fixed and oracle laws and compare them.
+    /// Run a scenario under several laws (default point, fixed, oracle) and
+    /// compare them.
     Compare(cmd_run::CompareArgs),
-    /// List the built-in scenarios.
+    /// List the built-in scenarios and the example files under `scenarios/`.
     Scenarios,
     /// Work with one scenario (`scenario show NAME` prints it as TOML).
     Scenario(cmd_run::ScenarioArgs),
@@ -41,8 +44,22 @@ enum Command {
     Plot(cmd_plot::PlotArgs),
 }
 
+/// On SIGINT, SIGTERM or SIGHUP: remove every temporary file and folder of
+/// this process (after a folder being moved into place has landed), then
+/// exit with 130 as shells do for an interrupted command.
+fn install_signal_cleanup() {
+    let result = ctrlc::set_handler(|| {
+        trustcov::io::cleanup::remove_registered();
+        std::process::exit(130);
+    });
+    if let Err(e) = result {
+        eprintln!("warning: cannot install the signal handler: {e}");
+    }
+}
+
 fn main() {
     let cli = Cli::parse();
+    install_signal_cleanup();
     let result: Result<(), CliError> = match cli.command {
         Command::Diagram(args) => cmd_diagram::execute(args),
         Command::Run(args) => cmd_run::execute_run(args),

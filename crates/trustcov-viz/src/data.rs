@@ -5,6 +5,7 @@
 use crate::VizError;
 use std::path::{Path, PathBuf};
 use trustcov::simulation::records::{CompareSummary, MetricsRow, Summary, TrajectoryRow};
+use trustcov::io::fmt_number;
 use trustcov::{ConvexPolygon, Vec2};
 
 /// The swarm at one recorded step, gathered from the rows of `trajectory.csv`.
@@ -46,14 +47,48 @@ fn input(path: &Path, message: impl Into<String>) -> VizError {
     }
 }
 
+/// The text of a file, without a UTF-8 byte-order mark; a file that is not
+/// UTF-8 is an error naming the line of the first bad byte.
 fn read_text(path: &Path) -> Result<String, VizError> {
-    std::fs::read_to_string(path).map_err(|e| {
+    let bytes = std::fs::read(path).map_err(|e| {
         if e.kind() == std::io::ErrorKind::NotFound {
             input(path, "file not found")
         } else {
             input(path, format!("cannot read: {e}"))
         }
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let valid = e.utf8_error().valid_up_to();
+        let line = 1 + e.as_bytes()[..valid].iter().filter(|&&b| b == b'\n').count();
+        input(path, format!("line {line}: not UTF-8 text (byte {valid})"))
+    })?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
     })
+}
+
+/// Checks the data files of a run folder against the lengths and hashes its
+/// `summary.json` records (folders of older versions record none).
+fn check_digests(dir: &Path, summary: &Summary) -> Result<(), VizError> {
+    for (name, want) in &summary.files {
+        let path = dir.join(name);
+        let got = trustcov::io::digest_file(&path).map_err(|e| input(&path, format!("cannot read: {e}")))?;
+        if &got != want {
+            return Err(input(
+                &path,
+                format!(
+                    "does not belong with {}: it has {} bytes (hash {}), the summary records {} bytes (hash {}); the files come from different runs or were edited, so run the scenario again",
+                    dir.join("summary.json").display(),
+                    got.bytes,
+                    got.fnv1a64,
+                    want.bytes,
+                    want.fnv1a64
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn check_dir(dir: &Path) -> Result<(), VizError> {
@@ -75,6 +110,23 @@ pub fn read_compare(dir: &Path) -> Result<CompareSummary, VizError> {
         serde_json::from_str(&text).map_err(|e| input(&path, format!("malformed JSON: {e}")))?;
     if summary.runs.is_empty() {
         return Err(input(&path, "`runs` is empty"));
+    }
+    for (name, want) in &summary.files {
+        let p = dir.join(name);
+        let got = trustcov::io::digest_file(&p).map_err(|e| input(&p, format!("cannot read: {e}")))?;
+        if &got != want {
+            return Err(input(
+                &p,
+                format!(
+                    "does not belong with {}: it has {} bytes (hash {}), compare.json records {} bytes (hash {}); run the comparison again",
+                    path.display(),
+                    got.bytes,
+                    got.fnv1a64,
+                    want.bytes,
+                    want.fnv1a64
+                ),
+            ));
+        }
     }
     for (k, run) in summary.runs.iter().enumerate() {
         let sub = Path::new(&run.dir);
@@ -154,30 +206,72 @@ pub fn read_summary(dir: &Path) -> Result<(Summary, ConvexPolygon), VizError> {
     Ok((summary, env))
 }
 
-/// The 1-based line of a CSV error, when the csv crate knows it.
-fn csv_line(e: &csv::Error) -> String {
-    match e.position() {
-        Some(pos) => format!("line {}", pos.line()),
-        None => "unknown line".to_string(),
+/// Line numbers (from 1) of byte offsets in a text, counted from its
+/// newlines (the csv crate's own line count is off with `\r\n` endings).
+struct Lines {
+    starts: Vec<usize>,
+    bytes: Vec<u8>,
+}
+
+impl Lines {
+    fn new(text: &str) -> Lines {
+        let mut starts = vec![0];
+        starts.extend(text.bytes().enumerate().filter(|&(_, b)| b == b'\n').map(|(k, _)| k + 1));
+        Lines {
+            starts,
+            bytes: text.as_bytes().to_vec(),
+        }
     }
+
+    /// The line of the record starting at byte `offset` (line terminators
+    /// before it, where the csv crate may point with `\r\n`, are skipped).
+    fn of(&self, offset: u64) -> u64 {
+        let mut offset = usize::try_from(offset).unwrap_or(usize::MAX);
+        while matches!(self.bytes.get(offset), Some(b'\r' | b'\n')) {
+            offset += 1;
+        }
+        self.starts.partition_point(|&s| s <= offset) as u64
+    }
+}
+
+/// A CSV error as `line N: what`, without the csv crate's own position.
+fn csv_message(e: &csv::Error, lines: &Lines, headers: Option<&csv::StringRecord>) -> String {
+    let line = e.position().map(|p| lines.of(p.byte()));
+    let at = line.map_or_else(|| "unknown line".to_string(), |l| format!("line {l}"));
+    let what = match e.kind() {
+        csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } => format!("{len} fields, expected {expected_len} as in the header"),
+        csv::ErrorKind::Deserialize { err, .. } => {
+            let column = err
+                .field()
+                .and_then(|k| headers.and_then(|h| h.get(k as usize)))
+                .map(|name| format!("column `{name}`: "))
+                .unwrap_or_default();
+            format!("{column}{}", err.kind())
+        }
+        _ => e.to_string(),
+    };
+    format!("{at}: {what}")
 }
 
 /// The rows of a CSV file with a header, each with its line number; errors
 /// name the file and the line.
 fn read_csv_rows<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<(u64, T)>, VizError> {
     let text = read_text(path)?;
+    let lines = Lines::new(&text);
     let mut reader = csv::Reader::from_reader(text.as_bytes());
     let headers = reader
         .headers()
-        .map_err(|e| input(path, format!("{}: {e}", csv_line(&e))))?
+        .map_err(|e| input(path, csv_message(&e, &lines, None)))?
         .clone();
     let mut rows = Vec::new();
     for record in reader.records() {
-        let record = record.map_err(|e| input(path, format!("{}: {e}", csv_line(&e))))?;
-        let line = record.position().map_or(0, |p| p.line());
+        let record = record.map_err(|e| input(path, csv_message(&e, &lines, Some(&headers))))?;
+        let line = record.position().map_or(0, |p| lines.of(p.byte()));
         let row: T = record
             .deserialize(Some(&headers))
-            .map_err(|e| input(path, format!("line {line}: {e}")))?;
+            .map_err(|e| input(path, csv_message(&e, &lines, Some(&headers))))?;
         rows.push((line, row));
     }
     Ok(rows)
@@ -188,7 +282,11 @@ fn check_time_order(path: &Path, line: u64, t: f64, previous: Option<f64>) -> Re
     match previous {
         Some(p) if t < p => Err(input(
             path,
-            format!("line {line}: time goes backwards (t = {t} after t = {p})"),
+            format!(
+                "line {line}: time goes backwards (t = {} after t = {})",
+                fmt_number(t),
+                fmt_number(p)
+            ),
         )),
         _ => Ok(()),
     }
@@ -225,7 +323,10 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
                 if let Some(k) = seen.iter().position(|s| !s) {
                     return Err(input(
                         path,
-                        format!("before line {line}: robot {k} is missing at t = {}", f.t),
+                        format!(
+                            "before line {line}: robot {k} is missing at t = {}",
+                            fmt_number(f.t)
+                        ),
                     ));
                 }
             }
@@ -245,7 +346,8 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
                 path,
                 format!(
                     "line {line}: robot {} appears twice at t = {}",
-                    row.robot, row.t
+                    row.robot,
+                    fmt_number(row.t)
                 ),
             ));
         }
@@ -261,7 +363,10 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
     }
     if let Some(f) = frames.last() {
         if let Some(k) = seen.iter().position(|s| !s) {
-            return Err(input(path, format!("t = {}: robot {k} is missing", f.t)));
+            return Err(input(
+                path,
+                format!("t = {}: robot {k} is missing", fmt_number(f.t)),
+            ));
         }
     }
     if frames.is_empty() {
@@ -297,9 +402,11 @@ pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>, VizError> {
     Ok(rows)
 }
 
-/// Reads a whole run folder.
+/// Reads a whole run folder, checking first that its data files are the
+/// ones its `summary.json` records (see [`Summary::files`]).
 pub fn read_run(dir: &Path) -> Result<RunData, VizError> {
     let (summary, environment) = read_summary(dir)?;
+    check_digests(dir, &summary)?;
     let frames = read_trajectory(&dir.join("trajectory.csv"), summary.n)?;
     let metrics = read_metrics(&dir.join("metrics.csv"))?;
     Ok(RunData {
@@ -309,4 +416,73 @@ pub fn read_run(dir: &Path) -> Result<RunData, VizError> {
         frames,
         metrics,
     })
+}
+
+/// Reads and checks every input of an output folder (a run folder, or a
+/// comparison folder and each of its runs) without drawing anything, so
+/// that plotting can refuse a broken folder before it writes a single file.
+pub fn check_folder(dir: &Path) -> Result<(), VizError> {
+    if dir.join("compare.json").is_file() {
+        let cmp = read_compare(dir)?;
+        for run in &cmp.runs {
+            read_run(&dir.join(&run.dir))?;
+        }
+        Ok(())
+    } else {
+        read_run(dir).map(|_| ())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn csv_error(text: &str) -> String {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("metrics.csv");
+        std::fs::write(&path, text).unwrap();
+        match read_metrics(&path) {
+            Err(VizError::Input { message, .. }) => message,
+            other => panic!("expected an input error, got {other:?}"),
+        }
+    }
+
+    const HEADER: &str = "t,step,cost_W,cost_H,sensing_cost,w_minus_h_spread,max_centroid_distance,empty_cells";
+    const ROW: &str = "0,0,1,1,1,0,0,0";
+
+    #[test]
+    fn csv_errors_name_the_true_line_whatever_the_line_endings() {
+        for eol in ["\n", "\r\n"] {
+            // Line 4 is bad: the header is line 1.
+            let text = [HEADER, ROW, ROW, "0,0,1"].join(eol) + eol;
+            let m = csv_error(&text);
+            assert!(m.starts_with("line 4: 3 fields, expected 8"), "{eol:?}: {m}");
+            let text = [HEADER, ROW, "", ROW, "0,0,abc,1,1,0,0,0"].join(eol);
+            let m = csv_error(&text);
+            assert!(m.starts_with("line 5: column `cost_W`"), "{eol:?}: {m}");
+        }
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_accepted_and_bad_utf8_names_its_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("metrics.csv");
+        std::fs::write(&path, format!("\u{feff}{HEADER}\n{ROW}\n")).unwrap();
+        assert_eq!(read_metrics(&path).unwrap().len(), 1);
+        let mut bytes = format!("{HEADER}\n{ROW}\n").into_bytes();
+        bytes.extend_from_slice(b"0,0,\xff\n");
+        std::fs::write(&path, bytes).unwrap();
+        let m = match read_metrics(&path) {
+            Err(VizError::Input { message, .. }) => message,
+            other => panic!("{other:?}"),
+        };
+        assert!(m.starts_with("line 3: not UTF-8"), "{m}");
+    }
+
+    #[test]
+    fn times_in_messages_are_short() {
+        let text = format!("{HEADER}\n1e300,0,1,1,1,0,0,0\n1e299,1,1,1,1,0,0,0\n");
+        let m = csv_error(&text);
+        assert!(m.contains("t = 1e299 after t = 1e300"), "{m}");
+    }
 }

@@ -31,7 +31,7 @@ pub mod testing;
 
 pub use animation::frame_indices;
 pub use colormap::{viridis, ColorScale};
-pub use data::{read_run, Frame, RunData};
+pub use data::{check_folder, read_run, Frame, RunData};
 pub use scene::{density_field, power_cells, voronoi_cells};
 
 use figures::{ConfigurationFigure, DensityGrid, LineFigure, LinePanel, Panel, Series};
@@ -629,6 +629,7 @@ fn run_report(scene: &RunScene, figures: Vec<ReportFigure>) -> Report {
         links: Vec::new(),
         figures,
         scenario_toml: Some(s.scenario_toml.clone()),
+        provenance: report::provenance(&s.trustcov_version, &s.command),
     }
 }
 
@@ -803,6 +804,7 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
             .collect(),
         figures: figs,
         scenario_toml: Some(first.scenario_toml.clone()),
+        provenance: report::provenance(&cmp.trustcov_version, &cmp.command),
     };
     let path = dir.join("report.html");
     write_atomic(&path, report.html().as_bytes())?;

@@ -75,6 +75,21 @@ pub struct Report {
     pub figures: Vec<ReportFigure>,
     /// The scenario as TOML, shown in a `<pre>`.
     pub scenario_toml: Option<String>,
+    /// Which trustcov wrote the data, and the command line (see
+    /// [`provenance`]), shown under the title.
+    pub provenance: Option<String>,
+}
+
+/// The provenance line of a report: the trustcov version and the command
+/// recorded in `summary.json` / `compare.json`; `None` when neither is known
+/// (folders of older versions).
+pub fn provenance(version: &str, command: &str) -> Option<String> {
+    match (version.is_empty(), command.is_empty()) {
+        (true, true) => None,
+        (false, true) => Some(format!("Written by trustcov {version}.")),
+        (true, false) => Some(format!("Command: {command}")),
+        (false, false) => Some(format!("Written by trustcov {version}. Command: {command}")),
+    }
 }
 
 const STYLE: &str = "body{font-family:sans-serif;max-width:1250px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\
@@ -96,6 +111,9 @@ impl Report {
             STYLE
         ));
         s.push_str(&format!("<h1>{}</h1>\n", esc(&self.title)));
+        if let Some(p) = &self.provenance {
+            s.push_str(&format!("<p class=\"files\">{}</p>\n", esc(p)));
+        }
         for p in &self.intro {
             s.push_str(&format!("<p>{}</p>\n", esc(p)));
         }
@@ -146,6 +164,13 @@ impl Report {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_provenance_line_names_version_and_command() {
+        assert_eq!(provenance("", ""), None);
+        let p = provenance("0.1.0", "trustcov run a.toml").unwrap();
+        assert!(p.contains("0.1.0") && p.contains("trustcov run a.toml"));
+    }
 
     #[test]
     fn escaping_neutralises_markup() {

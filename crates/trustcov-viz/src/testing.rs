@@ -185,6 +185,7 @@ pub fn write_run_fixture(dir: &Path, spec: &FixtureSpec) -> std::io::Result<()> 
         for i in 0..n {
             traj.serialize(TrajectoryRow {
                 t: s.t,
+                step: step as u64,
                 robot: i,
                 x: s.p[i].x,
                 y: s.p[i].y,
@@ -242,7 +243,7 @@ pub fn write_run_fixture(dir: &Path, spec: &FixtureSpec) -> std::io::Result<()> 
     let summary = Summary {
         scenario: spec.scenario.clone(),
         n,
-        law: spec.law.clone(),
+        law: spec.law.parse().map_err(std::io::Error::other)?,
         dt,
         t_end: spec.t_end,
         steps: spec.steps as u64,
@@ -261,6 +262,9 @@ pub fn write_run_fixture(dir: &Path, spec: &FixtureSpec) -> std::io::Result<()> 
         final_state,
         environment: env.vertices().iter().map(|v| [v.x, v.y]).collect(),
         scenario_toml: spec.scenario_toml(),
+        trustcov_version: String::new(),
+        command: String::new(),
+        files: Default::default(),
     };
     let json = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
     std::fs::write(dir.join("summary.json"), json)
@@ -298,6 +302,9 @@ pub fn write_compare_fixture(dir: &Path, spec: &FixtureSpec) -> std::io::Result<
     let cmp = CompareSummary {
         scenario: spec.scenario.clone(),
         runs,
+        trustcov_version: String::new(),
+        command: String::new(),
+        files: Default::default(),
     };
     let json = serde_json::to_string_pretty(&cmp).map_err(std::io::Error::other)?;
     std::fs::write(dir.join("compare.json"), json)

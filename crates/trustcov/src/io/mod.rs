@@ -1,10 +1,16 @@
 //! Reading and writing the formats the command line speaks: sites as CSV,
-//! power diagrams as JSON or GeoJSON, and files written atomically.
+//! power diagrams as JSON or GeoJSON, files written atomically, file digests,
+//! numbers for messages, and the temporary paths to clean up on a signal.
 
 mod atomic;
+pub mod cleanup;
 mod diagram_json;
+mod digest;
+mod number;
 mod sites_csv;
 
-pub use atomic::write_atomically;
+pub use atomic::{write_atomically, AtomicFile, DestinationError};
 pub use diagram_json::{cell_reports, diagram_geojson, diagram_json, CellReport, NeighborReport};
+pub use digest::{digest_file, FileDigest, Fnv1a64, HashingWriter};
+pub use number::{fmt_number, round_time};
 pub use sites_csv::{parse_sites_csv, parse_sites_csv_with_lines, SitesCsvError};

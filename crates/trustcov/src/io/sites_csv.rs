@@ -37,7 +37,7 @@ pub enum SitesCsvError {
         value: String,
     },
     /// A NaN or infinite value.
-    #[error("line {line}: field `{field}` is {value}, which is not finite")]
+    #[error("line {line}: field `{field}` is {}, which is not finite", crate::io::fmt_number(*.value))]
     NotFinite {
         /// Line number.
         line: usize,
@@ -57,6 +57,7 @@ pub fn parse_sites_csv(text: &str) -> Result<Vec<Site>, SitesCsvError> {
 /// As [`parse_sites_csv`], with the line number (from 1) of every site, for
 /// error messages about a site found later.
 pub fn parse_sites_csv_with_lines(text: &str) -> Result<(Vec<Site>, Vec<usize>), SitesCsvError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()
@@ -121,6 +122,9 @@ mod tests {
             ]
         );
         let s = parse_sites_csv("x,y\n1,2\n").unwrap();
+        assert_eq!(s, vec![Site::new(Vec2::new(1.0, 2.0), 0.0)]);
+        // A UTF-8 byte-order mark (as spreadsheets write) is not part of the header.
+        let s = parse_sites_csv("\u{feff}x,y\n1,2\n").unwrap();
         assert_eq!(s, vec![Site::new(Vec2::new(1.0, 2.0), 0.0)]);
     }
 

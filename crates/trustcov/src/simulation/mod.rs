@@ -29,5 +29,8 @@ pub mod run;
 pub mod scenario;
 
 pub use engine::{Evaluation, Method, Simulator, SwarmState};
-pub use run::{compare, run, CompareOutput, RunOutput, COMPARE_LAWS};
+pub use run::{
+    compare, compare_entry, run, run_into, with_law, CompareOutput, MemorySink, RecordSink, RunOutput,
+    COMPARE_LAWS,
+};
 pub use scenario::{Overrides, Positions, Scenario, ScenarioError, Setup};

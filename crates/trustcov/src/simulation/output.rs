@@ -1,29 +1,95 @@
-//! Writing a run's output folder, atomically: everything is written into a
-//! temporary folder next to the destination, which is renamed into place only
-//! when every file was written (an existing destination is replaced only
-//! then). A failed run leaves the destination as it was.
+//! Writing output folders safely.
+//!
+//! - **Nothing foreign is deleted.** A destination is replaced only when it is
+//!   missing, empty, or a trustcov output folder (it holds the marker file
+//!   [`MARKER`], or `summary.json` / `compare.json` from older versions) of
+//!   the same scenario; anything else is refused unless forced. The current
+//!   folder, its ancestors and mount points are never replaced.
+//! - **One writer per folder.** A lock file `.NAME.lock` next to the
+//!   destination (an advisory `flock` on Unix, released by the system if the
+//!   process dies) makes a second run on the same folder fail at once.
+//! - **All or nothing.** Everything is written into a hidden temporary folder
+//!   `.NAME.tmp-PID-NANOS` next to the destination, which is renamed into
+//!   place only when every file was written; the temporary folder is
+//!   registered with [`crate::io::cleanup`] so that a signal removes it, and
+//!   temporary folders of processes that are no longer running are removed by
+//!   the next run.
+//! - **Streamed records.** [`RunFilesWriter`] writes the CSV rows as the run
+//!   makes them and records each file's length and hash in `summary.json`.
 
-use super::records::{CompareSummary, MetricsRow, Summary, TrajectoryRow};
-use super::run::RunOutput;
-use serde::Serialize;
+use super::records::{CompareSummary, MetricsRow, Summary, TrajectoryRow, RUN_DATA_FILES};
+use super::run::{RecordSink, RunOutput};
+use crate::io::{cleanup, FileDigest, HashingWriter};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// A file or folder that could not be written.
+/// The marker file written into every folder trustcov writes.
+pub const MARKER: &str = ".trustcov-output";
+
+/// A file or folder that could not be written, or a destination refused.
 #[derive(Debug, thiserror::Error)]
-#[error("{path}: {message}")]
+#[error("{}: {message}", path.display())]
 pub struct OutputError {
-    /// The file or folder.
+    /// The file or folder (the one the user named, when refused).
     pub path: PathBuf,
     /// What went wrong.
     pub message: String,
+    /// True when the destination was refused before anything was written
+    /// (the user's to fix: exit code 2); false for a failure while writing.
+    pub refused: bool,
 }
 
 impl OutputError {
-    /// An error about `path`.
+    /// A failure while writing `path`.
     pub fn new(path: &Path, message: impl std::fmt::Display) -> Self {
         OutputError {
             path: path.to_path_buf(),
             message: message.to_string(),
+            refused: false,
+        }
+    }
+
+    /// A refused destination `path`.
+    pub fn refused(path: &Path, message: impl std::fmt::Display) -> Self {
+        OutputError {
+            refused: true,
+            ..OutputError::new(path, message)
+        }
+    }
+}
+
+/// The contents of [`MARKER`]: who wrote a folder.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Marker {
+    /// The scenario's name.
+    pub scenario: String,
+    /// Where the scenario came from: `builtin:NAME` or `file:/absolute/path`.
+    #[serde(default)]
+    pub source: String,
+    /// `run` or `compare`.
+    pub kind: String,
+}
+
+impl Marker {
+    /// Whether a folder written by `self` may be replaced by `other` without
+    /// force: the same scenario (by source when both know it, else by name).
+    pub fn same_scenario(&self, other: &Marker) -> bool {
+        if !self.source.is_empty() && !other.source.is_empty() {
+            self.source == other.source
+        } else {
+            self.scenario == other.scenario
+        }
+    }
+
+    /// A short description for messages.
+    fn describe(&self) -> String {
+        if self.source.is_empty() {
+            format!("scenario `{}`", self.scenario)
+        } else {
+            format!("scenario `{}` ({})", self.scenario, self.source)
         }
     }
 }
@@ -35,83 +101,539 @@ pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), OutputErro
     std::fs::write(path, text).map_err(|e| OutputError::new(path, e))
 }
 
-/// Writes `rows` as CSV with a header row to `path`.
-pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<(), OutputError> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| OutputError::new(path, e))?;
-    for r in rows {
-        w.serialize(r).map_err(|e| OutputError::new(path, e))?;
+/// Writes the marker file into `dir`.
+pub fn write_marker(dir: &Path, marker: &Marker) -> Result<(), OutputError> {
+    write_json(&dir.join(MARKER), marker)
+}
+
+type CsvOut = csv::Writer<HashingWriter<BufWriter<File>>>;
+
+fn csv_out(path: &Path) -> Result<CsvOut, OutputError> {
+    let file = File::create(path).map_err(|e| OutputError::new(path, e))?;
+    Ok(csv::Writer::from_writer(HashingWriter::new(
+        BufWriter::new(file),
+    )))
+}
+
+fn finish_csv(path: &Path, w: CsvOut) -> Result<FileDigest, OutputError> {
+    let mut inner = w.into_inner().map_err(|e| OutputError::new(path, e.error()))?;
+    inner.flush().map_err(|e| OutputError::new(path, e))?;
+    Ok(inner.digest())
+}
+
+/// Streams a run's `trajectory.csv` and `metrics.csv` into a folder as the
+/// rows are made, then writes `summary.json` with the files' digests.
+pub struct RunFilesWriter {
+    dir: PathBuf,
+    trajectory: CsvOut,
+    metrics: CsvOut,
+}
+
+impl RunFilesWriter {
+    /// Creates the two CSV files in the existing folder `dir`.
+    pub fn create(dir: &Path) -> Result<RunFilesWriter, OutputError> {
+        Ok(RunFilesWriter {
+            dir: dir.to_path_buf(),
+            trajectory: csv_out(&dir.join(RUN_DATA_FILES[0]))?,
+            metrics: csv_out(&dir.join(RUN_DATA_FILES[1]))?,
+        })
     }
-    w.flush().map_err(|e| OutputError::new(path, e))
+
+    /// Finishes the CSV files, records their digests in `summary.files` and
+    /// writes `summary.json`.
+    pub fn finish(self, summary: &mut Summary) -> Result<(), OutputError> {
+        let t = finish_csv(&self.dir.join(RUN_DATA_FILES[0]), self.trajectory)?;
+        let m = finish_csv(&self.dir.join(RUN_DATA_FILES[1]), self.metrics)?;
+        summary.files = BTreeMap::from([
+            (RUN_DATA_FILES[0].to_string(), t),
+            (RUN_DATA_FILES[1].to_string(), m),
+        ]);
+        write_json(&self.dir.join("summary.json"), summary)
+    }
 }
 
-/// Writes `summary.json`, `trajectory.csv` and `metrics.csv` into the
-/// existing folder `dir`.
+impl RecordSink for RunFilesWriter {
+    fn trajectory(&mut self, row: &TrajectoryRow) -> std::io::Result<()> {
+        self.trajectory.serialize(row).map_err(std::io::Error::other)
+    }
+    fn metrics(&mut self, row: &MetricsRow) -> std::io::Result<()> {
+        self.metrics.serialize(row).map_err(std::io::Error::other)
+    }
+}
+
+/// Writes `summary.json`, `trajectory.csv` and `metrics.csv` of a run kept in
+/// memory into the existing folder `dir` (with the files' digests).
 pub fn write_run_files(dir: &Path, out: &RunOutput) -> Result<(), OutputError> {
-    write_json::<Summary>(&dir.join("summary.json"), &out.summary)?;
-    write_csv::<TrajectoryRow>(&dir.join("trajectory.csv"), &out.trajectory)?;
-    write_csv::<MetricsRow>(&dir.join("metrics.csv"), &out.metrics)
+    let mut w = RunFilesWriter::create(dir)?;
+    let io = |e: std::io::Error| OutputError::new(dir, e);
+    for r in &out.trajectory {
+        w.trajectory(r).map_err(io)?;
+    }
+    for r in &out.metrics {
+        w.metrics(r).map_err(io)?;
+    }
+    let mut summary = out.summary.clone();
+    w.finish(&mut summary)
 }
 
-/// Writes `compare.json` into the existing folder `dir`.
+/// Writes `compare.json` into `dir`, recording the digest of each run's
+/// `summary.json` (the runs must be written first).
 pub fn write_compare_file(dir: &Path, summary: &CompareSummary) -> Result<(), OutputError> {
-    write_json(&dir.join("compare.json"), summary)
+    let mut summary = summary.clone();
+    summary.files.clear();
+    for run in &summary.runs {
+        let name = format!("{}/summary.json", run.dir);
+        let path = dir.join(&name);
+        let d = crate::io::digest_file(&path).map_err(|e| OutputError::new(&path, e))?;
+        summary.files.insert(name, d);
+    }
+    write_json(&dir.join("compare.json"), &summary)
 }
 
-/// Builds the folder `dest` atomically: `fill` writes into a fresh temporary
-/// folder next to `dest`, which then replaces `dest`. On any error the
-/// temporary folder is removed and `dest` is untouched.
-pub fn write_folder_atomically<E: From<OutputError>>(
-    dest: &Path,
-    fill: impl FnOnce(&Path) -> Result<(), E>,
-) -> Result<(), E> {
+/// Who wrote an existing folder, if trustcov did: its marker, or for folders
+/// of older versions the scenario name in `summary.json` / `compare.json`.
+/// `Ok(None)`: not a trustcov folder.
+pub fn folder_owner(dir: &Path) -> Option<Marker> {
+    if let Ok(text) = std::fs::read_to_string(dir.join(MARKER)) {
+        if let Ok(m) = serde_json::from_str::<Marker>(&text) {
+            return Some(m);
+        }
+    }
+    for (file, kind) in [("summary.json", "run"), ("compare.json", "compare")] {
+        if let Ok(text) = std::fs::read_to_string(dir.join(file)) {
+            #[derive(Deserialize)]
+            struct Named {
+                scenario: String,
+            }
+            if let Ok(n) = serde_json::from_str::<Named>(&text) {
+                return Some(Marker {
+                    scenario: n.scenario,
+                    source: String::new(),
+                    kind: kind.into(),
+                });
+            }
+        }
+    }
+    None
+}
+
+/// Up to three entry names of a folder, for messages.
+fn some_entries(dir: &Path) -> String {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.filter_map(Result::ok)
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    let more = names.len() > 3;
+    names.truncate(3);
+    let mut s = names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if more {
+        s.push_str(", ...");
+    }
+    s
+}
+
+const HOW: &str = "use --force to replace it, or choose another folder with --out";
+
+/// The parent folder and file name of a destination; refuses `.`, `..`, `/`.
+fn split_dest(dest: &Path) -> Result<(PathBuf, String), OutputError> {
+    let name = match dest.components().next_back() {
+        Some(std::path::Component::Normal(n)) => n.to_string_lossy().into_owned(),
+        _ => {
+            return Err(OutputError::refused(
+                dest,
+                "is the current folder, a parent of it, or the root: trustcov replaces its output folder whole, so give a subfolder (e.g. --out out/run1)",
+            ))
+        }
+    };
     let parent = match dest.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    std::fs::create_dir_all(&parent).map_err(|e| OutputError::new(&parent, e))?;
-    let name = dest
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = unique_sibling(&parent, &name, "tmp");
-    std::fs::create_dir(&tmp).map_err(|e| OutputError::new(&tmp, e))?;
-    let result = fill(&tmp).and_then(|()| replace_dir(&tmp, dest).map_err(E::from));
-    if result.is_err() {
-        let _ = std::fs::remove_dir_all(&tmp);
-    }
-    result
+    Ok((parent, name))
 }
 
-fn unique_sibling(parent: &Path, name: &str, tag: &str) -> PathBuf {
-    let nanos = std::time::SystemTime::now()
+/// Checks that an existing `dest` may be replaced by a folder of `owner`.
+fn check_replaceable(dest: &Path, owner: &Marker, force: bool) -> Result<(), OutputError> {
+    let meta = match std::fs::symlink_metadata(dest) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(OutputError::refused(dest, e)),
+    };
+    if meta.file_type().is_symlink() {
+        return Err(OutputError::refused(
+            dest,
+            "is a symbolic link; give the folder it points to, or another folder",
+        ));
+    }
+    if !meta.is_dir() {
+        return Err(OutputError::refused(
+            dest,
+            "exists and is not a folder; choose another folder with --out",
+        ));
+    }
+    let canonical = std::fs::canonicalize(dest).map_err(|e| OutputError::refused(dest, e))?;
+    if let Ok(cwd) = std::env::current_dir().and_then(std::fs::canonicalize) {
+        if cwd.starts_with(&canonical) {
+            return Err(OutputError::refused(
+                dest,
+                "is the current folder or contains it: trustcov replaces its output folder whole, so give a subfolder (e.g. --out out/run1)",
+            ));
+        }
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        let parent = canonical.parent().map(std::fs::metadata);
+        let is_mount = match parent {
+            Some(Ok(p)) => p.dev() != meta.dev() || p.ino() == meta.ino(),
+            _ => true,
+        };
+        if is_mount {
+            return Err(OutputError::refused(
+                dest,
+                "is a mount point (or the root) and cannot be replaced; give a folder inside it",
+            ));
+        }
+    }
+    let empty = std::fs::read_dir(dest)
+        .map_err(|e| OutputError::refused(dest, e))?
+        .next()
+        .is_none();
+    if empty || force {
+        return Ok(());
+    }
+    match folder_owner(dest) {
+        Some(previous) if previous.same_scenario(owner) => Ok(()),
+        Some(previous) => Err(OutputError::refused(
+            dest,
+            format!(
+                "holds the output of {}, not of {}; {HOW}",
+                previous.describe(),
+                owner.describe()
+            ),
+        )),
+        None => Err(OutputError::refused(
+            dest,
+            format!(
+                "is not empty and was not written by trustcov (it holds {}); trustcov will not delete it: {HOW}",
+                some_entries(dest)
+            ),
+        )),
+    }
+}
+
+fn nanos() -> u128 {
+    std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_nanos())
-        .unwrap_or(0);
-    parent.join(format!(".{name}.{tag}-{}-{nanos}", std::process::id()))
+        .unwrap_or(0)
 }
 
-fn replace_dir(tmp: &Path, dest: &Path) -> Result<(), OutputError> {
-    if dest.exists() {
-        if !dest.is_dir() {
-            return Err(OutputError::new(dest, "exists and is not a folder"));
+/// `(tag, pid)` of a hidden sibling `.NAME.TAG-PID-NANOS`, for `name`.
+fn parse_sibling(entry: &str, name: &str) -> Option<(String, u32)> {
+    let rest = entry.strip_prefix('.')?.strip_prefix(name)?.strip_prefix('.')?;
+    let (rest, nanos) = rest.rsplit_once('-')?;
+    let (tag, pid) = rest.rsplit_once('-')?;
+    if nanos.is_empty() || !nanos.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    Some((tag.to_string(), pid.parse().ok()?))
+}
+
+/// Removes the temporary folders `.NAME.tmp-PID-NANOS` (and `.NAME.old-...`
+/// when `NAME` itself exists) left in `parent` by processes that are no
+/// longer running; returns how many were removed.
+pub fn remove_stale_temporaries(parent: &Path, name: &str) -> usize {
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return 0;
+    };
+    let dest_exists = parent.join(name).exists();
+    let mut removed = 0;
+    for e in entries.filter_map(Result::ok) {
+        let entry = e.file_name().to_string_lossy().into_owned();
+        let Some((tag, pid)) = parse_sibling(&entry, name) else {
+            continue;
+        };
+        let stale_tag = tag == "tmp" || (tag == "old" && dest_exists);
+        if stale_tag
+            && pid != std::process::id()
+            && !cleanup::process_alive(pid)
+            && e.file_type().is_ok_and(|t| t.is_dir())
+            && std::fs::remove_dir_all(e.path()).is_ok()
+        {
+            removed += 1;
         }
-        let parent = dest
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let name = dest
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let old = unique_sibling(parent, &name, "old");
-        std::fs::rename(dest, &old).map_err(|e| OutputError::new(dest, e))?;
-        if let Err(e) = std::fs::rename(tmp, dest) {
-            let _ = std::fs::rename(&old, dest);
-            return Err(OutputError::new(dest, e));
+    }
+    removed
+}
+
+/// The exclusive lock of a destination: `.NAME.lock` next to it, holding the
+/// owner's process id.
+#[derive(Debug)]
+struct FolderLock {
+    path: PathBuf,
+    _file: File,
+}
+
+impl FolderLock {
+    fn acquire(parent: &Path, name: &str, dest: &Path) -> Result<FolderLock, OutputError> {
+        let path = parent.join(format!(".{name}.lock"));
+        let busy = |path: &Path| {
+            let holder = std::fs::read_to_string(path).unwrap_or_default();
+            let who = match holder.trim().parse::<u32>() {
+                Ok(pid) => format!("another trustcov (process {pid})"),
+                Err(_) => "another trustcov".to_string(),
+            };
+            OutputError::refused(
+                dest,
+                format!(
+                    "{who} is writing this folder right now; wait for it to finish, or choose another folder with --out (lock file {})",
+                    path.display()
+                ),
+            )
+        };
+        for _ in 0..8 {
+            match Self::try_lock(&path) {
+                Ok(Some(lock)) => return Ok(lock),
+                Ok(None) => return Err(busy(&path)),
+                Err(LockRetry::Again) => continue,
+                Err(LockRetry::Failed(e)) => {
+                    return Err(OutputError::refused(dest, format!("cannot write here: {e}")))
+                }
+            }
         }
-        let _ = std::fs::remove_dir_all(&old);
+        Err(busy(&path))
+    }
+
+    #[cfg(unix)]
+    fn try_lock(path: &Path) -> Result<Option<FolderLock>, LockRetry> {
+        use std::os::unix::fs::MetadataExt;
+        use std::os::unix::io::AsRawFd;
+        let mut file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)
+            .map_err(LockRetry::Failed)?;
+        // SAFETY: flock on a file descriptor we own.
+        let r = unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
+        if r != 0 {
+            let e = std::io::Error::last_os_error();
+            return if e.raw_os_error() == Some(libc::EWOULDBLOCK) {
+                Ok(None)
+            } else {
+                Err(LockRetry::Failed(e))
+            };
+        }
+        // The holder before us may have removed the file after we opened it:
+        // then we hold a lock on a file nobody else will see; try again.
+        let ours = file.metadata().map_err(LockRetry::Failed)?;
+        match std::fs::metadata(path) {
+            Ok(m) if m.ino() == ours.ino() && m.dev() == ours.dev() => {}
+            _ => return Err(LockRetry::Again),
+        }
+        file.set_len(0).map_err(LockRetry::Failed)?;
+        writeln!(file, "{}", std::process::id()).map_err(LockRetry::Failed)?;
+        cleanup::register(path);
+        Ok(Some(FolderLock {
+            path: path.to_path_buf(),
+            _file: file,
+        }))
+    }
+
+    #[cfg(not(unix))]
+    fn try_lock(path: &Path) -> Result<Option<FolderLock>, LockRetry> {
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(path)
+        {
+            Ok(mut file) => {
+                writeln!(file, "{}", std::process::id()).map_err(LockRetry::Failed)?;
+                cleanup::register(path);
+                Ok(Some(FolderLock {
+                    path: path.to_path_buf(),
+                    _file: file,
+                }))
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(None),
+            Err(e) => Err(LockRetry::Failed(e)),
+        }
+    }
+}
+
+enum LockRetry {
+    Again,
+    Failed(std::io::Error),
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        // Remove the file while still holding the lock (closed right after).
+        let _ = std::fs::remove_file(&self.path);
+        cleanup::unregister(&self.path);
+    }
+}
+
+/// An output folder being written: the destination is checked and locked,
+/// and a temporary folder beside it receives the files. [`commit`] moves it
+/// into place; dropping it uncommitted removes the temporary folder.
+///
+/// [`commit`]: PendingFolder::commit
+#[derive(Debug)]
+pub struct PendingFolder {
+    dest: PathBuf,
+    tmp: PathBuf,
+    owner: Marker,
+    force: bool,
+    parent: PathBuf,
+    name: String,
+    committed: bool,
+    _lock: FolderLock,
+}
+
+impl PendingFolder {
+    /// Checks that `dest` may be written by `owner` (see the module
+    /// documentation; `force` replaces a foreign or other scenario's folder),
+    /// takes its lock, removes stale temporary folders of dead processes and
+    /// creates the temporary folder. Errors are [`OutputError::refused`] and
+    /// name `dest`.
+    pub fn begin(dest: &Path, owner: &Marker, force: bool) -> Result<PendingFolder, OutputError> {
+        let (parent, name) = split_dest(dest)?;
+        std::fs::create_dir_all(&parent)
+            .map_err(|e| OutputError::refused(dest, format!("cannot create its folder: {e}")))?;
+        let lock = FolderLock::acquire(&parent, &name, dest)?;
+        check_replaceable(dest, owner, force)?;
+        remove_stale_temporaries(&parent, &name);
+        let tmp = parent.join(format!(".{name}.tmp-{}-{}", std::process::id(), nanos()));
+        std::fs::create_dir(&tmp)
+            .map_err(|e| OutputError::refused(dest, format!("cannot write here: {e}")))?;
+        cleanup::register(&tmp);
+        Ok(PendingFolder {
+            dest: dest.to_path_buf(),
+            tmp,
+            owner: owner.clone(),
+            force,
+            parent,
+            name,
+            committed: false,
+            _lock: lock,
+        })
+    }
+
+    /// The temporary folder to write into.
+    pub fn path(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// The destination.
+    pub fn dest(&self) -> &Path {
+        &self.dest
+    }
+
+    /// Writes the marker and moves the temporary folder into place, replacing
+    /// the destination (checked again: it may have changed meanwhile).
+    pub fn commit(mut self) -> Result<(), OutputError> {
+        write_marker(&self.tmp, &self.owner)?;
+        check_replaceable(&self.dest, &self.owner, self.force)?;
+        let old = self.parent.join(format!(
+            ".{}.old-{}-{}",
+            self.name,
+            std::process::id(),
+            nanos()
+        ));
+        let (tmp, dest) = (&self.tmp, &self.dest);
+        let moved_old = cleanup::critical_section(|| -> Result<bool, OutputError> {
+            let had_old = dest.exists();
+            if had_old {
+                std::fs::rename(dest, &old).map_err(|e| OutputError::new(dest, e))?;
+            }
+            if let Err(e) = std::fs::rename(tmp, dest) {
+                if had_old {
+                    let _ = std::fs::rename(&old, dest);
+                }
+                return Err(OutputError::new(dest, e));
+            }
+            Ok(had_old)
+        })?;
+        cleanup::unregister(&self.tmp);
+        self.committed = true;
+        if moved_old {
+            cleanup::register(&old);
+            let _ = std::fs::remove_dir_all(&old);
+            cleanup::unregister(&old);
+        }
         Ok(())
-    } else {
-        std::fs::rename(tmp, dest).map_err(|e| OutputError::new(dest, e))
+    }
+}
+
+impl Drop for PendingFolder {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.tmp);
+            cleanup::unregister(&self.tmp);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn owner(name: &str) -> Marker {
+        Marker {
+            scenario: name.into(),
+            source: format!("builtin:{name}"),
+            kind: "run".into(),
+        }
+    }
+
+    #[test]
+    fn sibling_names_parse_with_their_process_id() {
+        assert_eq!(
+            parse_sibling(".a.b.tmp-123-456", "a.b"),
+            Some(("tmp".into(), 123))
+        );
+        assert_eq!(parse_sibling(".a.tmp-x-456", "a"), None);
+        assert_eq!(parse_sibling(".other.tmp-1-2", "a"), None);
+        assert_eq!(parse_sibling(".a.lock", "a"), None);
+    }
+
+    #[test]
+    fn a_pending_folder_is_committed_or_leaves_nothing() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("d");
+        {
+            let p = PendingFolder::begin(&dest, &owner("x"), false).unwrap();
+            std::fs::write(p.path().join("f"), "1").unwrap();
+            // A second writer is refused while the first holds the lock.
+            let e = PendingFolder::begin(&dest, &owner("x"), false).unwrap_err();
+            assert!(e.refused && e.message.contains("right now"), "{e}");
+        }
+        assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 0);
+        let p = PendingFolder::begin(&dest, &owner("x"), false).unwrap();
+        std::fs::write(p.path().join("f"), "2").unwrap();
+        p.commit().unwrap();
+        assert_eq!(std::fs::read_to_string(dest.join("f")).unwrap(), "2");
+        assert_eq!(folder_owner(&dest), Some(owner("x")));
+        // Only the destination is left: no lock, no temporary folder.
+        assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 1);
+        // Another scenario's folder is refused without force.
+        let e = PendingFolder::begin(&dest, &owner("y"), false).unwrap_err();
+        assert!(e.refused && e.message.contains("--force"), "{e}");
+        PendingFolder::begin(&dest, &owner("y"), true)
+            .unwrap()
+            .commit()
+            .unwrap();
+        assert_eq!(folder_owner(&dest), Some(owner("y")));
     }
 }

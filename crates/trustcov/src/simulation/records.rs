@@ -4,7 +4,17 @@
 //!
 //! Field names are part of the file formats: add fields, never rename them.
 
+use crate::io::FileDigest;
+use crate::model::TrustLaw;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The version of trustcov that writes the records (`trustcov_version` in
+/// `summary.json` and `compare.json`).
+pub const TRUSTCOV_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// The data files of a run folder whose digests `summary.json` records.
+pub const RUN_DATA_FILES: [&str; 2] = ["trajectory.csv", "metrics.csv"];
 
 /// The state of the swarm at one instant, as written in `summary.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,8 +69,8 @@ pub struct Summary {
     pub scenario: String,
     /// Number of robots.
     pub n: usize,
-    /// Trust law name (`point`, `boundary`, `fixed`, `oracle`).
-    pub law: String,
+    /// Trust law (written as its name: `point`, `boundary`, `fixed`, `oracle`).
+    pub law: TrustLaw,
     /// Time step, seconds.
     pub dt: f64,
     /// End time, seconds.
@@ -79,13 +89,29 @@ pub struct Summary {
     /// The complete scenario that was run, as a TOML document, so that any
     /// output folder can be re-run and re-plotted on its own.
     pub scenario_toml: String,
+    /// The trustcov version that wrote the run (empty in folders written
+    /// before it was recorded).
+    #[serde(default)]
+    pub trustcov_version: String,
+    /// The command line that produced the run, as typed (arguments quoted
+    /// where the shell needs it); empty when not run from the command line.
+    #[serde(default)]
+    pub command: String,
+    /// Byte length and hash of each data file ([`RUN_DATA_FILES`]) as the
+    /// run wrote it, so that files of different runs are not mixed up.
+    /// Empty in folders written before it was recorded (nothing is checked).
+    #[serde(default)]
+    pub files: BTreeMap<String, FileDigest>,
 }
 
 /// One row of `trajectory.csv`: one robot at one recorded step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrajectoryRow {
-    /// Time, seconds.
+    /// Time, seconds (`step * dt` rounded to 12 significant digits).
     pub t: f64,
+    /// Step index (0 at t = 0). Absent in files written before it was added.
+    #[serde(default)]
+    pub step: u64,
     /// Robot index (0-based).
     pub robot: usize,
     /// Position x.
@@ -108,7 +134,7 @@ pub struct TrajectoryRow {
 #[allow(non_snake_case)]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MetricsRow {
-    /// Time, seconds.
+    /// Time, seconds (`step * dt` rounded to 12 significant digits).
     pub t: f64,
     /// Step index.
     pub step: u64,
@@ -149,4 +175,14 @@ pub struct CompareSummary {
     pub scenario: String,
     /// One entry per law, in the order they were run.
     pub runs: Vec<CompareEntry>,
+    /// The trustcov version that wrote the comparison.
+    #[serde(default)]
+    pub trustcov_version: String,
+    /// The command line that produced it (see [`Summary::command`]).
+    #[serde(default)]
+    pub command: String,
+    /// Byte length and hash of each run's `summary.json`
+    /// (`"point/summary.json"`, ...), as written.
+    #[serde(default)]
+    pub files: BTreeMap<String, FileDigest>,
 }

@@ -5,8 +5,11 @@ use super::engine::{Evaluation, SwarmState};
 use super::records::{
     CompareEntry, CompareSummary, MetricsRow, Snapshot, Summary, SummaryMetrics, TrajectoryRow,
 };
+use super::records::TRUSTCOV_VERSION;
 use super::scenario::{Overrides, Scenario, ScenarioError, Setup};
+use crate::io::round_time;
 use crate::model::{cost_h, TrustLaw};
+use std::collections::BTreeMap;
 
 /// Everything a run produces: the three records of its output folder.
 #[derive(Clone, Debug, PartialEq)]
@@ -17,6 +20,35 @@ pub struct RunOutput {
     pub trajectory: Vec<TrajectoryRow>,
     /// `metrics.csv`, a row per recorded step.
     pub metrics: Vec<MetricsRow>,
+}
+
+/// Where a run's rows go as they are made: streamed to files by the command
+/// line (memory stays flat however long the run), kept in memory by [`run`].
+pub trait RecordSink {
+    /// One row of `trajectory.csv`.
+    fn trajectory(&mut self, row: &TrajectoryRow) -> std::io::Result<()>;
+    /// One row of `metrics.csv`.
+    fn metrics(&mut self, row: &MetricsRow) -> std::io::Result<()>;
+}
+
+/// A [`RecordSink`] that keeps every row in memory.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MemorySink {
+    /// The trajectory rows so far.
+    pub trajectory: Vec<TrajectoryRow>,
+    /// The metrics rows so far.
+    pub metrics: Vec<MetricsRow>,
+}
+
+impl RecordSink for MemorySink {
+    fn trajectory(&mut self, row: &TrajectoryRow) -> std::io::Result<()> {
+        self.trajectory.push(row.clone());
+        Ok(())
+    }
+    fn metrics(&mut self, row: &MetricsRow) -> std::io::Result<()> {
+        self.metrics.push(row.clone());
+        Ok(())
+    }
 }
 
 fn snapshot(state: &SwarmState, e: &Evaluation) -> Snapshot {
@@ -60,7 +92,27 @@ fn is_converged(setup: &Setup, state: &SwarmState, e: &Evaluation) -> bool {
 /// steps and at the end. W is computed at every step (for
 /// `cost_W_max_increase`), H only at recorded steps. `empty_cell_steps`
 /// counts the evaluated states (t = 0 included) with at least one empty cell.
+///
+/// The rows are kept in memory; [`run_into`] streams them instead.
 pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
+    let mut sink = MemorySink::default();
+    let summary = run_into(setup, &mut sink, progress).expect("a memory sink never fails");
+    RunOutput {
+        summary,
+        trajectory: sink.trajectory,
+        metrics: sink.metrics,
+    }
+}
+
+/// As [`run`], handing every row to `sink` as soon as it is made (times
+/// rounded to 12 significant digits, see [`round_time`]); stops at the first
+/// error of the sink. The summary's `command` and `files` are left empty for
+/// the caller to fill.
+pub fn run_into(
+    setup: &Setup,
+    sink: &mut dyn RecordSink,
+    progress: &mut dyn FnMut(u64, u64),
+) -> std::io::Result<Summary> {
     let sim = &setup.simulator;
     let dt = sim.dt;
     let t_end = setup.scenario.integration.t_end;
@@ -72,13 +124,13 @@ pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
     let mut w_prev = cost_w_initial;
     let mut max_increase = 0.0f64;
     let mut empty_steps = u64::from(eval.empty_cells() > 0);
-    let mut trajectory = Vec::new();
-    let mut metrics = Vec::new();
-    let mut record = |state: &SwarmState, e: &Evaluation, w: f64| {
+    let mut record = |state: &SwarmState, e: &Evaluation, w: f64| -> std::io::Result<()> {
+        let t = round_time(state.t);
         for (i, p) in state.positions.iter().enumerate() {
             let u = &e.updates[i];
-            trajectory.push(TrajectoryRow {
-                t: state.t,
+            sink.trajectory(&TrajectoryRow {
+                t,
+                step: state.step,
                 robot: i,
                 x: p.x,
                 y: p.y,
@@ -87,10 +139,10 @@ pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
                 mass: u.moments.mass,
                 cx: u.centroid.map(|c| c.x),
                 cy: u.centroid.map(|c| c.y),
-            });
+            })?;
         }
-        metrics.push(MetricsRow {
-            t: state.t,
+        sink.metrics(&MetricsRow {
+            t,
             step: state.step,
             cost_W: w,
             cost_H: cost_h(&state.positions, &sim.environment, sim.density.as_ref()),
@@ -98,9 +150,9 @@ pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
             w_minus_h_spread: state.w_minus_h_spread(),
             max_centroid_distance: e.max_centroid_distance(&state.positions),
             empty_cells: e.empty_cells(),
-        });
+        })
     };
-    record(&state, &eval, cost_w_initial);
+    record(&state, &eval, cost_w_initial)?;
     let stop_early = setup.scenario.integration.stop_at_convergence;
     let mut converged = is_converged(setup, &state, &eval);
     let mut w_now = cost_w_initial;
@@ -124,7 +176,7 @@ pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
             converged = is_converged(setup, &state, &eval);
             let last = k + 1 == total || (stop_early && converged);
             if last || (k + 1) % setup.record_stride == 0 {
-                record(&state, &eval, w_now);
+                record(&state, &eval, w_now)?;
             }
             progress(k + 1, total);
             if last {
@@ -136,7 +188,7 @@ pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
     let summary = Summary {
         scenario: setup.scenario.name.clone(),
         n: state.len(),
-        law: setup.simulator.control.law.name().to_string(),
+        law: setup.simulator.control.law,
         dt,
         t_end,
         steps: state.step,
@@ -160,12 +212,33 @@ pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
             .map(|v| v.to_array())
             .collect(),
         scenario_toml: setup.scenario.to_toml(),
+        trustcov_version: TRUSTCOV_VERSION.to_string(),
+        command: String::new(),
+        files: BTreeMap::new(),
     };
-    RunOutput {
-        summary,
-        trajectory,
-        metrics,
+    Ok(summary)
+}
+
+/// One law's line of `compare.json`, from its run's summary.
+pub fn compare_entry(summary: &Summary) -> CompareEntry {
+    CompareEntry {
+        law: summary.law.name().to_string(),
+        dir: summary.law.name().to_string(),
+        sensing_cost_final: summary.metrics.sensing_cost_final,
+        cost_W_final: summary.metrics.cost_W_final,
+        w_minus_h_spread_final: summary.metrics.w_minus_h_spread_final,
     }
+}
+
+/// `scenario` with `law` in place of its own (re-validated), ready to
+/// prepare: each run of a comparison.
+pub fn with_law(scenario: &Scenario, law: TrustLaw) -> Result<Scenario, ScenarioError> {
+    let mut s = scenario.clone();
+    s.apply_overrides(&Overrides {
+        law: Some(law),
+        ..Overrides::default()
+    })?;
+    Ok(s)
 }
 
 /// The laws `trustcov compare` runs, in order.
@@ -191,20 +264,9 @@ pub fn compare(
     let mut runs = Vec::new();
     let mut entries = Vec::new();
     for (k, &law) in laws.iter().enumerate() {
-        let mut s = scenario.clone();
-        s.apply_overrides(&Overrides {
-            law: Some(law),
-            ..Overrides::default()
-        })?;
-        let setup = s.prepare()?;
+        let setup = with_law(scenario, law)?.prepare()?;
         let out = run(&setup, &mut |step, total| progress(k, step, total));
-        entries.push(CompareEntry {
-            law: law.name().to_string(),
-            dir: law.name().to_string(),
-            sensing_cost_final: out.summary.metrics.sensing_cost_final,
-            cost_W_final: out.summary.metrics.cost_W_final,
-            w_minus_h_spread_final: out.summary.metrics.w_minus_h_spread_final,
-        });
+        entries.push(compare_entry(&out.summary));
         runs.push((law, out));
     }
     Ok(CompareOutput {
@@ -212,6 +274,9 @@ pub fn compare(
         summary: CompareSummary {
             scenario: scenario.name.clone(),
             runs: entries,
+            trustcov_version: TRUSTCOV_VERSION.to_string(),
+            command: String::new(),
+            files: BTreeMap::new(),
         },
     })
 }
