@@ -100,7 +100,7 @@ fn run_writes_the_three_records() {
     let header: Vec<String> = traj.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(
         header,
-        ["t", "robot", "x", "y", "w", "h", "mass", "cx", "cy"]
+        ["t", "step", "robot", "x", "y", "w", "h", "mass", "cx", "cy"]
     );
     let rows = traj.records().count();
     assert_eq!(rows, 21 * 10);
@@ -150,13 +150,16 @@ fn same_seed_same_bytes_whatever_the_thread_count() {
     std::fs::write(&file, text).unwrap();
     let mut outputs = Vec::new();
     for threads in ["1", "2"] {
-        let out = tmp.path().join(format!("t{threads}"));
+        // The same command line (it is recorded) in two folders.
+        let cwd = tmp.path().join(format!("t{threads}"));
+        std::fs::create_dir(&cwd).unwrap();
+        let out = cwd.join("o");
         trustcov()
+            .current_dir(&cwd)
             .env("RAYON_NUM_THREADS", threads)
             .arg("run")
             .arg(&file)
-            .args(["--quiet", "--no-plots", "--out"])
-            .arg(&out)
+            .args(["--quiet", "--no-plots", "--out", "o"])
             .assert()
             .success();
         outputs.push([
@@ -302,10 +305,20 @@ fn an_existing_folder_is_replaced_only_on_success() {
     assert!(out.join("marker").exists());
     let file = tmp.path().join("small.toml");
     std::fs::write(&file, SMALL).unwrap();
+    // A folder trustcov did not write is not replaced without --force...
     trustcov()
         .arg("run")
         .arg(&file)
         .args(["--quiet", "--no-plots", "--out"])
+        .arg(&out)
+        .assert()
+        .code(2);
+    assert!(out.join("marker").exists());
+    // ... and is with it.
+    trustcov()
+        .arg("run")
+        .arg(&file)
+        .args(["--quiet", "--no-plots", "--force", "--out"])
         .arg(&out)
         .assert()
         .success();
