@@ -70,9 +70,8 @@ pub fn command_line() -> String {
     words.extend(std::env::args_os().skip(1).map(|a| {
         let a = a.to_string_lossy().into_owned();
         let plain = !a.is_empty()
-            && a.bytes().all(|b| {
-                b.is_ascii_alphanumeric() || b"_-./,:=+@%".contains(&b)
-            });
+            && a.bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b"_-./,:=+@%".contains(&b));
         if plain {
             a
         } else {
@@ -89,7 +88,9 @@ mod tests {
     #[test]
     fn seeds_and_step_counts() {
         assert_eq!(seed("4"), Ok(4));
-        assert!(seed("-1").unwrap_err().contains("seed must be a non-negative integer"));
+        assert!(seed("-1")
+            .unwrap_err()
+            .contains("seed must be a non-negative integer"));
         assert!(seed("abc").is_err());
         assert_eq!(step_count("1e8"), Ok(100_000_000));
         assert!(step_count("1.5").is_err());

@@ -282,9 +282,7 @@ pub fn execute_compare(args: CompareArgs) -> Result<(), CliError> {
     let src = load(&args.scenario, &overrides(o, None))?;
     for (k, law) in args.laws.iter().enumerate() {
         if args.laws[..k].contains(law) {
-            return Err(CliError::Input(format!(
-                "--laws: `{law}` is given twice"
-            )));
+            return Err(CliError::Input(format!("--laws: `{law}` is given twice")));
         }
     }
     if args.laws.is_empty() {

@@ -105,10 +105,9 @@ pub fn load(arg: &str) -> Result<Source, CliError> {
         }
         None => {
             // Let the library word the error, and name the examples too.
-            let e = Scenario::load(arg).err().map_or_else(
-                || format!("unknown scenario `{arg}`"),
-                |e| e.to_string(),
-            );
+            let e = Scenario::load(arg)
+                .err()
+                .map_or_else(|| format!("unknown scenario `{arg}`"), |e| e.to_string());
             let names: Vec<String> = examples().into_iter().map(|(n, _)| n).collect();
             if plain_name && !names.is_empty() {
                 Err(CliError::Input(format!(

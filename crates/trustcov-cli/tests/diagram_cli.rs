@@ -238,3 +238,133 @@ fn a_negative_raster_value_is_rejected() {
         "-4",
     );
 }
+
+#[test]
+fn negative_coordinates_are_values_not_flags() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sites = write(tmp.path(), "s.csv", "x,y\n-1,0\n2,2\n");
+    for env in [["--box", "-2,-1,3,4"], ["--polygon", "-2,-1;3,-1;3,4;-2,4"]] {
+        let o = trustcov()
+            .arg("diagram")
+            .arg(&sites)
+            .args(env)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let area: f64 = v["cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["area"].as_f64().unwrap())
+            .sum();
+        assert!((area - 25.0).abs() < 1e-9, "{area}");
+    }
+}
+
+#[test]
+fn out_dash_is_standard_output_and_non_regular_files_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sites = write(tmp.path(), "s.csv", "x,y\n1,1\n2,2\n");
+    let o = trustcov()
+        .arg("diagram")
+        .arg(&sites)
+        .args(["--box", "0,0,3,3", "--out", "-"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["cells"].as_array().unwrap().len(), 2);
+    assert!(!tmp.path().join("-").exists());
+
+    // A symbolic link: refused, the link and its target unchanged.
+    let target = write(tmp.path(), "target.json", "precious");
+    let link = tmp.path().join("link.json");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    // A FIFO (a reader would block forever on a rename).
+    let fifo = tmp.path().join("pipe.json");
+    assert!(std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    for (path, what) in [
+        (&link, "symbolic link"),
+        (&fifo, "FIFO"),
+        (&tmp.path().to_path_buf(), "folder"),
+    ] {
+        let o = trustcov()
+            .arg("diagram")
+            .arg(&sites)
+            .args(["--box", "0,0,3,3", "--out"])
+            .arg(path)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{what}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains(what) && err.contains(&path.display().to_string()),
+            "{err}"
+        );
+    }
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "precious");
+    use std::os::unix::fs::FileTypeExt;
+    assert!(std::fs::symlink_metadata(&fifo)
+        .unwrap()
+        .file_type()
+        .is_fifo());
+    // /dev/null is a device: refused, not replaced.
+    let o = trustcov()
+        .arg("diagram")
+        .arg(&sites)
+        .args(["--box", "0,0,3,3", "--out", "/dev/null"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(std::fs::metadata("/dev/null")
+        .unwrap()
+        .file_type()
+        .is_char_device());
+    assert!(!tmp.path().read_dir().unwrap().any(|e| e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .contains(".tmp-")));
+}
+
+#[test]
+fn an_unwritable_out_is_reported_before_the_sites_are_read() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The sites are bad too; the destination is checked first.
+    let sites = write(tmp.path(), "s.csv", "nonsense\n");
+    let bad = tmp.path().join("s.csv").join("cells.json");
+    let o = trustcov()
+        .arg("diagram")
+        .arg(&sites)
+        .args(["--box", "0,0,3,3", "--out"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(&bad.display().to_string()) && !err.contains(".tmp-"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sites = write(tmp.path(), "s.csv", "\u{feff}x,y,w\n1,1,0\n2,2,0\n");
+    trustcov()
+        .arg("diagram")
+        .arg(&sites)
+        .args(["--box", "0,0,3,3"])
+        .assert()
+        .success();
+}

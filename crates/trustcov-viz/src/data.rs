@@ -4,8 +4,8 @@
 
 use crate::VizError;
 use std::path::{Path, PathBuf};
-use trustcov::simulation::records::{CompareSummary, MetricsRow, Summary, TrajectoryRow};
 use trustcov::io::fmt_number;
+use trustcov::simulation::records::{CompareSummary, MetricsRow, Summary, TrajectoryRow};
 use trustcov::{ConvexPolygon, Vec2};
 
 /// The swarm at one recorded step, gathered from the rows of `trajectory.csv`.
@@ -59,7 +59,10 @@ fn read_text(path: &Path) -> Result<String, VizError> {
     })?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let valid = e.utf8_error().valid_up_to();
-        let line = 1 + e.as_bytes()[..valid].iter().filter(|&&b| b == b'\n').count();
+        let line = 1 + e.as_bytes()[..valid]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
         input(path, format!("line {line}: not UTF-8 text (byte {valid})"))
     })?;
     Ok(match text.strip_prefix('\u{feff}') {
@@ -73,7 +76,8 @@ fn read_text(path: &Path) -> Result<String, VizError> {
 fn check_digests(dir: &Path, summary: &Summary) -> Result<(), VizError> {
     for (name, want) in &summary.files {
         let path = dir.join(name);
-        let got = trustcov::io::digest_file(&path).map_err(|e| input(&path, format!("cannot read: {e}")))?;
+        let got = trustcov::io::digest_file(&path)
+            .map_err(|e| input(&path, format!("cannot read: {e}")))?;
         if &got != want {
             return Err(input(
                 &path,
@@ -113,7 +117,8 @@ pub fn read_compare(dir: &Path) -> Result<CompareSummary, VizError> {
     }
     for (name, want) in &summary.files {
         let p = dir.join(name);
-        let got = trustcov::io::digest_file(&p).map_err(|e| input(&p, format!("cannot read: {e}")))?;
+        let got =
+            trustcov::io::digest_file(&p).map_err(|e| input(&p, format!("cannot read: {e}")))?;
         if &got != want {
             return Err(input(
                 &p,
@@ -216,7 +221,12 @@ struct Lines {
 impl Lines {
     fn new(text: &str) -> Lines {
         let mut starts = vec![0];
-        starts.extend(text.bytes().enumerate().filter(|&(_, b)| b == b'\n').map(|(k, _)| k + 1));
+        starts.extend(
+            text.bytes()
+                .enumerate()
+                .filter(|&(_, b)| b == b'\n')
+                .map(|(k, _)| k + 1),
+        );
         Lines {
             starts,
             bytes: text.as_bytes().to_vec(),
@@ -447,7 +457,8 @@ mod tests {
         }
     }
 
-    const HEADER: &str = "t,step,cost_W,cost_H,sensing_cost,w_minus_h_spread,max_centroid_distance,empty_cells";
+    const HEADER: &str =
+        "t,step,cost_W,cost_H,sensing_cost,w_minus_h_spread,max_centroid_distance,empty_cells";
     const ROW: &str = "0,0,1,1,1,0,0,0";
 
     #[test]
@@ -456,7 +467,10 @@ mod tests {
             // Line 4 is bad: the header is line 1.
             let text = [HEADER, ROW, ROW, "0,0,1"].join(eol) + eol;
             let m = csv_error(&text);
-            assert!(m.starts_with("line 4: 3 fields, expected 8"), "{eol:?}: {m}");
+            assert!(
+                m.starts_with("line 4: 3 fields, expected 8"),
+                "{eol:?}: {m}"
+            );
             let text = [HEADER, ROW, "", ROW, "0,0,abc,1,1,0,0,0"].join(eol);
             let m = csv_error(&text);
             assert!(m.starts_with("line 5: column `cost_W`"), "{eol:?}: {m}");

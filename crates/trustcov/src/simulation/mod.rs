@@ -30,7 +30,7 @@ pub mod scenario;
 
 pub use engine::{Evaluation, Method, Simulator, SwarmState};
 pub use run::{
-    compare, compare_entry, run, run_into, with_law, CompareOutput, MemorySink, RecordSink, RunOutput,
-    COMPARE_LAWS,
+    compare, compare_entry, run, run_into, with_law, CompareOutput, MemorySink, RecordSink,
+    RunOutput, COMPARE_LAWS,
 };
 pub use scenario::{Overrides, Positions, Scenario, ScenarioError, Setup};

@@ -116,7 +116,9 @@ fn csv_out(path: &Path) -> Result<CsvOut, OutputError> {
 }
 
 fn finish_csv(path: &Path, w: CsvOut) -> Result<FileDigest, OutputError> {
-    let mut inner = w.into_inner().map_err(|e| OutputError::new(path, e.error()))?;
+    let mut inner = w
+        .into_inner()
+        .map_err(|e| OutputError::new(path, e.error()))?;
     inner.flush().map_err(|e| OutputError::new(path, e))?;
     Ok(inner.digest())
 }
@@ -154,7 +156,9 @@ impl RunFilesWriter {
 
 impl RecordSink for RunFilesWriter {
     fn trajectory(&mut self, row: &TrajectoryRow) -> std::io::Result<()> {
-        self.trajectory.serialize(row).map_err(std::io::Error::other)
+        self.trajectory
+            .serialize(row)
+            .map_err(std::io::Error::other)
     }
     fn metrics(&mut self, row: &MetricsRow) -> std::io::Result<()> {
         self.metrics.serialize(row).map_err(std::io::Error::other)
@@ -339,7 +343,10 @@ fn nanos() -> u128 {
 
 /// `(tag, pid)` of a hidden sibling `.NAME.TAG-PID-NANOS`, for `name`.
 fn parse_sibling(entry: &str, name: &str) -> Option<(String, u32)> {
-    let rest = entry.strip_prefix('.')?.strip_prefix(name)?.strip_prefix('.')?;
+    let rest = entry
+        .strip_prefix('.')?
+        .strip_prefix(name)?
+        .strip_prefix('.')?;
     let (rest, nanos) = rest.rsplit_once('-')?;
     let (tag, pid) = rest.rsplit_once('-')?;
     if nanos.is_empty() || !nanos.bytes().all(|b| b.is_ascii_digit()) {
@@ -406,7 +413,10 @@ impl FolderLock {
                 Ok(None) => return Err(busy(&path)),
                 Err(LockRetry::Again) => continue,
                 Err(LockRetry::Failed(e)) => {
-                    return Err(OutputError::refused(dest, format!("cannot write here: {e}")))
+                    return Err(OutputError::refused(
+                        dest,
+                        format!("cannot write here: {e}"),
+                    ))
                 }
             }
         }

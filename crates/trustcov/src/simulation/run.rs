@@ -2,10 +2,10 @@
 //! the same scenario under several laws from the same initial state.
 
 use super::engine::{Evaluation, SwarmState};
+use super::records::TRUSTCOV_VERSION;
 use super::records::{
     CompareEntry, CompareSummary, MetricsRow, Snapshot, Summary, SummaryMetrics, TrajectoryRow,
 };
-use super::records::TRUSTCOV_VERSION;
 use super::scenario::{Overrides, Scenario, ScenarioError, Setup};
 use crate::io::round_time;
 use crate::model::{cost_h, TrustLaw};
@@ -279,4 +279,67 @@ pub fn compare(
             files: BTreeMap::new(),
         },
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Counts rows and notes how many steps had been reported when each
+    /// arrived: rows must arrive during the run, not all at its end.
+    struct Probe<'a> {
+        steps_done: &'a std::cell::Cell<u64>,
+        first_rows_at: Vec<u64>,
+    }
+
+    impl RecordSink for Probe<'_> {
+        fn trajectory(&mut self, _: &TrajectoryRow) -> std::io::Result<()> {
+            Ok(())
+        }
+        fn metrics(&mut self, _: &MetricsRow) -> std::io::Result<()> {
+            self.first_rows_at.push(self.steps_done.get());
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn records_are_streamed_as_they_are_made() {
+        let mut s = Scenario::builtin("paper-a").unwrap();
+        s.apply_overrides(&Overrides {
+            t_end: Some(1.0),
+            ..Overrides::default()
+        })
+        .unwrap();
+        let setup = s.prepare().unwrap();
+        let steps = std::cell::Cell::new(0);
+        let mut probe = Probe {
+            steps_done: &steps,
+            first_rows_at: Vec::new(),
+        };
+        run_into(&setup, &mut probe, &mut |k, _| steps.set(k)).unwrap();
+        // t = 0, then every 10 steps: each row reaches the sink before the
+        // next step is reported.
+        let want: Vec<u64> = (0..=10).map(|k| (k * 10).max(1) - 1).collect();
+        let want: Vec<u64> = std::iter::once(0)
+            .chain(want[1..].iter().copied())
+            .collect();
+        assert_eq!(probe.first_rows_at, want);
+    }
+
+    #[test]
+    fn a_failing_sink_stops_the_run() {
+        struct Full;
+        impl RecordSink for Full {
+            fn trajectory(&mut self, _: &TrajectoryRow) -> std::io::Result<()> {
+                Err(std::io::Error::other("disk full"))
+            }
+            fn metrics(&mut self, _: &MetricsRow) -> std::io::Result<()> {
+                Ok(())
+            }
+        }
+        let setup = Scenario::builtin("paper-a").unwrap().prepare().unwrap();
+        let mut calls = 0;
+        let r = run_into(&setup, &mut Full, &mut |_, _| calls += 1);
+        assert!(r.is_err() && calls == 0);
+    }
 }
