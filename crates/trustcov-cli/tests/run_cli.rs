@@ -100,7 +100,7 @@ fn run_writes_the_three_records() {
     let header: Vec<String> = traj.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(
         header,
-        ["t", "step", "robot", "x", "y", "w", "h", "mass", "cx", "cy"]
+        ["t", "robot", "x", "y", "w", "h", "mass", "cx", "cy", "step"]
     );
     let rows = traj.records().count();
     assert_eq!(rows, 21 * 10);

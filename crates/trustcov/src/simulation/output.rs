@@ -196,7 +196,7 @@ pub fn write_compare_file(dir: &Path, summary: &CompareSummary) -> Result<(), Ou
 
 /// Who wrote an existing folder, if trustcov did: its marker, or for folders
 /// of older versions the scenario name in `summary.json` / `compare.json`.
-/// `Ok(None)`: not a trustcov folder.
+/// `None`: not a trustcov folder.
 pub fn folder_owner(dir: &Path) -> Option<Marker> {
     if let Ok(text) = std::fs::read_to_string(dir.join(MARKER)) {
         if let Ok(m) = serde_json::from_str::<Marker>(&text) {

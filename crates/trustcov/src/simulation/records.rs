@@ -109,9 +109,6 @@ pub struct Summary {
 pub struct TrajectoryRow {
     /// Time, seconds (`step * dt` rounded to 12 significant digits).
     pub t: f64,
-    /// Step index (0 at t = 0). Absent in files written before it was added.
-    #[serde(default)]
-    pub step: u64,
     /// Robot index (0-based).
     pub robot: usize,
     /// Position x.
@@ -128,6 +125,10 @@ pub struct TrajectoryRow {
     pub cx: Option<f64>,
     /// Centroid y (empty field when the cell is empty).
     pub cy: Option<f64>,
+    /// Step index (0 at t = 0); the last column, so that the earlier columns
+    /// keep their places. Absent in files written before it was added.
+    #[serde(default)]
+    pub step: u64,
 }
 
 /// One row of `metrics.csv`: the swarm at one recorded step.
