@@ -8,7 +8,7 @@ use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use trustcov::simulation::output::{write_folder_atomically, write_run_files, OutputError};
+use trustcov::simulation::output::{write_run_files, Marker, OutputError, PendingFolder};
 use trustcov::simulation::{run as core_run, RunOutput};
 
 use crate::callback::{abort, guarded, with_threads};
@@ -26,6 +26,20 @@ pub struct NativeRun {
 
 fn os_error(e: OutputError) -> PyErr {
     PyOSError::new_err(e.to_string())
+}
+
+/// Writes the run's files into `dir` under the same rules as `trustcov run`:
+/// built in a temporary folder and moved into place, and a folder that holds
+/// files trustcov did not write (or another scenario's outputs) is refused.
+fn write_run_folder(out: &RunOutput, dir: &std::path::Path) -> Result<(), OutputError> {
+    let owner = Marker {
+        scenario: out.summary.scenario.clone(),
+        source: format!("python:{}", out.summary.scenario),
+        kind: "run".into(),
+    };
+    let pending = PendingFolder::begin(dir, &owner, false)?;
+    write_run_files(pending.path(), out)?;
+    pending.commit()
 }
 
 #[pymethods]
@@ -91,7 +105,7 @@ impl NativeRun {
     /// Writes `summary.json`, `trajectory.csv` and `metrics.csv` into the
     /// folder `dir` (replaced atomically, as `trustcov run --no-plots`).
     fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
-        py.detach(|| write_folder_atomically(&dir, |tmp| write_run_files(tmp, &self.out)))
+        py.detach(|| write_run_folder(&self.out, &dir))
             .map_err(os_error)
     }
 
@@ -99,8 +113,7 @@ impl NativeRun {
     /// `trustcov run`); returns the paths of the files drawn.
     fn plot(&self, py: Python<'_>, dir: PathBuf) -> PyResult<Vec<PathBuf>> {
         py.detach(|| {
-            write_folder_atomically(&dir, |tmp| write_run_files(tmp, &self.out))
-                .map_err(|e| e.to_string())?;
+            write_run_folder(&self.out, &dir).map_err(|e| e.to_string())?;
             trustcov_viz::plot_run(&dir).map_err(|e| e.to_string())
         })
         .map_err(PyOSError::new_err)
