@@ -34,12 +34,23 @@ pub struct ReportFigure {
     pub files: Vec<String>,
 }
 
-/// A table: header row and body rows (cells are escaped).
+/// A table: header row and body rows (cells are escaped; a row of one cell
+/// spans the whole table), with an optional note under it.
 pub struct Table {
     /// Column headings.
     pub header: Vec<String>,
     /// Rows.
     pub rows: Vec<Vec<String>>,
+    /// A note under the table (say, that rows were left out and where they are).
+    pub note: Option<TableNote>,
+}
+
+/// A paragraph under a table, followed by links to local files.
+pub struct TableNote {
+    /// The text (escaped).
+    pub text: String,
+    /// Links: (relative href, text).
+    pub links: Vec<(String, String)>,
 }
 
 impl Table {
@@ -50,6 +61,14 @@ impl Table {
         }
         s.push_str("</tr></thead>\n<tbody>\n");
         for row in &self.rows {
+            if let [only] = row.as_slice() {
+                s.push_str(&format!(
+                    "<tr><td class=\"gap\" colspan=\"{}\">{}</td></tr>\n",
+                    self.header.len().max(1),
+                    esc(only)
+                ));
+                continue;
+            }
             s.push_str("<tr>");
             for c in row {
                 s.push_str(&format!("<td>{}</td>", esc(c)));
@@ -57,6 +76,13 @@ impl Table {
             s.push_str("</tr>\n");
         }
         s.push_str("</tbody></table>\n");
+        if let Some(note) = &self.note {
+            s.push_str(&format!("<p class=\"note\">{}", esc(&note.text)));
+            for (href, text) in &note.links {
+                s.push_str(&format!(" <a href=\"{}\">{}</a>", esc(href), esc(text)));
+            }
+            s.push_str("</p>\n");
+        }
         s
     }
 }
@@ -82,7 +108,8 @@ h1{font-size:1.7em;margin-bottom:.2em}h2{font-size:1.3em;margin-top:1.8em;border
 table{border-collapse:collapse;margin:.6em 0;font-size:.95em}th,td{border:1px solid #bbb;padding:.25em .6em;text-align:right}\
 th{background:#eee}td:first-child,th:first-child{text-align:left}\
 figure{margin:1.2em 0}figure img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.95em;color:#444;margin-top:.3em}\
-pre{background:#f6f6f6;border:1px solid #ddd;padding:.8em;overflow-x:auto;font-size:.9em}.files{font-size:.85em}";
+pre{background:#f6f6f6;border:1px solid #ddd;padding:.8em;overflow-x:auto;font-size:.9em}.files{font-size:.85em}\
+td.gap{text-align:center;color:#777;font-style:italic}.note{font-size:.9em;color:#444}";
 
 impl Report {
     /// The page as HTML.

@@ -215,7 +215,12 @@ fn weights_and_w_minus_h_have_one_line_per_robot() {
         text.contains("robot 2 (h = 0.20)"),
         "the low-health robot is highlighted in the legend"
     );
-    assert!(text.contains("\nothers\n"));
+    for i in [1, 3, 4, 5, 6, 7] {
+        assert!(
+            text.contains(&format!("\nrobot {i}\n")),
+            "robot {i} is in the legend, numbered as in the configuration"
+        );
+    }
     // Cost plot: W, S and H.
     let lines = polyline_lengths(&svg(dir, "cost.svg"))
         .into_iter()
@@ -247,7 +252,7 @@ fn chosen_highlight_is_used_and_a_bad_one_is_an_input_error() {
 }
 
 #[test]
-fn non_uniform_density_is_shaded() {
+fn non_uniform_density_is_drawn_as_contours() {
     let tmp = tempfile::tempdir().unwrap();
     let (a, b) = (tmp.path().join("uniform"), tmp.path().join("gauss"));
     let spec = small_spec(4, 5);
@@ -261,13 +266,12 @@ fn non_uniform_density_is_shaded() {
     };
     plot_run_with(&a, &o).unwrap();
     plot_run_with(&b, &o).unwrap();
-    let rects = |d: &Path| count(&svg(d, "configuration.svg"), "rect");
+    let lines = |d: &Path| count(&svg(d, "configuration.svg"), "polyline");
     assert!(
-        rects(&b) > rects(&a) + 1000,
-        "a grid of shaded rectangles in each panel"
+        lines(&b) >= lines(&a) + 2 * 5 * 2,
+        "contour lines around both peaks in each panel"
     );
-    // Shading: a pixel of the PNG near the peak at (7.5, 7.5) is darker than
-    // the same pixel without the density.
+    // The contours leave their mark on the PNG near the peak at (7.5, 7.5).
     let luma = |d: &Path| {
         let (w, _, px, ch) = decode_png(&d.join("configuration.png"));
         // Probe the centre region of the right panel over many pixels.
@@ -450,4 +454,151 @@ fn animation_drops_frames_to_fit_its_size_bound() {
         "{size} bytes > {limit} with {frames} frames"
     );
     assert!(frames < frames_full);
+}
+
+/// The stroke colour and width of every polyline with at least three points
+/// (the data lines, not axes or ticks or legend swatches).
+fn data_lines(el: &[(String, String)]) -> Vec<(String, f64)> {
+    el.iter()
+        .filter(|(n, _)| n == "polyline")
+        .filter(|(_, a)| attr(a, "points").unwrap().split_whitespace().count() >= 3)
+        .map(|(_, a)| {
+            (
+                attr(a, "stroke").unwrap().to_string(),
+                attr(a, "stroke-width").unwrap().parse().unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn up_to_twelve_robots_get_a_colour_each_and_the_highlight_stands_out() {
+    for n in [3usize, 7, 12] {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
+        write_run_fixture(dir, &small_spec(n, 10)).unwrap();
+        plot_run_with(
+            dir,
+            &PlotOptions {
+                animation: false,
+                ..PlotOptions::default()
+            },
+        )
+        .unwrap();
+        for name in ["weights.svg", "w_minus_h.svg"] {
+            let lines = data_lines(&svg(dir, name));
+            assert_eq!(lines.len(), n, "{name}: one line per robot");
+            let colours: Vec<[f64; 3]> = lines.iter().map(|l| parse_hex(&l.0)).collect();
+            for (a, ca) in colours.iter().enumerate() {
+                for cb in &colours[a + 1..] {
+                    assert!(
+                        rgb_distance(*ca, *cb) > 40.0,
+                        "{name}, {n} robots: colours {ca:?} and {cb:?} are too alike"
+                    );
+                }
+            }
+            // Robot 2 (h = 0.2) is highlighted: the one line wider than
+            // the others, drawn last (on top).
+            let widest = lines.iter().map(|l| l.1).fold(0.0, f64::max);
+            assert_eq!(lines.iter().filter(|l| l.1 == widest).count(), 1, "{name}");
+            assert_eq!(lines.last().unwrap().1, widest, "{name}: on top");
+        }
+    }
+}
+
+#[test]
+fn many_robots_are_drawn_as_quantile_bands_not_a_line_each() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let n = 150;
+    write_run_fixture(dir, &small_spec(n, 6)).unwrap();
+    plot_run_with(
+        dir,
+        &PlotOptions {
+            animation: false,
+            ..PlotOptions::default()
+        },
+    )
+    .unwrap();
+    for name in ["weights.svg", "w_minus_h.svg"] {
+        let el = svg(dir, name);
+        let lines = data_lines(&el);
+        // Median, smallest and largest value, and robot 2 highlighted.
+        assert_eq!(lines.len(), 4, "{name}: {lines:?}");
+        // Two bands (5-95 %, 25-75 %) and their legend swatches are the
+        // only polygons; bands span every recorded step twice.
+        let bands: Vec<usize> = el
+            .iter()
+            .filter(|(n, _)| n == "polygon")
+            .map(|(_, a)| attr(a, "points").unwrap().split_whitespace().count())
+            .collect();
+        assert_eq!(bands, vec![14, 14], "{name}: two bands of 2 x 7 points");
+        assert!(el.len() < 400, "{name}: {} elements", el.len());
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        for label in [
+            "others: median",
+            "others: 5-95 %",
+            "others: 25-75 %",
+            "robot 2 (h = 0.20)",
+        ] {
+            assert!(text.contains(label), "{name}: legend has {label}");
+        }
+    }
+}
+
+#[test]
+fn a_report_of_a_thousand_robots_caps_its_robot_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let n = 1000;
+    let mut spec = small_spec(n, 2);
+    spec.p0 = (0..n)
+        .map(|i| {
+            [
+                0.05 + 9.9 * ((i % 40) as f64 + 0.5) / 40.0,
+                0.05 + 9.9 * ((i / 40) as f64 + 0.5) / 25.0,
+            ]
+        })
+        .collect();
+    spec.h = (0..n)
+        .map(|i| 0.2 + 0.8 * ((i * 37) % n) as f64 / n as f64)
+        .collect();
+    write_run_fixture(dir, &spec).unwrap();
+    plot_run_with(
+        dir,
+        &PlotOptions {
+            animation: false,
+            ..PlotOptions::default()
+        },
+    )
+    .unwrap();
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let start = html.find("<h2>Robots</h2>").expect("robots table");
+    let table = &html[start..start + html[start..].find("</table>").unwrap()];
+    let rows = table.matches("<tr>").count() - 1; // minus the header
+    assert!(rows <= trustcov_viz::MAX_ROBOT_ROWS, "{rows} rows");
+    assert!(rows >= 11, "the first robots and the extremes are shown");
+    // The robots with the largest and smallest final mass (found here from
+    // summary.json) are among the rows, and robot 1000 too.
+    let s = summary(dir);
+    let mass = &s.final_state.mass;
+    let argmax = (0..n).max_by(|&a, &b| mass[a].total_cmp(&mass[b])).unwrap();
+    let argmin = (0..n).min_by(|&a, &b| mass[a].total_cmp(&mass[b])).unwrap();
+    for i in [argmax, argmin, n - 1, 0] {
+        assert!(
+            table.contains(&format!("<tr><td>{}</td>", i + 1)),
+            "robot {} shown",
+            i + 1
+        );
+    }
+    assert!(table.contains("not shown"), "the gaps are marked");
+    // The note says where every robot is, and the figures follow soon after.
+    let after = &html[start..];
+    let note = &after[after.find("</table>").unwrap()..];
+    assert!(note.contains("href=\"trajectory.csv\"") && note.contains("href=\"summary.json\""));
+    let table_bytes = after.find("<h2>Configurations</h2>").unwrap();
+    assert!(
+        table_bytes < 20_000,
+        "{table_bytes} bytes of table before the figures"
+    );
 }

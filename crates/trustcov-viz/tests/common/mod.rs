@@ -133,3 +133,120 @@ pub fn owners_by_sampling(p: &[[f64; 2]], w: &[f64], side: f64, res: usize) -> u
     }
     owned.iter().filter(|o| **o).count()
 }
+
+/// Every frame of a GIF file after compositing (as a viewer shows it), as
+/// RGB bytes, with the width and height.
+pub fn gif_frames_rgb(path: &Path) -> (usize, usize, Vec<Vec<u8>>) {
+    let bytes = std::fs::read(path).unwrap();
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut dec = opts.read_info(std::io::Cursor::new(bytes)).unwrap();
+    let (w, h) = (dec.width() as usize, dec.height() as usize);
+    let mut canvas = vec![255u8; w * h * 3];
+    let mut out = Vec::new();
+    while let Some(f) = dec.read_next_frame().unwrap() {
+        for y in 0..f.height as usize {
+            for x in 0..f.width as usize {
+                let s = (y * f.width as usize + x) * 4;
+                if f.buffer[s + 3] > 0 {
+                    let d = ((y + f.top as usize) * w + x + f.left as usize) * 3;
+                    canvas[d..d + 3].copy_from_slice(&f.buffer[s..s + 3]);
+                }
+            }
+        }
+        out.push(canvas.clone());
+    }
+    (w, h, out)
+}
+
+/// Viridis at 0, 0.1, ..., 1: the published anchor values of the map
+/// (matplotlib's `viridis`), written out here as the specification.
+pub const VIRIDIS_ANCHORS: [[f64; 3]; 11] = [
+    [68.0, 1.0, 84.0],
+    [72.0, 36.0, 117.0],
+    [65.0, 68.0, 135.0],
+    [53.0, 95.0, 141.0],
+    [42.0, 120.0, 142.0],
+    [33.0, 145.0, 140.0],
+    [34.0, 168.0, 132.0],
+    [68.0, 191.0, 112.0],
+    [122.0, 209.0, 81.0],
+    [189.0, 223.0, 38.0],
+    [253.0, 231.0, 37.0],
+];
+
+/// The cell colours the README promises: viridis (linear between the
+/// anchors) mixed 25 % with white, sampled at `count` points.
+pub fn cell_colour_curve(count: usize) -> Vec<[f64; 3]> {
+    (0..count)
+        .map(|k| {
+            let x = k as f64 / (count - 1) as f64 * 10.0;
+            let j = (x.floor() as usize).min(9);
+            let f = x - j as f64;
+            let (a, b) = (VIRIDIS_ANCHORS[j], VIRIDIS_ANCHORS[j + 1]);
+            [0, 1, 2].map(|c| {
+                let v = a[c] + (b[c] - a[c]) * f;
+                v + (255.0 - v) * 0.25
+            })
+        })
+        .collect()
+}
+
+/// Euclidean RGB distance.
+pub fn rgb_distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt()
+}
+
+/// Distance from `c` to the segment from `a` to `b` (the colours an
+/// anti-aliased edge between them can take).
+pub fn distance_to_segment(c: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+    let ab = [0, 1, 2].map(|k| b[k] - a[k]);
+    let len2: f64 = ab.iter().map(|v| v * v).sum();
+    let t = if len2 == 0.0 {
+        0.0
+    } else {
+        ((0..3).map(|k| (c[k] - a[k]) * ab[k]).sum::<f64>() / len2).clamp(0.0, 1.0)
+    };
+    rgb_distance(c, [0, 1, 2].map(|k| a[k] + t * ab[k]))
+}
+
+/// Distance from `c` to the triangle of colours `p`, `q`, `r`: every blend of
+/// the three (a line anti-aliased over an edge between two others).
+pub fn distance_to_triangle(c: [f64; 3], p: [f64; 3], q: [f64; 3], r: [f64; 3]) -> f64 {
+    // c - p ~ a (q - p) + b (r - p) with a, b >= 0, a + b <= 1 (least squares).
+    let sub = |u: [f64; 3], v: [f64; 3]| [0, 1, 2].map(|k| u[k] - v[k]);
+    let dot = |u: [f64; 3], v: [f64; 3]| (0..3).map(|k| u[k] * v[k]).sum::<f64>();
+    let (u, v, x) = (sub(q, p), sub(r, p), sub(c, p));
+    let (uu, uv, vv) = (dot(u, u), dot(u, v), dot(v, v));
+    let (xu, xv) = (dot(x, u), dot(x, v));
+    let det = uu * vv - uv * uv;
+    if det.abs() > 1e-9 * (uu * vv).max(1.0) {
+        let a = (xu * vv - xv * uv) / det;
+        let b = (xv * uu - xu * uv) / det;
+        if a >= 0.0 && b >= 0.0 && a + b <= 1.0 {
+            return rgb_distance(c, [0, 1, 2].map(|k| p[k] + a * u[k] + b * v[k]));
+        }
+    }
+    distance_to_segment(c, p, q)
+        .min(distance_to_segment(c, q, r))
+        .min(distance_to_segment(c, p, r))
+}
+
+/// Distance from `c` to the colours of `base` blended with any grey
+/// (anti-aliased black or white lines, grey contours or text over it).
+pub fn distance_to_greyed(c: [f64; 3], base: [f64; 3]) -> f64 {
+    distance_to_triangle(c, base, [0.0; 3], [255.0; 3])
+}
+
+/// `#RRGGBB` as RGB.
+pub fn parse_hex(s: &str) -> [f64; 3] {
+    let s = s.trim_start_matches('#');
+    [0, 2, 4].map(|k| u8::from_str_radix(&s[k..k + 2], 16).unwrap() as f64)
+}
+
+/// The value of attribute `name` in an element's attribute text.
+pub fn attr<'a>(attrs: &'a str, name: &str) -> Option<&'a str> {
+    let key = format!(" {name}=\"");
+    let start = attrs.find(&key)? + key.len();
+    Some(&attrs[start..start + attrs[start..].find('"')?])
+}
