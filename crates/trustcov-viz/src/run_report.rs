@@ -159,11 +159,7 @@ fn robot_table(s: &Summary) -> Table {
             rows.push(vec![skipped(next, i - 1)]);
         }
         let mut r = row(i);
-        r.push(if i < FIRST_ROWS {
-            String::new()
-        } else {
-            reasons[i].join(", ")
-        });
+        r.push(reasons[i].join(", "));
         rows.push(r);
         next = i + 1;
     }

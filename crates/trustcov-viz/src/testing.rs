@@ -6,10 +6,13 @@
 //! density: robots move to the centroids of their power cells (computed with
 //! the core's geometry) and each weight relaxes exponentially towards
 //! `h_i + c`, so that `w - h` converges to a common value as Theorem 1 says.
-//! Costs W, H and S are integrated exactly over the cells.
+//! Costs W, H and S are integrated exactly over the cells; W and S are the
+//! core's own `trustcov::model::cost_w` and `sensing_cost` of the cells'
+//! moments.
 
 use std::path::Path;
-use trustcov::density::polygon_area_moments;
+use trustcov::density::{polygon_area_moments, Moments};
+use trustcov::model::{cost_w, sensing_cost};
 use trustcov::simulation::records::{
     CompareEntry, CompareSummary, MetricsRow, Snapshot, Summary, SummaryMetrics, TrajectoryRow,
 };
@@ -120,14 +123,19 @@ fn measure(s: &State, h: &[f64], env: &ConvexPolygon) -> Measured {
         cost_h: 0.0,
         sensing: 0.0,
     };
-    for (i, c) in cells.iter().enumerate() {
-        let mo = polygon_area_moments(c, s.p[i]);
+    // Moments of the unit density over each cell about its robot.
+    let moments: Vec<Moments> = cells
+        .iter()
+        .zip(&s.p)
+        .map(|(c, &p)| polygon_area_moments(c, p))
+        .collect();
+    for (mo, &p) in moments.iter().zip(&s.p) {
         m.mass.push(mo.mass);
         m.area.push(mo.mass);
-        m.centroid.push(mo.centroid(s.p[i]));
-        m.cost_w += 0.5 * (mo.second - s.w[i] * mo.mass);
-        m.sensing += 0.5 * (mo.second - h[i] * mo.mass);
+        m.centroid.push(mo.centroid(p));
     }
+    m.cost_w = cost_w(&moments, &s.w);
+    m.sensing = sensing_cost(&moments, h);
     for (i, c) in voronoi_cells(&s.p, env).iter().enumerate() {
         m.cost_h += 0.5 * polygon_area_moments(c, s.p[i]).second;
     }

@@ -180,17 +180,25 @@ fn draw_line_panel<DB: DrawingBackend>(
         .axis_desc_style((FONT, fs(24.0, k)))
         .draw()
         .map_err(de)?;
-    let mut labels = 0;
+    let labels = panel.bands.iter().filter(|b| b.label.is_some()).count()
+        + panel.series.iter().filter(|s| s.label.is_some()).count();
+    // A long legend (one entry per robot) in smaller type; swatches end
+    // before the text starts.
+    let (font, row) = if labels > 6 {
+        (18.0, 28.0)
+    } else {
+        (22.0, 36.0)
+    };
+    let swatch = px(row - 8.0, k);
     for b in &panel.bands {
         let anno = chart
             .draw_series(std::iter::once(Polygon::new(b.outline(), b.color.filled())))
             .map_err(de)?;
         if let Some(label) = &b.label {
-            labels += 1;
             let color = b.color;
             anno.label(label.as_str()).legend(move |(x, y)| {
                 Rectangle::new(
-                    [(x, y - px(7.0, k)), (x + px(28.0, k), y + px(7.0, k))],
+                    [(x, y - px(7.0, k)), (x + swatch, y + px(7.0, k))],
                     color.filled(),
                 )
             });
@@ -213,25 +221,18 @@ fn draw_line_panel<DB: DrawingBackend>(
                 .map_err(de)?
         };
         if let Some(label) = &s.label {
-            labels += 1;
             let dashed = s.dashed;
             anno.label(label.as_str()).legend(move |(x, y)| {
                 // Two-point swatches: only data lines have three or more points.
                 if dashed {
-                    PathElement::new(vec![(x, y), (x + px(14.0, k), y)], style)
+                    PathElement::new(vec![(x, y), (x + swatch / 2, y)], style)
                 } else {
-                    PathElement::new(vec![(x, y), (x + px(28.0, k), y)], style)
+                    PathElement::new(vec![(x, y), (x + swatch, y)], style)
                 }
             });
         }
     }
     if labels > 0 {
-        // A long legend (one entry per robot) in smaller type.
-        let (font, row) = if labels > 6 {
-            (18.0, 28.0)
-        } else {
-            (22.0, 36.0)
-        };
         chart
             .configure_series_labels()
             .position(emptiest_corner(&points, xr, yr))
