@@ -6,6 +6,7 @@ mod args;
 mod cmd_diagram;
 mod cmd_plot;
 mod cmd_run;
+mod cmd_swarm;
 mod error;
 mod source;
 
@@ -42,6 +43,10 @@ enum Command {
     Scenario(cmd_run::ScenarioArgs),
     /// Regenerate every figure and the report of an output folder.
     Plot(cmd_plot::PlotArgs),
+    /// Run the decentralized swarm: one process per robot over Zenoh
+    /// (hands over to the `trustcov-swarm` program; see `trustcov swarm --help`).
+    #[command(disable_help_flag = true)]
+    Swarm(cmd_swarm::SwarmArgs),
 }
 
 /// On SIGINT, SIGTERM or SIGHUP: remove every temporary file and folder of
@@ -67,6 +72,7 @@ fn main() {
         Command::Scenarios => cmd_run::execute_list(),
         Command::Scenario(args) => cmd_run::execute_scenario(args),
         Command::Plot(args) => cmd_plot::execute(args),
+        Command::Swarm(args) => cmd_swarm::execute(args),
     };
     if let Err(err) = result {
         eprintln!("error: {err}");

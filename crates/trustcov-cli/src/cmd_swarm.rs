@@ -1,0 +1,66 @@
+//! `trustcov swarm ...`: hands over to the `trustcov-swarm` program, which
+//! runs the controller as one process per robot over Zenoh.
+//!
+//! The swarm lives in its own crate (`crates/trustcov-swarm`) so that the
+//! default build of `trustcov` does not compile Zenoh. This command finds the
+//! `trustcov-swarm` executable next to the running `trustcov` (both land in
+//! `target/release/`), or else on `PATH`, and runs it with the same
+//! arguments, so `trustcov swarm run paper-a` is `trustcov-swarm run paper-a`.
+
+use crate::error::CliError;
+use std::ffi::OsString;
+use std::path::PathBuf;
+
+/// The arguments, passed through unchanged.
+#[derive(clap::Args, Debug)]
+pub struct SwarmArgs {
+    /// Arguments of `trustcov-swarm` (e.g. `run paper-a --mode sync`,
+    /// `keygen --team T --n 10 --dir keys`, `--help`).
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true, num_args = 0..)]
+    args: Vec<OsString>,
+}
+
+/// The program's name.
+const PROGRAM: &str = "trustcov-swarm";
+
+/// Where `trustcov-swarm` is: beside this executable, or on `PATH`.
+fn locate() -> Option<PathBuf> {
+    let exe_name = format!("{PROGRAM}{}", std::env::consts::EXE_SUFFIX);
+    let beside = std::env::current_exe()
+        .ok()
+        .and_then(|p| p.parent().map(|d| d.join(&exe_name)));
+    if let Some(path) = beside.filter(|p| p.is_file()) {
+        return Some(path);
+    }
+    std::env::var_os("PATH").and_then(|paths| {
+        std::env::split_paths(&paths)
+            .map(|d| d.join(&exe_name))
+            .find(|p| p.is_file())
+    })
+}
+
+/// Runs `trustcov-swarm` with the given arguments and exits with its code.
+pub fn execute(args: SwarmArgs) -> Result<(), CliError> {
+    let program = locate().ok_or_else(|| {
+        CliError::Input(format!(
+            "`trustcov swarm` needs the `{PROGRAM}` program, which is not built by default \
+             (it brings in Zenoh): build it with `cargo build --release -p trustcov-swarm`, \
+             or run it directly with `cargo run --release -p trustcov-swarm -- ...`"
+        ))
+    })?;
+    let status = std::process::Command::new(&program)
+        .args(&args.args)
+        .status()
+        .map_err(|e| CliError::Internal(format!("cannot start {}: {e}", program.display())))?;
+    // A child stopped by a signal has no code: report it as 128 + signal, as shells do.
+    #[cfg(unix)]
+    let code = {
+        use std::os::unix::process::ExitStatusExt;
+        status
+            .code()
+            .unwrap_or_else(|| 128 + status.signal().unwrap_or(0))
+    };
+    #[cfg(not(unix))]
+    let code = status.code().unwrap_or(1);
+    std::process::exit(code);
+}
