@@ -402,12 +402,15 @@ fn values_and_validation() {
     assert_eq!(phi.moments(&[], Vec2::ZERO), Moments::ZERO);
 }
 
+mod common;
+
 mod random {
+    use super::common;
     use super::*;
     use proptest::prelude::*;
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(48))]
+        #![proptest_config(common::proptest_config(48))]
 
         /// Random covariances, triangles and origins against the semi-analytic
         /// reference: mass and second moment to 1e-10 relative, the first
@@ -443,7 +446,7 @@ mod random {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(48))]
+        #![proptest_config(common::proptest_config(48))]
 
         /// Random convex polygons from cell-sized (0.05) to environment-sized
         /// (6) under random Gaussians, against the semi-analytic reference

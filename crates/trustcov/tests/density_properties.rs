@@ -1,6 +1,8 @@
 //! Polygon moments against closed forms, and properties every density must
 //! have: additivity under splitting and the parallel-axis theorem.
 
+mod common;
+
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use trustcov::density::{
@@ -167,7 +169,7 @@ fn scale_of(m: &Moments, o: Vec2, poly: &[Vec2]) -> (f64, f64, f64) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(common::proptest_config(64))]
 
     #[test]
     fn moments_are_additive_under_splitting(

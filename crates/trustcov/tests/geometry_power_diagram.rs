@@ -1,9 +1,12 @@
-//! Power diagrams checked against independent truths: brute-force assignment
+//! Power diagrams checked against independent truths (and, for the index, against
+//! the same clipper with every site as candidate): brute-force assignment
 //! of points to the site of least power distance, the area of Q, the symmetry
 //! of the neighbour relation, invariance under a common weight offset, the
 //! per-cell function with every site as candidate (which checks the spatial
 //! index and its stopping rule, for spread-out and clustered sites), and cases
 //! worked out by hand.
+
+mod common;
 
 use proptest::prelude::*;
 use trustcov::geometry::{power_cell, power_diagram, PowerCell, PowerDiagram, Site};
@@ -132,8 +135,10 @@ fn check_diagram(sites: &[Site], q: &ConvexPolygon, diagram: &PowerDiagram) {
     }
 }
 
-/// The cell of site i clipped by every other site: no index, no stopping rule.
-fn brute_force_cell(i: usize, sites: &[Site], q: &ConvexPolygon) -> PowerCell {
+/// The cell of site i clipped by every other site: no index, no stopping rule
+/// (the same clipper, so this checks the index; `geometry_independent.rs`
+/// checks the cells with an independent half-plane intersection).
+fn all_candidates_cell(i: usize, sites: &[Site], q: &ConvexPolygon) -> PowerCell {
     let candidates: Vec<(usize, Site)> = sites.iter().copied().enumerate().collect();
     power_cell(i, sites[i], &candidates, q)
 }
@@ -190,7 +195,7 @@ fn polygon_strategy() -> impl Strategy<Value = ConvexPolygon> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(96))]
+    #![proptest_config(common::proptest_config(96))]
 
     #[test]
     fn random_diagrams_partition_q_and_match_brute_force_assignment(sites in sites_strategy(60, 10.0)) {
@@ -218,11 +223,11 @@ proptest! {
     }
 
     #[test]
-    fn indexed_search_gives_the_brute_force_cells(sites in sites_strategy(80, 10.0)) {
+    fn indexed_search_gives_the_all_candidates_cells(sites in sites_strategy(80, 10.0)) {
         let q = unit_box(10.0);
         let diagram = power_diagram(&sites, &q);
         for (i, cell) in diagram.cells.iter().enumerate() {
-            let brute = brute_force_cell(i, &sites, &q);
+            let brute = all_candidates_cell(i, &sites, &q);
             prop_assert!(
                 same_polygon(&cell.vertices, &brute.vertices, 1e-9),
                 "cell {} differs from brute force:\n{:?}\n{:?}", i, cell.vertices, brute.vertices
@@ -231,7 +236,7 @@ proptest! {
     }
 
     #[test]
-    fn indexed_search_gives_the_brute_force_cells_for_clustered_sites(
+    fn indexed_search_gives_the_all_candidates_cells_for_clustered_sites(
         cluster in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64), 20..150),
         centre in (1.0..9.0f64, 1.0..9.0f64),
         spread in prop_oneof![Just(0.0), Just(0.01), Just(1.0)],
@@ -255,7 +260,7 @@ proptest! {
         let diagram = power_diagram(&sites, &q);
         check_diagram(&sites, &q, &diagram);
         for (i, cell) in diagram.cells.iter().enumerate() {
-            let brute = brute_force_cell(i, &sites, &q);
+            let brute = all_candidates_cell(i, &sites, &q);
             prop_assert!(same_polygon(&cell.vertices, &brute.vertices, 1e-9), "cell {}", i);
         }
     }
@@ -500,7 +505,7 @@ fn a_thousand_random_sites_match_brute_force_in_count_and_area() {
     let d = power_diagram(&sites, &q);
     assert!((d.total_area() - 1.0).abs() < 1e-12);
     for i in (0..n).step_by(97) {
-        let brute = brute_force_cell(i, &sites, &q);
+        let brute = all_candidates_cell(i, &sites, &q);
         assert!(same_polygon(&d.cells[i].vertices, &brute.vertices, 1e-12));
     }
 }

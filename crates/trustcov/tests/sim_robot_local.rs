@@ -1,9 +1,14 @@
 //! The controller is decentralized: a robot's update computed from only its
 //! own cell (built from its neighbours' positions and weights) and its
-//! neighbours' readings equals the one inside the full-diagram step. And the
-//! two trust laws have the closed forms of the paper's proof (eq. 13): with the
-//! quadratic sensor (7), `point` gives `alpha k_w / (2 M_i) sum_j (x_j - x_i)`
-//! and `boundary` the same with each term weighted by `d_ij`, `x = w - h`.
+//! neighbours' readings equals the one inside the full-diagram step. This is a
+//! locality (plumbing) check: both sides call the same `robot_update`, so it
+//! does not check the laws themselves; `laws_hand_checked.rs` checks them
+//! against steps computed by hand. And the two trust laws have the closed
+//! forms of the paper's proof (eq. 13): with the quadratic sensor (7), `point`
+//! gives `alpha k_w / (2 M_i) sum_j (x_j - x_i)` and `boundary` the same with
+//! each term weighted by `d_ij`, `x = w - h`.
+
+mod common;
 
 use proptest::prelude::*;
 use std::collections::HashMap;
@@ -71,10 +76,10 @@ fn close(a: f64, b: f64, scale: f64) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(common::proptest_config(64))]
 
     #[test]
-    fn local_update_equals_the_full_step(state in state_strategy(), boundary in any::<bool>()) {
+    fn locality_a_robot_needs_only_its_neighbors_data(state in state_strategy(), boundary in any::<bool>()) {
         let law = if boundary { TrustLaw::Boundary } else { TrustLaw::Point };
         let sim = simulator(law, 1.0, 1.0);
         let full = sim.evaluate(&state);

@@ -1,5 +1,7 @@
 //! The run loop: when states are recorded, the shortened last step, stopping
-//! at convergence, and the metrics rows against independent recomputation.
+//! at convergence, the bookkeeping of the metrics rows (they hold the costs of
+//! the recorded states), and the costs H, W, S against closed forms on a
+//! configuration worked out by hand.
 
 use trustcov::geometry::{power_diagram, Site};
 use trustcov::simulation::{run, Scenario};
@@ -41,8 +43,12 @@ fn records_at_zero_every_interval_and_at_the_shortened_end() {
     assert_eq!(out.trajectory.len(), 5 * want.len());
 }
 
+/// Bookkeeping only: the metrics rows hold the costs of the states recorded in
+/// the trajectory at the same times (recomputed with the same
+/// `power_diagram` and `moments`, so this does not check the costs
+/// themselves; `costs_of_two_robots_have_the_closed_forms` does).
 #[test]
-fn metrics_rows_match_a_recomputation_from_the_trajectory() {
+fn metrics_rows_are_the_costs_of_the_recorded_states() {
     let setup = scenario("t_end = 0.5\nrecord_interval = 0.1")
         .prepare()
         .unwrap();
@@ -99,4 +105,69 @@ fn stop_at_convergence_stops_early() {
     let last = out.metrics.last().unwrap();
     assert_eq!(last.step, out.summary.steps);
     assert_eq!(last.t, out.summary.final_state.t);
+}
+
+/// `int_{[x0,x1] x [y0,y1]} |q - p|^2 dq` in closed form.
+fn rect_second_moment(x0: f64, x1: f64, y0: f64, y1: f64, p: (f64, f64)) -> f64 {
+    let cube = |a: f64, b: f64, c: f64| ((b - c).powi(3) - (a - c).powi(3)) / 3.0;
+    (y1 - y0) * cube(x0, x1, p.0) + (x1 - x0) * cube(y0, y1, p.1)
+}
+
+#[test]
+fn costs_of_two_robots_have_the_closed_forms() {
+    // Q = [0, 4] x [0, 2], phi = 1.5, robots at (1, 0.5) and (3, 0.5). The
+    // Voronoi cells split at x = 2; the power cells at the power bisector
+    // x = 2 + (w_0 - w_1) / (2 * 2) = 2.15.
+    let text = r#"name = "two"
+seed = 1
+[environment]
+box = [0.0, 0.0, 4.0, 2.0]
+[density]
+kind = "uniform"
+value = 1.5
+[robots]
+n = 2
+positions = [[1.0, 0.5], [3.0, 0.5]]
+w0 = [1.0, 0.4]
+h = [0.7, 0.9]
+[integration]
+dt = 0.01
+t_end = 0.01
+record_interval = 0.01
+"#;
+    let setup = Scenario::from_toml_str(text, "two", None)
+        .unwrap()
+        .prepare()
+        .unwrap();
+    let out = run(&setup, &mut |_, _| {});
+    let m0 = &out.metrics[0];
+    assert_eq!(m0.t, 0.0);
+    let rho = 1.5;
+    let (p0, p1) = ((1.0, 0.5), (3.0, 0.5));
+    let (w, h) = ([1.0, 0.4], [0.7, 0.9]);
+    let b = 2.0 + (w[0] - w[1]) / 4.0;
+    let h_cost = 0.5
+        * rho
+        * (rect_second_moment(0.0, 2.0, 0.0, 2.0, p0) + rect_second_moment(2.0, 4.0, 0.0, 2.0, p1));
+    let second = [
+        rho * rect_second_moment(0.0, b, 0.0, 2.0, p0),
+        rho * rect_second_moment(b, 4.0, 0.0, 2.0, p1),
+    ];
+    let mass = [rho * b * 2.0, rho * (4.0 - b) * 2.0];
+    let w_cost: f64 = (0..2).map(|i| 0.5 * (second[i] - w[i] * mass[i])).sum();
+    let s_cost: f64 = (0..2).map(|i| 0.5 * (second[i] - h[i] * mass[i])).sum();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+    assert!(close(m0.cost_H, h_cost), "H {} vs {h_cost}", m0.cost_H);
+    assert!(close(m0.cost_W, w_cost), "W {} vs {w_cost}", m0.cost_W);
+    assert!(close(m0.sensing_cost, s_cost), "S {} vs {s_cost}", m0.sensing_cost);
+    // The masses recorded per robot, and the spread of w - h.
+    let rows: Vec<_> = out.trajectory.iter().filter(|r| r.t == 0.0).collect();
+    for (i, r) in rows.iter().enumerate() {
+        assert!(close(r.mass, mass[i]), "mass {i}: {} vs {}", r.mass, mass[i]);
+    }
+    assert!(close(m0.w_minus_h_spread, (0.3f64 - -0.5f64).abs()));
+    // The centroid distance: C_0 = (b / 2, 1), C_1 = ((b + 4) / 2, 1).
+    let d0 = ((b / 2.0 - 1.0).powi(2) + 0.25).sqrt();
+    let d1 = (((b + 4.0) / 2.0 - 3.0).powi(2) + 0.25).sqrt();
+    assert!(close(m0.max_centroid_distance, d0.max(d1)));
 }
