@@ -1,8 +1,11 @@
 //! The vanishing-cell hazard: on Q = [0,1]^2 with scenario A's health, the
 //! low-health robot's cell collapses (its weight gap exceeds the squared cell
 //! size). With the limiter (module docs of `trustcov::model::robot`) the run
-//! stays bounded by the discrete maximum principle; without it, the same run
-//! overshoots far outside the initial range of `w - h`.
+//! stays bounded by the discrete maximum principle (with Euler and Heun, where
+//! it is a theorem, and with RK4 in this run); without it, the same run
+//! overshoots far outside the initial range of `w - h`. (That the floor has the
+//! right size, not merely one that bounds this run, is checked on a
+//! hand-built collapsing cell in `laws_hand_checked.rs`.)
 
 use trustcov::simulation::{Scenario, SwarmState};
 
@@ -32,6 +35,8 @@ t_end = 0.5
 }
 
 struct Trace {
+    /// The range of `x = w - h` at the start.
+    x0_range: (f64, f64),
     x_min: f64,
     x_max: f64,
     limited_steps: usize,
@@ -49,7 +54,17 @@ fn trace_scenario(scenario: Scenario) -> Trace {
     let setup = scenario.prepare().unwrap();
     let sim = &setup.simulator;
     let mut state = setup.initial.clone();
+    let x0: Vec<f64> = state
+        .weights
+        .iter()
+        .zip(&state.health)
+        .map(|(w, h)| w - h)
+        .collect();
     let mut t = Trace {
+        x0_range: (
+            x0.iter().copied().fold(f64::INFINITY, f64::min),
+            x0.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        ),
         x_min: f64::INFINITY,
         x_max: f64::NEG_INFINITY,
         limited_steps: 0,
@@ -90,7 +105,9 @@ fn with_the_limiter_a_collapsing_cell_stays_bounded() {
         "areas do not add up to |Q|: {}",
         t.worst_area_error
     );
-    // Discrete maximum principle: x = w - h stays within its initial range [0, 0.8].
+    // Discrete maximum principle: x = w - h stays within its initial range
+    // [0, 0.8] (up to round-off).
+    assert_eq!(t.x0_range, (0.0, 0.8));
     assert!(
         t.x_min >= -1e-12 && t.x_max <= 0.8 + 1e-12,
         "x left [0, 0.8]: [{}, {}]",
@@ -119,15 +136,21 @@ fn without_the_limiter_the_same_run_overshoots() {
 }
 
 #[test]
-fn higher_order_methods_stay_stable_with_the_limiter() {
+fn higher_order_methods_keep_the_maximum_principle_with_the_limiter() {
     for method in ["heun", "rk4"] {
         let t = trace_scenario(small_with(true, method));
         assert!(t.empty_steps > 0);
         assert!(t.all_finite, "{method}");
         assert!(t.worst_area_error < 1e-12);
-        // No strict maximum principle, but no blow-up: within 10% of the range.
+        // The same discrete maximum principle, to round-off. For Heun it is a
+        // theorem: its step is (x + E(E(x))) / 2 with E the limited Euler
+        // step, a convex combination of convex combinations (Heun is the
+        // strong-stability-preserving RK2). For classical RK4 there is no such
+        // theorem (its stages are not convex combinations); the limiter keeps
+        // dt |lambda| <= 1 and this run stays within the range all the same.
+        let (lo, hi) = t.x0_range;
         assert!(
-            t.x_min >= -0.08 && t.x_max <= 0.88,
+            t.x_min >= lo - 1e-12 && t.x_max <= hi + 1e-12,
             "{method}: x in [{}, {}]",
             t.x_min,
             t.x_max
