@@ -247,13 +247,25 @@ fn check(sites: &[(f64, f64, f64)], q: &[(f64, f64)]) {
         let ids = |v: &[(usize, f64)]| v.iter().map(|e| e.0).collect::<Vec<_>>();
         assert_eq!(ids(&got), ids(&want), "cell {i}: neighbours");
         for (g, w) in got.iter().zip(&want) {
-            assert!((g.1 - w.1).abs() <= tol, "cell {i}: edge to {}: {} vs {}", g.0, g.1, w.1);
+            assert!(
+                (g.1 - w.1).abs() <= tol,
+                "cell {i}: edge to {}: {} vs {}",
+                g.0,
+                g.1,
+                w.1
+            );
         }
     }
     assert!((total - env.area()).abs() <= 1e-9 * env.area());
 }
 
-fn random_sites(rng: &mut SplitMix, n: usize, lo: (f64, f64), hi: (f64, f64), w: f64) -> Vec<(f64, f64, f64)> {
+fn random_sites(
+    rng: &mut SplitMix,
+    n: usize,
+    lo: (f64, f64),
+    hi: (f64, f64),
+    w: f64,
+) -> Vec<(f64, f64, f64)> {
     (0..n)
         .map(|_| {
             (

@@ -210,7 +210,10 @@ fn hand_case_is_what_the_test_thinks_it_is() {
     let case = StripCase::paper_like();
     for i in 0..3 {
         let (l, r) = case.strip(i);
-        assert!(l < case.x[i] && case.x[i] < r, "robot {i} outside [{l}, {r}]");
+        assert!(
+            l < case.x[i] && case.x[i] < r,
+            "robot {i} outside [{l}, {r}]"
+        );
     }
     // The limiter is inactive: masses far above dt alpha k_w S_i (S_i <= 2
     // for point, <= 2 H for boundary).
@@ -237,7 +240,11 @@ fn one_euler_step_of_the_point_law_matches_the_hand_computation() {
     sim.advance(&mut state, &e, case.dt);
     for i in 0..3 {
         let (vx, vy) = case.p_dot(i);
-        assert_close(state.positions[i].x, case.x[i] + case.dt * vx, "x after step");
+        assert_close(
+            state.positions[i].x,
+            case.x[i] + case.dt * vx,
+            "x after step",
+        );
         assert_close(state.positions[i].y, case.c + case.dt * vy, "y after step");
         assert_close(
             state.weights[i],

@@ -106,7 +106,10 @@ fn check_mass_balance(out: &RunOutput, t: f64) -> f64 {
         (common - pred).abs() <= tol,
         "mass-weighted w - h = {common}, mass balance gives {pred} (tolerance {tol:e}, fixed masses {naive})"
     );
-    assert!((naive - pred).abs() > tol, "the mass changes are below the tolerance");
+    assert!(
+        (naive - pred).abs() > tol,
+        "the mass changes are below the tolerance"
+    );
     mean(&x)
 }
 

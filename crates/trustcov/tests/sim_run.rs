@@ -159,11 +159,20 @@ record_interval = 0.01
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
     assert!(close(m0.cost_H, h_cost), "H {} vs {h_cost}", m0.cost_H);
     assert!(close(m0.cost_W, w_cost), "W {} vs {w_cost}", m0.cost_W);
-    assert!(close(m0.sensing_cost, s_cost), "S {} vs {s_cost}", m0.sensing_cost);
+    assert!(
+        close(m0.sensing_cost, s_cost),
+        "S {} vs {s_cost}",
+        m0.sensing_cost
+    );
     // The masses recorded per robot, and the spread of w - h.
     let rows: Vec<_> = out.trajectory.iter().filter(|r| r.t == 0.0).collect();
     for (i, r) in rows.iter().enumerate() {
-        assert!(close(r.mass, mass[i]), "mass {i}: {} vs {}", r.mass, mass[i]);
+        assert!(
+            close(r.mass, mass[i]),
+            "mass {i}: {} vs {}",
+            r.mass,
+            mass[i]
+        );
     }
     assert!(close(m0.w_minus_h_spread, (0.3f64 - -0.5f64).abs()));
     // The centroid distance: C_0 = (b / 2, 1), C_1 = ((b + 4) / 2, 1).
