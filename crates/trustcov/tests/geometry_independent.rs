@@ -3,10 +3,10 @@
 //! every constraint `pow_i(q) <= pow_j(q)` (a half-plane `n . q <= c`) and
 //! every edge of Q; its vertices are the pairwise intersections of the
 //! constraint lines that satisfy all constraints, and the cell is their convex
-//! hull (Andrew's monotone chain). Neighbour j is the constraint line that
+//! hull (Andrew's monotone chain). Neighbor j is the constraint line that
 //! carries an edge of positive length. The library's `power_diagram` (spatial
 //! index, stopping rule, Sutherland-Hodgman-style clipping, edge labels) must
-//! give the same areas, vertices, neighbour sets and edge lengths.
+//! give the same areas, vertices, neighbor sets and edge lengths.
 
 use trustcov::geometry::{power_diagram, Site};
 use trustcov::{ConvexPolygon, Vec2};
@@ -28,7 +28,7 @@ impl SplitMix {
     }
 }
 
-/// `n . q <= c`, tagged with the neighbour it comes from (`None` for an edge
+/// `n . q <= c`, tagged with the neighbor it comes from (`None` for an edge
 /// of Q).
 #[derive(Clone, Copy, Debug)]
 struct Constraint {
@@ -120,11 +120,11 @@ fn shoelace(v: &[(f64, f64)]) -> f64 {
         * 0.5
 }
 
-/// The independent cell: hull vertices, and for each neighbour the length of
+/// The independent cell: hull vertices, and for each neighbor the length of
 /// the edge it carries.
 struct IndependentCell {
     hull: Vec<(f64, f64)>,
-    neighbours: Vec<(usize, f64)>,
+    neighbors: Vec<(usize, f64)>,
 }
 
 fn independent_cell(
@@ -150,7 +150,7 @@ fn independent_cell(
         }
     }
     let hull = convex_hull(pts);
-    let mut neighbours = Vec::new();
+    let mut neighbors = Vec::new();
     if hull.len() >= 3 && shoelace(&hull) > 0.0 {
         for k in cons.iter().filter(|k| k.site.is_some()) {
             let on: Vec<(f64, f64)> = hull
@@ -165,11 +165,11 @@ fn independent_cell(
                 }
             }
             if len > 0.0 {
-                neighbours.push((k.site.unwrap(), len));
+                neighbors.push((k.site.unwrap(), len));
             }
         }
     }
-    IndependentCell { hull, neighbours }
+    IndependentCell { hull, neighbors }
 }
 
 fn distance_to_polygon(v: &[(f64, f64)], p: (f64, f64)) -> f64 {
@@ -227,11 +227,11 @@ fn check(sites: &[(f64, f64, f64)], q: &[(f64, f64)]) {
                 "cell {i}: library vertex {l:?} off the independent cell"
             );
         }
-        // Neighbours with edges clearly longer than the tolerance must agree,
+        // Neighbors with edges clearly longer than the tolerance must agree,
         // with the same lengths.
         let long = |len: f64| len > 1e-6 * scale;
         let mut want: Vec<(usize, f64)> = ind
-            .neighbours
+            .neighbors
             .iter()
             .copied()
             .filter(|&(_, l)| long(l))
@@ -245,7 +245,7 @@ fn check(sites: &[(f64, f64, f64)], q: &[(f64, f64)]) {
         want.sort_by_key(|e| e.0);
         got.sort_by_key(|e| e.0);
         let ids = |v: &[(usize, f64)]| v.iter().map(|e| e.0).collect::<Vec<_>>();
-        assert_eq!(ids(&got), ids(&want), "cell {i}: neighbours");
+        assert_eq!(ids(&got), ids(&want), "cell {i}: neighbors");
         for (g, w) in got.iter().zip(&want) {
             assert!(
                 (g.1 - w.1).abs() <= tol,

@@ -13,7 +13,7 @@
 //!    at distance `a` from it). Its cell mass is far below the floor
 //!    `dt alpha k_w S_i`, so the limiter sets `theta_i S_i = 1/2` exactly: the
 //!    Euler step lands `x_0 = w_0 - h_0` exactly halfway between its old value
-//!    and the (edge-weighted) mean of its neighbours' values. Half that floor
+//!    and the (edge-weighted) mean of its neighbors' values. Half that floor
 //!    gives `theta_i S_i = 1` (diagonal coefficient 0), anything below that
 //!    leaves the convex hull, and dropping `S_i` (here `S_i = 3` for `point`)
 //!    overshoots it: the test tells each of these apart.
@@ -126,7 +126,7 @@ impl StripCase {
         )
     }
 
-    /// The neighbours of robot i and the x of the shared vertical edge.
+    /// The neighbors of robot i and the x of the shared vertical edge.
     fn edges(&self, i: usize) -> Vec<(usize, f64)> {
         let mut e = Vec::new();
         if i > 0 {
@@ -355,7 +355,7 @@ impl Collapse {
         2.0 * 3f64.sqrt() * self.a
     }
 
-    /// `S_0`: the number of neighbours (`point`) or the perimeter (`boundary`).
+    /// `S_0`: the number of neighbors (`point`) or the perimeter (`boundary`).
     fn stencil(&self, law: TrustLaw) -> f64 {
         match law {
             TrustLaw::Point => 3.0,
@@ -396,7 +396,7 @@ impl Collapse {
         }
     }
 
-    fn neighbour_mean(&self) -> f64 {
+    fn neighbor_mean(&self) -> f64 {
         (self.x[1] + self.x[2] + self.x[3]) / 3.0
     }
 
@@ -420,7 +420,7 @@ impl Collapse {
         );
         let mut state = self.state();
         let e = sim.evaluate(&state);
-        // The geometry is the hand one: a triangle with 3 neighbours, sides
+        // The geometry is the hand one: a triangle with 3 neighbors, sides
         // of length 2 sqrt(3) a, area 3 sqrt(3) a^2, centroid at robot 0.
         let cell = &e.diagram.cells[0];
         assert_eq!(cell.neighbors.len(), 3, "{cell:?}");
@@ -448,7 +448,7 @@ fn distinct() -> Collapse {
     }
 }
 
-fn equal_neighbours() -> Collapse {
+fn equal_neighbors() -> Collapse {
     Collapse {
         x: [0.0, 0.6, 0.6, 0.6],
         ..distinct()
@@ -457,7 +457,7 @@ fn equal_neighbours() -> Collapse {
 
 #[test]
 fn the_collapsing_cell_is_far_below_the_floor() {
-    for c in [distinct(), equal_neighbours()] {
+    for c in [distinct(), equal_neighbors()] {
         for law in [TrustLaw::Point, TrustLaw::Boundary] {
             // Below even half of the floor, so halving it still limits.
             assert!(c.mass() < 0.25 * c.floor(law), "{law}");
@@ -467,13 +467,13 @@ fn the_collapsing_cell_is_far_below_the_floor() {
 
 #[test]
 fn the_limiter_floor_lands_the_euler_step_exactly_halfway() {
-    for c in [distinct(), equal_neighbours()] {
+    for c in [distinct(), equal_neighbors()] {
         for law in [TrustLaw::Point, TrustLaw::Boundary] {
             let (u, x0) = c.library_step(law);
             assert!(u.limited, "{law}: limiter did not engage");
-            // theta_0 S_0 = 1/2: x_0' = x_0 / 2 + (edge-weighted neighbour mean) / 2
+            // theta_0 S_0 = 1/2: x_0' = x_0 / 2 + (edge-weighted neighbor mean) / 2
             // (the three sides are equal, so both laws give the plain mean).
-            let want = 0.5 * c.x[0] + 0.5 * c.neighbour_mean();
+            let want = 0.5 * c.x[0] + 0.5 * c.neighbor_mean();
             assert!(
                 (x0 - want).abs() < 1e-12,
                 "{law}: x_0 after the step = {x0}, want {want} (theta S = 1/2)"
@@ -490,14 +490,14 @@ fn the_limiter_floor_lands_the_euler_step_exactly_halfway() {
 #[test]
 fn half_the_floor_reaches_the_edge_and_less_overshoots() {
     // By hand, with the formula's floor M* = dt alpha k_w S_0 (S_0 = 3):
-    let c = equal_neighbours();
+    let c = equal_neighbors();
     let floor = c.floor(TrustLaw::Point);
-    let mean = c.neighbour_mean();
+    let mean = c.neighbor_mean();
     let (lo, hi) = c.hull();
     // M*: halfway (what the library does, previous test).
     assert!((c.x0_after_point_step(floor) - 0.5 * (c.x[0] + mean)).abs() < 1e-12);
     // M* / 2: theta S = 1, the diagonal coefficient is 0: x_0 jumps onto the
-    // neighbours' mean (the smallest mass that still gives a convex step).
+    // neighbors' mean (the smallest mass that still gives a convex step).
     assert!((c.x0_after_point_step(0.5 * floor) - mean).abs() < 1e-12);
     // 0.9 M* / 2: leaves the hull of the old values.
     let x = c.x0_after_point_step(0.45 * floor);
