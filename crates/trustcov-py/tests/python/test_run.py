@@ -25,7 +25,16 @@ def test_summary_equals_cli(cli, tmp_path, args):
     if len(args) > 1:
         kw = {"law": "boundary", "t_end": 5.0, "seed": 3}
     r = trustcov.run(args[0], progress=False, **kw)
-    assert r.summary == json.loads((out / "summary.json").read_text())
+    cli_summary = json.loads((out / "summary.json").read_text())
+    # Provenance differs by design: the CLI records its command line and the
+    # digests of the files it wrote; an in-memory run has neither.
+    assert cli_summary.pop("command").startswith("trustcov run ")
+    assert set(cli_summary.pop("files")) == {"trajectory.csv", "metrics.csv"}
+    py_summary = dict(r.summary)
+    assert py_summary.pop("command") == ""
+    py_summary.pop("files", None)
+    assert py_summary["trustcov_version"] == trustcov.__version__
+    assert py_summary == cli_summary
     # trajectory.csv and metrics.csv: same values (empty cx/cy are NaN here)
     with open(out / "metrics.csv") as f:
         rows = list(csv.DictReader(f))
