@@ -60,9 +60,11 @@ fn simulator(law: TrustLaw, alpha: f64, k_w: f64) -> Simulator {
             max_speed: None,
             law,
             mass_floor: true,
+            resilient_f: 1,
         },
         method: Method::Euler,
         dt: 0.01,
+        adversaries: Default::default(),
     }
 }
 

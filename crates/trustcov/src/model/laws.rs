@@ -20,15 +20,20 @@ pub enum TrustLaw {
     /// `w_i = h_i` from the start, never changed (the "sensor qualities known
     /// beforehand" reference of Remark 3).
     Oracle,
+    /// Eq. (14) with W-MSR trimming (LeBlanc et al. 2013): each robot drops
+    /// up to `F` of its largest positive and `F` of its most negative neighbor
+    /// differences before summing ([`crate::model::resilient`]).
+    Resilient,
 }
 
 impl TrustLaw {
     /// Every law, in the order `point`, `boundary`, `fixed`, `oracle`.
-    pub const ALL: [TrustLaw; 4] = [
+    pub const ALL: [TrustLaw; 5] = [
         TrustLaw::Point,
         TrustLaw::Boundary,
         TrustLaw::Fixed,
         TrustLaw::Oracle,
+        TrustLaw::Resilient,
     ];
 
     /// The law's name as written in files.
@@ -38,12 +43,17 @@ impl TrustLaw {
             TrustLaw::Boundary => "boundary",
             TrustLaw::Fixed => "fixed",
             TrustLaw::Oracle => "oracle",
+            TrustLaw::Resilient => "resilient",
         }
     }
 
-    /// True for the laws that change the weights (`point`, `boundary`).
+    /// True for the laws that change the weights (`point`, `boundary`,
+    /// `resilient`).
     pub fn is_adaptive(self) -> bool {
-        matches!(self, TrustLaw::Point | TrustLaw::Boundary)
+        matches!(
+            self,
+            TrustLaw::Point | TrustLaw::Boundary | TrustLaw::Resilient
+        )
     }
 }
 
@@ -55,7 +65,7 @@ impl std::fmt::Display for TrustLaw {
 
 /// A law name that is not one of `point`, `boundary`, `fixed`, `oracle`.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("unknown trust law `{0}`: expected point, boundary, fixed or oracle")]
+#[error("unknown trust law `{0}`: expected point, boundary, fixed, oracle or resilient")]
 pub struct UnknownLaw(pub String);
 
 impl std::str::FromStr for TrustLaw {
@@ -84,6 +94,9 @@ pub struct ControlParams {
     /// On by default; turning it off is for experiments that show the
     /// instability it prevents.
     pub mass_floor: bool,
+    /// `resilient` only: how many of the largest and of the smallest neighbor
+    /// differences each robot may drop (W-MSR's F; default 1).
+    pub resilient_f: usize,
 }
 
 impl Default for ControlParams {
@@ -94,6 +107,7 @@ impl Default for ControlParams {
             max_speed: None,
             law: TrustLaw::Point,
             mass_floor: true,
+            resilient_f: 1,
         }
     }
 }

@@ -10,8 +10,10 @@
 
 pub mod cost;
 pub mod laws;
+pub mod resilient;
 pub mod robot;
 pub mod sensor;
+pub mod sensors;
 
 pub use cost::{cost_h, cost_w, sensing_cost};
 pub use laws::{position_rate, ControlParams, TrustLaw, UnknownLaw};

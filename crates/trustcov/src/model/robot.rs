@@ -140,6 +140,18 @@ pub fn robot_update(
             }
             (sum, total_length)
         }
+        TrustLaw::Resilient => {
+            let diffs: Vec<f64> = cell
+                .neighbors
+                .iter()
+                .map(|e| {
+                    let q = e.midpoint();
+                    sensor.reading(own, q) - neighbours.reading(e.site, q)
+                })
+                .collect();
+            let kept = super::resilient::wmsr_sum(diffs, params.resilient_f);
+            (kept.sum, kept.count as f64)
+        }
         TrustLaw::Fixed | TrustLaw::Oracle => {
             return RobotUpdate {
                 moments,

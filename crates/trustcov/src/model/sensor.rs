@@ -45,6 +45,15 @@ pub trait SensorModel: Send + Sync + std::fmt::Debug {
     /// the simulator uses it only to size the vanishing-cell limiter (see
     /// [`crate::model::robot`]).
     fn consensus_gain(&self) -> f64;
+
+    /// Robot `robot`'s true health at time `t` when the model changes it
+    /// during the run (a drifting sensor); `None` (the default) keeps the
+    /// health of the swarm state. The simulator writes it into the state after
+    /// every step; the controller never reads it.
+    fn health(&self, robot: usize, t: f64) -> Option<f64> {
+        let _ = (robot, t);
+        None
+    }
 }
 
 /// 3-point Gauss-Legendre quadrature of `f` along the segment from `a` to `b`

@@ -1,6 +1,7 @@
 //! The swarm state, one evaluation of every robot's controller over the power
 //! diagram, and the time integrators.
 
+use super::adversary::Adversaries;
 use crate::density::Density;
 use crate::geometry::{power_diagram, ConvexPolygon, PowerDiagram, Site, Vec2};
 use crate::model::{
@@ -114,15 +115,21 @@ impl SwarmState {
 struct SwarmNeighbourhood<'a> {
     state: &'a SwarmState,
     sensor: &'a dyn SensorModel,
+    /// Liars' reports go through their adversary behavior.
+    adversaries: &'a Adversaries,
 }
 
 impl Neighbourhood for SwarmNeighbourhood<'_> {
     fn reading(&self, j: usize, q: Vec2) -> f64 {
-        self.sensor.reading(&self.state.sensor_context(j), q)
+        let r = self.sensor.reading(&self.state.sensor_context(j), q);
+        self.adversaries.report(j, self.state.t, r)
     }
     fn edge_integral(&self, j: usize, a: Vec2, b: Vec2) -> f64 {
-        self.sensor
-            .edge_integral(&self.state.sensor_context(j), a, b)
+        let r = self
+            .sensor
+            .edge_integral(&self.state.sensor_context(j), a, b);
+        self.adversaries
+            .report_integral(j, self.state.t, r, a.distance(b))
     }
 }
 
@@ -187,6 +194,8 @@ pub struct Simulator {
     pub method: Method,
     /// The nominal time step; it also sizes the vanishing-cell limiter.
     pub dt: f64,
+    /// Misbehaving robots (empty by default; [`crate::simulation::adversary`]).
+    pub adversaries: Adversaries,
 }
 
 impl Simulator {
@@ -205,6 +214,7 @@ impl Simulator {
         let hood = SwarmNeighbourhood {
             state,
             sensor: self.sensor.as_ref(),
+            adversaries: &self.adversaries,
         };
         let one = |i: usize| {
             robot_update(
@@ -218,11 +228,17 @@ impl Simulator {
             )
         };
         let n = state.len();
-        if n >= PARALLEL_THRESHOLD {
+        let mut updates: Vec<RobotUpdate> = if n >= PARALLEL_THRESHOLD {
             (0..n).into_par_iter().map(one).collect()
         } else {
             (0..n).map(one).collect()
+        };
+        for a in &self.adversaries.0 {
+            if let Some(u) = updates.get_mut(a.robot) {
+                u.w_dot += self.adversaries.weight_grab(a.robot, state.t);
+            }
         }
+        updates
     }
 
     /// Advances `state` by one step of length `h`, with `base` the evaluation
@@ -266,6 +282,12 @@ impl Simulator {
         }
         state.step += 1;
         state.t += h;
+        // A drifting sensor's true health (the controller never reads it).
+        for i in 0..state.len() {
+            if let Some(hi) = self.sensor.health(i, state.t) {
+                state.health[i] = hi;
+            }
+        }
     }
 }
 

@@ -22,6 +22,7 @@
 //! assert!(out.summary.metrics.cost_W_final < out.summary.metrics.cost_W_initial);
 //! ```
 
+pub mod adversary;
 pub mod engine;
 pub mod output;
 pub mod records;

@@ -64,6 +64,7 @@ pub mod lines;
 pub mod placement;
 pub mod prepare;
 pub mod schema;
+pub mod sensor_spec;
 pub mod validate;
 pub mod values;
 

@@ -5,7 +5,7 @@ use super::schema::{EnvironmentSpec, Scenario};
 use super::validate;
 use crate::density::{Density, DensitySpec};
 use crate::geometry::{ConvexPolygon, Vec2};
-use crate::model::{Quadratic, TrustLaw};
+use crate::model::TrustLaw;
 use crate::simulation::engine::{Simulator, SwarmState};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -82,6 +82,7 @@ pub struct Setup {
 /// Validates `s` and builds its setup, reusing the files `s` has read.
 pub(super) fn prepare(s: &Scenario) -> Result<Setup, ScenarioError> {
     let c = validate::check(s, &s.name, None)?;
+    let robust = super::sensor_spec::check(s, &c.h, &s.name, None)?;
     let weights = if s.control.law == TrustLaw::Oracle {
         c.h.clone()
     } else {
@@ -98,12 +99,11 @@ pub(super) fn prepare(s: &Scenario) -> Result<Setup, ScenarioError> {
     let simulator = Simulator {
         environment: c.environment.clone(),
         density: c.density,
-        sensor: Arc::new(Quadratic {
-            alpha: s.control.alpha,
-        }),
+        sensor: robust.sensor,
         control: s.control.params(),
         method: i.method,
         dt: i.dt,
+        adversaries: robust.adversaries,
     };
     Ok(Setup {
         scenario: s.clone(),

@@ -62,13 +62,18 @@ pub struct ControlSpec {
     pub k_p: f64,
     /// Weight gain k_w (default 1).
     pub k_w: f64,
-    /// The quadratic sensor model's alpha (eq. 7; default 1).
+    /// The quadratic sensor model's alpha (eq. 7; default 1). `[sensor]`
+    /// `alpha` says the same; giving both with different values is an error.
+    #[serde(skip_serializing_if = "super::sensor_spec::is_default_alpha")]
     pub alpha: f64,
     /// Optional speed limit.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_speed: Option<f64>,
     /// The vanishing-cell limiter (default on; see [`crate::model::robot`]).
     pub mass_floor: bool,
+    /// `law = "resilient"`: W-MSR's F, how many of the largest and of the
+    /// smallest neighbor differences each robot may drop (default 1).
+    pub resilient_f: usize,
 }
 
 impl Default for ControlSpec {
@@ -81,6 +86,7 @@ impl Default for ControlSpec {
             alpha: Quadratic::default().alpha,
             max_speed: c.max_speed,
             mass_floor: c.mass_floor,
+            resilient_f: c.resilient_f,
         }
     }
 }
@@ -94,6 +100,7 @@ impl ControlSpec {
             max_speed: self.max_speed,
             law: self.law,
             mass_floor: self.mass_floor,
+            resilient_f: self.resilient_f,
         }
     }
 }
@@ -171,6 +178,12 @@ pub struct Scenario {
     /// The integrator.
     #[serde(default)]
     pub integration: IntegrationSpec,
+    /// `[sensor]`: the sensor model (default: eq. 7 with `control.alpha`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensor: Option<super::sensor_spec::SensorSpec>,
+    /// `[[adversary]]`: misbehaving robots (default none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub adversary: Vec<crate::simulation::adversary::AdversarySpec>,
     /// `[swarm]`: kept as written; read and validated by `trustcov swarm`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub swarm: Option<toml::Table>,

@@ -167,6 +167,7 @@ pub(super) fn check(
     let mut loaded = Loaded::default();
     let density = density(&ctx, s, &environment, &mut loaded)?;
     let (w0, h) = robot_values(&ctx, s)?;
+    super::sensor_spec::check(s, &h, origin, source)?;
     let positions = positions(&ctx, s, &environment, &mut loaded)?;
     Ok(Checked {
         environment,
