@@ -28,6 +28,7 @@ pub mod output;
 pub mod records;
 pub mod run;
 pub mod scenario;
+pub mod sweep;
 
 pub use engine::{Evaluation, Method, Simulator, SwarmState};
 pub use run::{compare, run, CompareOutput, RunOutput, COMPARE_LAWS};
