@@ -5,6 +5,7 @@
 mod cmd_diagram;
 mod cmd_plot;
 mod cmd_run;
+mod cmd_sweep;
 mod error;
 
 use clap::{Parser, Subcommand};
@@ -39,6 +40,8 @@ enum Command {
     Scenario(cmd_run::ScenarioArgs),
     /// Regenerate every figure and the report of an output folder.
     Plot(cmd_plot::PlotArgs),
+    /// Run a sweep (scenario x parameters x seeds), or merge sweep shards.
+    Sweep(cmd_sweep::SweepArgs),
 }
 
 fn main() {
@@ -50,6 +53,7 @@ fn main() {
         Command::Scenarios => cmd_run::execute_list(),
         Command::Scenario(args) => cmd_run::execute_scenario(args),
         Command::Plot(args) => cmd_plot::execute(args),
+        Command::Sweep(args) => cmd_sweep::execute(args),
     };
     if let Err(err) = result {
         eprintln!("error: {err}");

@@ -27,6 +27,7 @@ mod figures;
 mod render;
 mod report;
 mod scene;
+pub mod sweep_figures;
 pub mod testing;
 
 pub use animation::frame_indices;

@@ -1,0 +1,217 @@
+//! `trustcov sweep`: byte-identical results for any thread count and
+//! sharding, resuming without redoing finished runs, and strict inputs
+//! (clear errors naming the line, exit code 2, nothing written).
+
+use assert_cmd::Command;
+use std::path::Path;
+
+fn trustcov() -> Command {
+    Command::cargo_bin("trustcov").unwrap()
+}
+
+const SPEC: &str = "base = \"paper-a\"\nseeds = [1, 2, 3]\n[set]\nt_end = 2.0\n[grid]\nlaw = [\"point\", \"resilient\"]\n[[case]]\nadversary = \"none\"\n[[case]]\nadversary = \"constant\"\nsensor = \"noisy:0.1\"\n";
+
+fn write_spec(dir: &Path, text: &str) -> std::path::PathBuf {
+    let p = dir.join("spec.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn sweep(spec: &Path, out: &Path, extra: &[&str]) -> String {
+    let o = trustcov()
+        .arg("sweep")
+        .arg(spec)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8(o.stdout).unwrap()
+}
+
+fn executed(stdout: &str) -> usize {
+    // "<dir>: N runs in this shard, E executed, S already done"
+    let part = stdout.split(", ").nth(1).unwrap();
+    part.split(' ').next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn same_csv_bytes_for_one_or_two_threads_and_for_merged_shards() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), SPEC);
+    let one = tmp.path().join("one");
+    let two = tmp.path().join("two");
+    sweep(&spec, &one, &["--threads", "1"]);
+    sweep(&spec, &two, &["--threads", "2"]);
+    let a = std::fs::read(one.join("results.csv")).unwrap();
+    let b = std::fs::read(two.join("results.csv")).unwrap();
+    assert_eq!(a, b);
+    // 2 laws x 2 cases x 3 seeds, a header and one row per run
+    let text = String::from_utf8(a.clone()).unwrap();
+    assert_eq!(text.lines().count(), 1 + 12);
+    assert!(text.starts_with("run,law,sensor,adversary,t_end,seed,sensing_cost"));
+    let s1 = tmp.path().join("s1");
+    let s2 = tmp.path().join("s2");
+    let out1 = sweep(&spec, &s1, &["--shard", "1/2"]);
+    let out2 = sweep(&spec, &s2, &["--shard", "2/2"]);
+    assert_eq!(executed(&out1) + executed(&out2), 12);
+    assert!(!s1.join("results.csv").exists());
+    let merged = tmp.path().join("merged");
+    let o = trustcov()
+        .args(["sweep", "merge"])
+        .arg(&s1)
+        .arg(&s2)
+        .arg("--out")
+        .arg(&merged)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(merged.join("results.csv")).unwrap(), a);
+    assert!(merged.join("sweep_sensing_cost.svg").exists());
+    assert!(merged.join("report.html").exists());
+    // merging one shard alone is refused: runs are missing
+    let o = trustcov()
+        .args(["sweep", "merge"])
+        .arg(&s1)
+        .arg("--out")
+        .arg(tmp.path().join("half"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("6 of 12 runs are missing"));
+    assert!(!tmp.path().join("half").exists());
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_without_redoing_finished_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), SPEC);
+    let full = tmp.path().join("full");
+    sweep(&spec, &full, &[]);
+    // an interrupted sweep: only some run files made it to disk
+    let part = tmp.path().join("part");
+    sweep(&spec, &part, &["--shard", "1/3"]);
+    let done: Vec<_> = std::fs::read_dir(part.join("runs")).unwrap().collect();
+    assert_eq!(done.len(), 4);
+    // a run file cut short by the kill is not trusted
+    std::fs::write(part.join("runs").join("000011.json"), "{\"spec_hash\": ").unwrap();
+    let out = sweep(&spec, &part, &[]);
+    assert_eq!(executed(&out), 8, "{out}");
+    assert_eq!(
+        std::fs::read(part.join("results.csv")).unwrap(),
+        std::fs::read(full.join("results.csv")).unwrap()
+    );
+    // run again: nothing left to do
+    assert_eq!(executed(&sweep(&spec, &part, &[])), 0);
+}
+
+fn refused(spec_text: &str, needle: &str, line: Option<usize>) {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), spec_text);
+    let out = tmp.path().join("out");
+    let o = trustcov()
+        .arg("sweep")
+        .arg(&spec)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(needle), "{err}");
+    if let Some(l) = line {
+        assert!(err.contains(&format!("line {l}")), "{err}");
+    }
+    assert!(!out.exists(), "{err}");
+}
+
+#[test]
+fn strict_inputs_exit_2_name_the_line_and_write_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    // scenario files: unknown key, sigma < 0, an adversary that does not exist, F too large
+    let base = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../trustcov/src/simulation/builtin/paper-a.toml"),
+    )
+    .unwrap();
+    let n = base.lines().count();
+    let cases = [
+        ("[sensor]\nmodel = \"noisy\"\nsigm = 0.1\n", "sigm", None),
+        (
+            "[sensor]\nmodel = \"noisy\"\nsigma = -0.5\n",
+            "sensor.sigma",
+            Some(n + 3),
+        ),
+        (
+            "[[adversary]]\nrobot = 12\nkind = \"constant\"\nvalue = 1.0\n",
+            "adversary[0].robot",
+            Some(n + 2),
+        ),
+    ];
+    for (k, (extra, needle, line)) in cases.iter().enumerate() {
+        let file = tmp.path().join(format!("s{k}.toml"));
+        std::fs::write(&file, format!("{base}{extra}")).unwrap();
+        refused(
+            &format!("base = \"{}\"\nseeds = [1]\n", file.display()),
+            needle,
+            *line,
+        );
+        // and `trustcov run` refuses the same file the same way
+        let out = tmp.path().join(format!("run{k}"));
+        let o = trustcov()
+            .arg("run")
+            .arg(&file)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&o.stderr).contains(needle));
+        assert!(!out.exists());
+    }
+    let f_text = base.replace("law = \"point\"", "law = \"resilient\"\nresilient_f = 4");
+    let f_line = f_text
+        .lines()
+        .position(|l| l.starts_with("resilient_f"))
+        .unwrap()
+        + 1;
+    let file = tmp.path().join("f.toml");
+    std::fs::write(&file, &f_text).unwrap();
+    let out = tmp.path().join("runf");
+    let o = trustcov()
+        .arg("run")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("control.resilient_f") && err.contains(&format!("line {f_line}")),
+        "{err}"
+    );
+    assert!(!out.exists());
+    // sweep files: unknown parameter, unknown preset, F too large via the grid
+    refused(
+        "base = \"paper-a\"\nseeds = [1]\n[grid]\nlaww = [\"point\"]\n",
+        "not a sweep parameter",
+        Some(4),
+    );
+    refused(
+        "base = \"paper-a\"\nseeds = [1]\n[grid]\nadversary = [\"liar\"]\n",
+        "adversary",
+        Some(4),
+    );
+    refused(
+        "base = \"paper-a\"\nseeds = [1]\n[grid]\nlaw = [\"resilient\"]\nresilient_f = [1, 3]\n",
+        "resilient_f",
+        Some(5),
+    );
+    refused(
+        "base = \"paper-a\"\nseeds = [1]\nextra = 1\n",
+        "extra",
+        None,
+    );
+}
