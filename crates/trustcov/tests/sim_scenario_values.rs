@@ -262,8 +262,8 @@ fn swarm_and_faults_tables_are_kept_as_written() {
     let back = Scenario::from_toml_str(&s.to_toml(), "back", None).unwrap();
     assert_eq!(s, back);
     // Other unknown tables are still errors.
-    let e = err(&(with_robots(3, "w0 = 1.0\nh = 1.0") + "[sensor]\nnoise = 1.0\n"));
-    assert!(e.contains("sensor"), "{e}");
+    let e = err(&(with_robots(3, "w0 = 1.0\nh = 1.0") + "[sensors]\nnoise = 1.0\n"));
+    assert!(e.contains("sensors"), "{e}");
     // Without them, nothing is written.
     let plain = Scenario::from_toml_str(&with_robots(3, "w0 = 1.0\nh = 1.0"), "t", None).unwrap();
     assert!(!plain.to_toml().contains("swarm"));
