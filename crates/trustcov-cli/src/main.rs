@@ -7,6 +7,7 @@ mod cmd_diagram;
 mod cmd_plot;
 mod cmd_run;
 mod cmd_swarm;
+mod cmd_sweep;
 mod error;
 mod source;
 
@@ -47,6 +48,8 @@ enum Command {
     /// (hands over to the `trustcov-swarm` program; see `trustcov swarm --help`).
     #[command(disable_help_flag = true)]
     Swarm(cmd_swarm::SwarmArgs),
+    /// Run a sweep (scenario x parameters x seeds), or merge sweep shards.
+    Sweep(cmd_sweep::SweepArgs),
 }
 
 /// On SIGINT, SIGTERM or SIGHUP: remove every temporary file and folder of
@@ -73,6 +76,7 @@ fn main() {
         Command::Scenario(args) => cmd_run::execute_scenario(args),
         Command::Plot(args) => cmd_plot::execute(args),
         Command::Swarm(args) => cmd_swarm::execute(args),
+        Command::Sweep(args) => cmd_sweep::execute(args),
     };
     if let Err(err) = result {
         eprintln!("error: {err}");

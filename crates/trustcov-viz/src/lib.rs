@@ -43,6 +43,7 @@ mod run_figures;
 mod run_report;
 mod run_scene;
 mod scene;
+pub mod sweep_figures;
 pub mod testing;
 
 pub use animation::frame_indices;

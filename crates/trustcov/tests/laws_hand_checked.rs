@@ -43,9 +43,11 @@ fn simulator(
             max_speed: None,
             law,
             mass_floor: true,
+            ..ControlParams::default()
         },
         method: Method::Euler,
         dt,
+        adversaries: Default::default(),
     }
 }
 

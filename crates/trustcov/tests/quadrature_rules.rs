@@ -232,6 +232,7 @@ fn the_boundary_law_uses_the_sensors_edge_integral() {
         },
         method: Method::Euler,
         dt: 0.01,
+        adversaries: Default::default(),
     };
     let closed = sim(Arc::new(Quadratic { alpha: 1.4 }), TrustLaw::Boundary).evaluate(&state);
     let generic = sim(

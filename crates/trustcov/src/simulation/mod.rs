@@ -22,11 +22,13 @@
 //! assert!(out.summary.metrics.cost_W_final < out.summary.metrics.cost_W_initial);
 //! ```
 
+pub mod adversary;
 pub mod engine;
 pub mod output;
 pub mod records;
 pub mod run;
 pub mod scenario;
+pub mod sweep;
 
 pub use engine::{Evaluation, Method, Simulator, SwarmState};
 pub use run::{
