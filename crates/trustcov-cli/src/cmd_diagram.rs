@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use clap::ValueEnum;
 use trustcov::density::{Density, DensitySpec, Uniform};
-use trustcov::geometry::{power_diagram, validate_sites, SiteError};
+use trustcov::geometry::{power_diagram, validate_sites};
 use trustcov::io::{
     diagram_geojson, diagram_json, fmt_number, parse_sites_csv_with_lines, AtomicFile,
 };
@@ -73,9 +73,12 @@ pub fn execute(args: DiagramArgs) -> Result<(), CliError> {
     let text = read_input(&args.sites)?;
     let (sites, lines) = parse_sites_csv_with_lines(&text)
         .map_err(|e| CliError::Input(format!("{}: {e}", args.sites.display())))?;
-    validate_sites(&sites, &environment).map_err(|e| {
-        let line = lines[site_of(&e)];
-        CliError::Input(format!("{}: line {line}: {e}", args.sites.display()))
+    validate_sites(&sites, &environment).map_err(|e| match e.site() {
+        Some(index) => {
+            let line = lines[index];
+            CliError::Input(format!("{}: line {line}: {e}", args.sites.display()))
+        }
+        None => CliError::Input(e.to_string()),
     })?;
     let density = load_density(
         args.density.as_deref(),
@@ -108,14 +111,6 @@ pub fn execute(args: DiagramArgs) -> Result<(), CliError> {
                 .and_then(|_| stdout.flush())
                 .map_err(|e| CliError::Internal(format!("cannot write standard output: {e}")))
         }
-    }
-}
-
-fn site_of(error: &SiteError) -> usize {
-    match *error {
-        SiteError::NonFinitePosition { index, .. }
-        | SiteError::NonFiniteWeight { index, .. }
-        | SiteError::OutsideEnvironment { index, .. } => index,
     }
 }
 

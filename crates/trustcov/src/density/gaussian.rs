@@ -1034,11 +1034,7 @@ impl Density for GaussianMixture {
             return Moments::ZERO;
         }
         let area = polygon_area_moments(vertices, origin);
-        let mut m = Moments {
-            mass: self.floor * area.mass,
-            first: area.first * self.floor,
-            second: self.floor * area.second,
-        };
+        let mut m = area * self.floor;
         // A component whose peak over the polygon is below 1e-17 of the floor
         // changes no moment by more than 1e-17 relative: skip it.
         let cutoff = FLOOR_CUTOFF * self.floor;

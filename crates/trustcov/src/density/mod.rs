@@ -67,6 +67,18 @@ impl std::ops::Add for Moments {
     }
 }
 
+/// Multiplies all three moments by `k` (the moments of `k * phi`).
+impl std::ops::Mul<f64> for Moments {
+    type Output = Moments;
+    fn mul(self, k: f64) -> Moments {
+        Moments {
+            mass: self.mass * k,
+            first: self.first * k,
+            second: self.second * k,
+        }
+    }
+}
+
 impl std::ops::AddAssign for Moments {
     fn add_assign(&mut self, o: Moments) {
         *self = *self + o;

@@ -281,7 +281,7 @@ impl Density for Raster {
             let i1 = index(xmax, self.lo.x, self.hi.x, self.nx);
             let row = &self.values[j * self.nx..(j + 1) * self.nx];
             if i0 == i1 {
-                total += scaled(polygon_area_moments(&strip, origin), row[i0]);
+                total += polygon_area_moments(&strip, origin) * row[i0];
                 continue;
             }
             for (i, &value) in row.iter().enumerate().take(i1 + 1).skip(i0) {
@@ -298,19 +298,11 @@ impl Density for Raster {
                     pixel.extend_from_slice(src);
                 }
                 if pixel.len() >= 3 && value != 0.0 {
-                    total += scaled(polygon_area_moments(&pixel, origin), value);
+                    total += polygon_area_moments(&pixel, origin) * value;
                 }
             }
         }
         total
-    }
-}
-
-fn scaled(m: Moments, v: f64) -> Moments {
-    Moments {
-        mass: m.mass * v,
-        first: m.first * v,
-        second: m.second * v,
     }
 }
 

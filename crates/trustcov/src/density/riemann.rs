@@ -2,17 +2,7 @@
 //! reference to compare the exact integrals against.
 
 use super::{Density, Moments};
-use crate::geometry::{bounding_box, ConvexPolygon, Site, Vec2};
-
-/// True when `q` is in the closed convex polygon `vertices` (counter-clockwise).
-fn inside(vertices: &[Vec2], q: Vec2) -> bool {
-    let n = vertices.len();
-    (0..n).all(|k| {
-        let a = vertices[k];
-        let b = vertices[(k + 1) % n];
-        (b - a).cross(q - a) >= 0.0
-    })
-}
+use crate::geometry::{bounding_box, convex_contains, ConvexPolygon, Site, Vec2};
 
 /// The pixel-centre points of an `n x n` grid over the box `[lo, hi]` and the
 /// pixel area: point `(i, j)` is `lo + ((i + 1/2) dx, (j + 1/2) dy)`.
@@ -42,11 +32,11 @@ pub fn riemann_moments(
         let mut row = Moments::ZERO;
         for i in 0..n {
             let q = grid_point(lo, hi, n, i, j);
-            if inside(vertices, q) {
+            if convex_contains(vertices, q, 0.0) {
                 add_point(&mut row, density.value(q), q - origin);
             }
         }
-        total += scale(row, da);
+        total += row * da;
     }
     total
 }
@@ -55,14 +45,6 @@ fn add_point(m: &mut Moments, phi: f64, d: Vec2) {
     m.mass += phi;
     m.first += d * phi;
     m.second += d.norm_squared() * phi;
-}
-
-fn scale(m: Moments, s: f64) -> Moments {
-    Moments {
-        mass: m.mass * s,
-        first: m.first * s,
-        second: m.second * s,
-    }
 }
 
 /// Riemann-sum moments of `density` over every cell of the power diagram
@@ -95,7 +77,7 @@ pub fn riemann_diagram_moments(
         row.iter_mut().for_each(|m| *m = Moments::ZERO);
         for i in 0..n {
             let q = grid_point(lo, hi, n, i, j);
-            if !inside(vertices, q) {
+            if !convex_contains(vertices, q, 0.0) {
                 continue;
             }
             let mut best = 0;
@@ -110,7 +92,7 @@ pub fn riemann_diagram_moments(
             add_point(&mut row[best], density.value(q), q - sites[best].position);
         }
         for (t, r) in total.iter_mut().zip(&row) {
-            *t += scale(*r, da);
+            *t += *r * da;
         }
     }
     total

@@ -6,7 +6,9 @@ use super::{
     Uniform,
 };
 use crate::geometry::{ConvexPolygon, Vec2};
-use serde::{Deserialize, Serialize};
+use crate::io::de;
+use crate::simulation::scenario::limits::{self, fmt_num};
+use serde::{Deserialize, Deserializer, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -59,17 +61,49 @@ pub enum DensitySpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GaussianSpec {
-    /// The mean (peak location).
+    /// The mean (peak location), exactly two values.
+    #[serde(deserialize_with = "mean2")]
     pub mean: [f64; 2],
     /// Standard deviation of an isotropic component.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sigma: Option<f64>,
-    /// Covariance matrix of a general component (symmetric positive definite).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Covariance matrix of a general component (symmetric positive
+    /// definite), exactly 2 x 2 values.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "covariance2"
+    )]
     pub covariance: Option<[[f64; 2]; 2]>,
     /// Peak value of the component (default 1).
     #[serde(default = "one")]
     pub amplitude: f64,
+}
+
+/// `mean = [x, y]`, exactly two numbers.
+fn mean2<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    de::exact::<D, f64, 2>(d, "`mean` = [x, y]")
+}
+
+/// `covariance = [[a, b], [b, c]]`, exactly 2 x 2 numbers.
+fn covariance2<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[[f64; 2]; 2]>, D::Error> {
+    de::matrix2(d, "`covariance`").map(Some)
+}
+
+/// `Err` naming `field` when `x` is above [`limits::MAX_DENSITY`], the
+/// largest density value whose masses and costs stay finite.
+fn at_most_max_density(field: &str, x: f64) -> Result<(), DensityError> {
+    if x > limits::MAX_DENSITY {
+        return Err(DensityError::field(
+            field,
+            format!(
+                "{} is outside the supported range: density values must be at most {}",
+                fmt_num(x),
+                fmt_num(limits::MAX_DENSITY)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 impl Default for DensitySpec {
@@ -89,7 +123,9 @@ impl DensitySpec {
     /// (positive, finite) or `covariance` (symmetric positive definite),
     /// `amplitude` non-negative and finite; raster `scale` and `floor`
     /// non-negative and finite, the file readable and valid, and the density
-    /// positive somewhere. Errors name the field, e.g.
+    /// positive somewhere; every density value (uniform `value`, `floor`,
+    /// `amplitude`, raster `scale` and every scaled raster value) at most
+    /// [`limits::MAX_DENSITY`]. Errors name the field, e.g.
     /// `density.components[1].sigma: must be positive, got -1`.
     pub fn build(
         &self,
@@ -104,6 +140,7 @@ impl DensitySpec {
                         format!("must be positive and finite, got {value}"),
                     ));
                 }
+                at_most_max_density("density.value", *value)?;
                 Ok(Arc::new(Uniform { value: *value }))
             }
             DensitySpec::GaussianMixture { floor, components } => {
@@ -113,6 +150,7 @@ impl DensitySpec {
                         format!("must be positive and finite, got {floor}"),
                     ));
                 }
+                at_most_max_density("density.floor", *floor)?;
                 let built = components
                     .iter()
                     .enumerate()
@@ -135,6 +173,8 @@ impl DensitySpec {
                         format!("must be non-negative and finite, got {floor}"),
                     ));
                 }
+                at_most_max_density("density.scale", *scale)?;
+                at_most_max_density("density.floor", *floor)?;
                 let resolved = match base_dir {
                     Some(dir) if path.is_relative() => dir.join(path),
                     _ => path.clone(),
@@ -151,6 +191,17 @@ impl DensitySpec {
                         ),
                     ));
                 }
+                at_most_max_density("density", raster.max_value()).map_err(|_| {
+                    DensityError::field(
+                        "density",
+                        format!(
+                            "the raster density from {} reaches {} (scale {scale}, floor {floor}), outside the supported range: density values must be at most {}",
+                            resolved.display(),
+                            fmt_num(raster.max_value()),
+                            fmt_num(limits::MAX_DENSITY)
+                        ),
+                    )
+                })?;
                 Ok(Arc::new(raster))
             }
         }
@@ -162,6 +213,7 @@ impl GaussianSpec {
     /// and builds it.
     pub fn build(&self, index: usize) -> Result<GaussianComponent, DensityError> {
         let field = |name: &str| format!("density.components[{index}].{name}");
+        at_most_max_density(&field("amplitude"), self.amplitude)?;
         let mean = Vec2::from(self.mean);
         let built = match (self.sigma, self.covariance) {
             (Some(_), Some(_)) => {

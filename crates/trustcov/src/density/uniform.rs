@@ -22,12 +22,7 @@ impl Density for Uniform {
     }
 
     fn moments(&self, vertices: &[Vec2], origin: Vec2) -> Moments {
-        let m = polygon_area_moments(vertices, origin);
-        Moments {
-            mass: self.value * m.mass,
-            first: m.first * self.value,
-            second: self.value * m.second,
-        }
+        polygon_area_moments(vertices, origin) * self.value
     }
 }
 
@@ -36,18 +31,35 @@ impl Density for Uniform {
 /// triangles of a fan from the first vertex, then moved to `origin` by the
 /// parallel-axis theorem, which keeps full accuracy for origins far from the
 /// polygon).
+///
+/// The sums are taken in coordinates divided by a power of two `s` near the
+/// polygon's size about its first vertex, and multiplied back (`mass * s^2`,
+/// `first * s^3`, `second * s^4`). Scaling by a power of two is exact, so the
+/// result is the same to the last bit as the unscaled formula wherever that
+/// one neither overflows nor underflows, and stays right for polygons as small
+/// as `1e-100` or as large as `1e100` as long as the moment itself is a
+/// normal `f64` (`second ~ L^4` is the first to leave the range).
 pub fn polygon_area_moments(vertices: &[Vec2], origin: Vec2) -> Moments {
     let n = vertices.len();
     if n < 3 {
         return Moments::ZERO;
     }
     let base = vertices[0];
+    let size = vertices
+        .iter()
+        .map(|v| (*v - base).x.abs().max((*v - base).y.abs()))
+        .fold(0.0, f64::max);
+    if !(size.is_finite() && size > 0.0) {
+        return Moments::ZERO;
+    }
+    let s = power_of_two_near(size);
+    let inv = 1.0 / s;
     let mut twice_area = 0.0;
     let mut first = Vec2::ZERO;
     let mut second = 0.0;
     for k in 1..n - 1 {
-        let a = vertices[k] - base;
-        let b = vertices[k + 1] - base;
+        let a = (vertices[k] - base) * inv;
+        let b = (vertices[k + 1] - base) * inv;
         let c = a.cross(b);
         twice_area += c;
         first += (a + b) * c;
@@ -57,10 +69,38 @@ pub fn polygon_area_moments(vertices: &[Vec2], origin: Vec2) -> Moments {
     let first = first / 6.0;
     let second = second / 12.0;
     // Move from `base` to `origin`: q - o = (q - base) + d with d = base - o.
-    let d = base - origin;
-    Moments {
+    let d = (base - origin) * inv;
+    let scaled = Moments {
         mass,
         first: first + d * mass,
         second: second + 2.0 * d.dot(first) + mass * d.norm_squared(),
+    };
+    // Multiply back one factor of `s` at a time, so that an intermediate
+    // power of `s` cannot overflow or underflow before the moment does.
+    Moments {
+        mass: scaled.mass * s * s,
+        first: scaled.first * s * s * s,
+        second: scaled.second * s * s * s * s,
     }
+}
+
+/// The power of two `2^k` with `2^k <= x < 2^(k+1)`, for a positive finite
+/// normal or subnormal `x`.
+fn power_of_two_near(x: f64) -> f64 {
+    let (_, exp) = frexp(x);
+    2f64.powi(exp - 1)
+}
+
+/// `x = m * 2^e` with `0.5 <= m < 1`, for a positive finite `x`.
+fn frexp(x: f64) -> (f64, i32) {
+    let bits = x.to_bits();
+    let raw = ((bits >> 52) & 0x7ff) as i32;
+    if raw == 0 {
+        // Subnormal: normalise by 2^64 first.
+        let (m, e) = frexp(x * 2f64.powi(64));
+        return (m, e - 64);
+    }
+    let e = raw - 1022;
+    let m = f64::from_bits((bits & !(0x7ff << 52)) | (1022 << 52));
+    (m, e)
 }

@@ -7,6 +7,7 @@ use super::cell_search::{CellSearch, SearchScratch};
 use super::site_grid::{GridSearch, SiteGrid};
 use super::site_tree::{SiteTree, TreeSearch};
 use super::{ConvexPolygon, PowerCell, Site, Vec2};
+use crate::simulation::scenario::limits::{self, fmt_num};
 
 /// The number of sites from which [`power_diagram`] computes cells on
 /// several threads.
@@ -63,11 +64,66 @@ pub enum SiteError {
         /// Its y.
         y: f64,
     },
+    /// A coordinate beyond the supported range
+    /// ([`MAX_COORDINATE`](crate::simulation::scenario::limits::MAX_COORDINATE)).
+    #[error(
+        "site {index}: position ({}, {}) is outside the supported range: |x| and |y| must be at most {}",
+        fmt_num(*x), fmt_num(*y), fmt_num(limits::MAX_COORDINATE)
+    )]
+    PositionOutOfRange {
+        /// The site's index.
+        index: usize,
+        /// Its x.
+        x: f64,
+        /// Its y.
+        y: f64,
+    },
+    /// A weight beyond the supported range
+    /// ([`MAX_WEIGHT`](crate::simulation::scenario::limits::MAX_WEIGHT)).
+    #[error(
+        "site {index}: weight {} is outside the supported range: |w| must be at most {}",
+        fmt_num(*weight), fmt_num(limits::MAX_WEIGHT)
+    )]
+    WeightOutOfRange {
+        /// The site's index.
+        index: usize,
+        /// Its weight.
+        weight: f64,
+    },
+    /// An environment outside the supported range: a vertex beyond
+    /// `MAX_COORDINATE`, or a diameter below `MIN_DIAMETER` or below
+    /// `MIN_RELATIVE_DIAMETER` times its largest coordinate.
+    #[error("the environment is outside the supported range: {reason}")]
+    EnvironmentOutOfRange {
+        /// What is out of range, with the value.
+        reason: String,
+    },
 }
 
-/// Checks that every site has a finite position inside `environment` and a
-/// finite weight, naming the first offending site.
+impl SiteError {
+    /// The index of the offending site, or `None` when the environment is at
+    /// fault.
+    pub fn site(&self) -> Option<usize> {
+        match *self {
+            SiteError::NonFinitePosition { index, .. }
+            | SiteError::NonFiniteWeight { index, .. }
+            | SiteError::OutsideEnvironment { index, .. }
+            | SiteError::PositionOutOfRange { index, .. }
+            | SiteError::WeightOutOfRange { index, .. } => Some(index),
+            SiteError::EnvironmentOutOfRange { .. } => None,
+        }
+    }
+}
+
+/// Checks that the environment and the sites lie in the range in which the
+/// diagram and the moments are computed to full accuracy (the limits of
+/// [`crate::simulation::scenario::limits`]: coordinates at most
+/// `MAX_COORDINATE`, weights at most `MAX_WEIGHT`, the environment's diameter
+/// at least `MIN_DIAMETER` and `MIN_RELATIVE_DIAMETER` times its largest
+/// coordinate), and that every site has a finite position inside
+/// `environment` and a finite weight, naming the first offending site.
 pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(), SiteError> {
+    validate_environment(environment)?;
     for (index, site) in sites.iter().enumerate() {
         let Vec2 { x, y } = site.position;
         if !site.position.is_finite() {
@@ -79,9 +135,52 @@ pub fn validate_sites(sites: &[Site], environment: &ConvexPolygon) -> Result<(),
                 weight: site.weight,
             });
         }
+        if x.abs() > limits::MAX_COORDINATE || y.abs() > limits::MAX_COORDINATE {
+            return Err(SiteError::PositionOutOfRange { index, x, y });
+        }
+        if site.weight.abs() > limits::MAX_WEIGHT {
+            return Err(SiteError::WeightOutOfRange {
+                index,
+                weight: site.weight,
+            });
+        }
         if !environment.contains(site.position) {
             return Err(SiteError::OutsideEnvironment { index, x, y });
         }
+    }
+    Ok(())
+}
+
+/// The environment part of [`validate_sites`].
+fn validate_environment(environment: &ConvexPolygon) -> Result<(), SiteError> {
+    let out = |reason: String| Err(SiteError::EnvironmentOutOfRange { reason });
+    let largest = environment
+        .vertices()
+        .iter()
+        .map(|v| v.x.abs().max(v.y.abs()))
+        .fold(0.0, f64::max);
+    if largest > limits::MAX_COORDINATE {
+        return out(format!(
+            "a vertex coordinate of {} is beyond {}",
+            fmt_num(largest),
+            fmt_num(limits::MAX_COORDINATE)
+        ));
+    }
+    let diameter = environment.diameter();
+    if diameter < limits::MIN_DIAMETER {
+        return out(format!(
+            "its diameter {} is below {}",
+            fmt_num(diameter),
+            fmt_num(limits::MIN_DIAMETER)
+        ));
+    }
+    if largest > 1.0 && diameter < limits::MIN_RELATIVE_DIAMETER * largest {
+        return out(format!(
+            "its diameter {} is below {} times its largest coordinate {}",
+            fmt_num(diameter),
+            fmt_num(limits::MIN_RELATIVE_DIAMETER),
+            fmt_num(largest)
+        ));
     }
     Ok(())
 }

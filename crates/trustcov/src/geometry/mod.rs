@@ -14,7 +14,9 @@ pub use clip::{clip_convex, EdgeLabel, HalfPlane};
 pub use diagram::{
     power_diagram, power_diagram_with_stats, validate_sites, DiagramStats, PowerDiagram, SiteError,
 };
-pub use polygon::{bounding_box, polygon_signed_area, project_into, ConvexPolygon};
+pub use polygon::{
+    bounding_box, convex_contains, polygon_signed_area, project_into, ConvexPolygon,
+};
 pub use power_cell::{power_cell, NeighborEdge, PowerCell, Site};
 pub use vec2::Vec2;
 

@@ -107,15 +107,21 @@ impl ConvexPolygon {
     /// True when `p` lies in the closed polygon, up to a tolerance of
     /// `1e-12` times the diameter.
     pub fn contains(&self, p: Vec2) -> bool {
-        let tol = 1e-12 * self.diameter();
-        let n = self.vertices.len();
-        (0..n).all(|k| {
-            let a = self.vertices[k];
-            let b = self.vertices[(k + 1) % n];
-            let edge = b - a;
-            edge.cross(p - a) >= -tol * edge.norm()
-        })
+        convex_contains(&self.vertices, p, 1e-12 * self.diameter())
     }
+}
+
+/// True when `p` lies in the closed convex polygon with counter-clockwise
+/// `vertices`, or within distance `tol` outside one of its edges (`tol = 0`
+/// is the exact test).
+pub fn convex_contains(vertices: &[Vec2], p: Vec2, tol: f64) -> bool {
+    let n = vertices.len();
+    (0..n).all(|k| {
+        let a = vertices[k];
+        let b = vertices[(k + 1) % n];
+        let edge = b - a;
+        edge.cross(p - a) >= -tol * edge.norm()
+    })
 }
 
 /// Signed area of a polygon (positive when counter-clockwise), by the shoelace

@@ -4,6 +4,7 @@
 
 mod atomic;
 pub mod cleanup;
+pub(crate) mod de;
 mod diagram_json;
 mod digest;
 mod number;
