@@ -22,6 +22,28 @@ pub enum DensityError {
         /// What is wrong and where (line, row, column, value).
         message: String,
     },
+    /// A raster file could not be decoded (not UTF-8, not a valid PNG);
+    /// keeps the decoder's error as its source.
+    #[error("{}: {message}: {source}", path.display())]
+    Decode {
+        /// The file.
+        path: PathBuf,
+        /// What could not be decoded.
+        message: String,
+        /// The decoder's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// A field refused by the constructor it was passed to; keeps that
+    /// constructor's error as its source.
+    #[error("{field}: {source}")]
+    Invalid {
+        /// The field's path, e.g. `density.floor`.
+        field: String,
+        /// The constructor's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// A raster file could not be read.
     #[error("cannot read {}: {source}", path.display())]
     Io {

@@ -336,8 +336,11 @@ pub fn read_raster_file(path: &Path) -> Result<RasterGrid, DensityError> {
 /// ignored; every row must have the same number of values; values must be
 /// finite and non-negative.
 pub fn parse_csv(bytes: &[u8], path: &Path) -> Result<RasterGrid, DensityError> {
-    let text = std::str::from_utf8(bytes)
-        .map_err(|e| DensityError::file(path, format!("not UTF-8 text: {e}")))?;
+    let text = std::str::from_utf8(bytes).map_err(|e| DensityError::Decode {
+        path: path.into(),
+        message: "not UTF-8 text".into(),
+        source: Box::new(e),
+    })?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut width = 0;
     let mut values = Vec::new();
@@ -584,7 +587,11 @@ pub fn parse_pgm(bytes: &[u8], path: &Path) -> Result<RasterGrid, DensityError> 
 /// palette and low bit depths expanded). Values are `sample / maxval`, the
 /// first row the top row.
 pub fn parse_png(bytes: &[u8], path: &Path) -> Result<RasterGrid, DensityError> {
-    let bad = |e: png::DecodingError| DensityError::file(path, format!("invalid PNG: {e}"));
+    let bad = |e: png::DecodingError| DensityError::Decode {
+        path: path.into(),
+        message: "invalid PNG".into(),
+        source: Box::new(e),
+    };
     let mut decoder = png::Decoder::new(bytes);
     decoder.set_transformations(png::Transformations::EXPAND);
     let mut reader = decoder.read_info().map_err(bad)?;

@@ -156,8 +156,11 @@ impl DensitySpec {
                     .enumerate()
                     .map(|(k, c)| c.build(k))
                     .collect::<Result<Vec<_>, _>>()?;
-                let mixture = GaussianMixture::new(*floor, built)
-                    .map_err(|e| DensityError::field("density.floor", e.to_string()))?;
+                let mixture =
+                    GaussianMixture::new(*floor, built).map_err(|e| DensityError::Invalid {
+                        field: "density.floor".into(),
+                        source: Box::new(e),
+                    })?;
                 Ok(Arc::new(mixture))
             }
             DensitySpec::Raster { path, scale, floor } => {
