@@ -281,7 +281,7 @@ impl Density for Raster {
             let i1 = index(xmax, self.lo.x, self.hi.x, self.nx);
             let row = &self.values[j * self.nx..(j + 1) * self.nx];
             if i0 == i1 {
-                total += scaled(polygon_area_moments(&strip, origin), row[i0]);
+                total += polygon_area_moments(&strip, origin) * row[i0];
                 continue;
             }
             for (i, &value) in row.iter().enumerate().take(i1 + 1).skip(i0) {
@@ -298,19 +298,11 @@ impl Density for Raster {
                     pixel.extend_from_slice(src);
                 }
                 if pixel.len() >= 3 && value != 0.0 {
-                    total += scaled(polygon_area_moments(&pixel, origin), value);
+                    total += polygon_area_moments(&pixel, origin) * value;
                 }
             }
         }
         total
-    }
-}
-
-fn scaled(m: Moments, v: f64) -> Moments {
-    Moments {
-        mass: m.mass * v,
-        first: m.first * v,
-        second: m.second * v,
     }
 }
 
@@ -344,8 +336,11 @@ pub fn read_raster_file(path: &Path) -> Result<RasterGrid, DensityError> {
 /// ignored; every row must have the same number of values; values must be
 /// finite and non-negative.
 pub fn parse_csv(bytes: &[u8], path: &Path) -> Result<RasterGrid, DensityError> {
-    let text = std::str::from_utf8(bytes)
-        .map_err(|e| DensityError::file(path, format!("not UTF-8 text: {e}")))?;
+    let text = std::str::from_utf8(bytes).map_err(|e| DensityError::Decode {
+        path: path.into(),
+        message: "not UTF-8 text".into(),
+        source: Box::new(e),
+    })?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut width = 0;
     let mut values = Vec::new();
@@ -592,7 +587,11 @@ pub fn parse_pgm(bytes: &[u8], path: &Path) -> Result<RasterGrid, DensityError> 
 /// palette and low bit depths expanded). Values are `sample / maxval`, the
 /// first row the top row.
 pub fn parse_png(bytes: &[u8], path: &Path) -> Result<RasterGrid, DensityError> {
-    let bad = |e: png::DecodingError| DensityError::file(path, format!("invalid PNG: {e}"));
+    let bad = |e: png::DecodingError| DensityError::Decode {
+        path: path.into(),
+        message: "invalid PNG".into(),
+        source: Box::new(e),
+    };
     let mut decoder = png::Decoder::new(bytes);
     decoder.set_transformations(png::Transformations::EXPAND);
     let mut reader = decoder.read_info().map_err(bad)?;
