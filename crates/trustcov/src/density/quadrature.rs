@@ -118,6 +118,16 @@ fn apply_sum<const N: usize>(f: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> [f
 /// The deepest bisection level of [`integrate_adaptive`].
 const MAX_DEPTH: u32 = 48;
 
+/// The most intervals [`integrate_adaptive`] bisects in one call (each costs
+/// two 12-point estimates). A smooth integrand needs a few dozen; an integrand
+/// whose evaluation carries round-off noise above the tolerance (cancellation
+/// in erf differences far out in a Gaussian's tails) would otherwise be
+/// bisected everywhere down to `MAX_DEPTH`: 2^48 intervals, a hang (the
+/// issue-12 hunt found one at proptest seed 192). Once the budget is spent,
+/// every remaining interval is accepted with its halves' estimate, which is
+/// then as accurate as the integrand's own noise allows.
+pub(crate) const MAX_BISECTIONS: u32 = 4096;
+
 /// Integrates the smooth `f: [a, b] -> R^N` by adaptive bisection with the
 /// 12-point Gauss–Legendre rule: an interval is accepted when its estimate and
 /// the sum of its halves' estimates agree, in every component, to `rel` times
@@ -138,12 +148,15 @@ pub(crate) fn integrate_adaptive<const N: usize>(
         tol[c] = rel * abs[c] + f64::MIN_POSITIVE;
     }
     let mut out = [0.0; N];
-    refine(f, a, b, whole, 0, &tol, &mut out);
+    let mut budget = MAX_BISECTIONS;
+    refine(f, a, b, whole, 0, &tol, &mut budget, &mut out);
     out
 }
 
 /// One bisection step of [`integrate_adaptive`]: accepts `[lo, hi]` (adding
 /// the halves' estimates to `out`) or recurses into its halves, left first.
+/// `budget` counts the bisections left (see [`MAX_BISECTIONS`]).
+#[allow(clippy::too_many_arguments)]
 fn refine<const N: usize>(
     f: &impl Fn(f64) -> [f64; N],
     lo: f64,
@@ -151,12 +164,14 @@ fn refine<const N: usize>(
     est: [f64; N],
     depth: u32,
     tol: &[f64; N],
+    budget: &mut u32,
     out: &mut [f64; N],
 ) {
     let mid = 0.5 * (lo + hi);
     let left = apply_sum(f, lo, mid);
     let right = apply_sum(f, mid, hi);
-    let mut ok = depth >= MAX_DEPTH || !(mid > lo && hi > mid);
+    *budget = budget.saturating_sub(1);
+    let mut ok = depth >= MAX_DEPTH || *budget == 0 || !(mid > lo && hi > mid);
     if !ok {
         ok = (0..N).all(|c| {
             let d = (est[c] - left[c] - right[c]).abs();
@@ -168,8 +183,8 @@ fn refine<const N: usize>(
             out[c] += left[c] + right[c];
         }
     } else {
-        refine(f, lo, mid, left, depth + 1, tol, out);
-        refine(f, mid, hi, right, depth + 1, tol, out);
+        refine(f, lo, mid, left, depth + 1, tol, budget, out);
+        refine(f, mid, hi, right, depth + 1, tol, budget, out);
     }
 }
 
@@ -211,6 +226,30 @@ mod tests {
                 assert!((s - exact).abs() < 1e-14, "n={n} deg={deg}: {s} vs {exact}");
             }
         }
+    }
+
+    #[test]
+    fn adaptive_work_is_bounded_for_a_noisy_integrand() {
+        // int_0^1 (1 + x) dx = 1.5, evaluated with a deterministic relative
+        // noise of 1e-6 (as cancellation gives far out in a Gaussian's
+        // tails): no tolerance of 1e-14 can be met, and without the budget
+        // the bisection would run to depth 48 everywhere (a hang).
+        let calls = std::cell::Cell::new(0u64);
+        let f = |x: f64| {
+            calls.set(calls.get() + 1);
+            let noise = ((x * 1e6).sin() * 43758.5453).fract() * 1e-6;
+            [(1.0 + x) * (1.0 + noise)]
+        };
+        let v = integrate_adaptive(&f, 0.0, 1.0, 1e-14);
+        // Each bisection costs two 12-point estimates, plus the first one;
+        // when the budget runs out, the intervals still pending on the
+        // recursion stack (at most MAX_DEPTH) are each bisected once more.
+        assert!(
+            calls.get() <= 12 * (2 * u64::from(MAX_BISECTIONS + MAX_DEPTH) + 1),
+            "{} evaluations",
+            calls.get()
+        );
+        assert!((v[0] - 1.5).abs() < 2e-6, "{}", v[0]);
     }
 
     #[test]

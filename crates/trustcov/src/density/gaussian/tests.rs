@@ -287,4 +287,39 @@ mod random {
             prop_assert!(dev < 1e-12, "{dev:e}");
         }
     }
+
+    /// The case the issue-12 hunt found (proptest seed 192 of
+    /// `split_slab_agrees_with_the_polar_reduction`): the polar reference's
+    /// adaptive quadrature bisected without end on it before the integrator
+    /// got its work budget. It must now finish. Its integrand is noisy here
+    /// (that is why the bisection never met 1e-14), so the reference itself
+    /// is good to about 4e-10 on this input, not to the 1e-12 the property
+    /// test asks of typical cases: the agreement is checked at 1e-9.
+    #[test]
+    fn polar_reference_of_the_hunted_seed_192_case_finishes() {
+        let c = Vec2::new(-2.164744841863273, -2.6486018977282577);
+        let ts = vec![
+            0.48095887631700657,
+            0.33424662095932955,
+            0.29503564889145223,
+            0.9161794441000446,
+            0.05455512154539958,
+        ];
+        let u = ellipse_polygon(
+            c,
+            4.161694615258561,
+            3.3003417370473884,
+            1.345267139721869,
+            ts,
+        );
+        let uo = c + Vec2::new(1.4637702485936228, 1.687867967637609);
+        let tails = distance_to_polygon(&u) >= 1.0;
+        let reference = whitened_polar_about(&u, uo, tails);
+        assert!(reference.mass.is_finite() && reference.mass > 0.0);
+        if let Some(fast) = split_slab_moments(&u, vertex_mean(&u), uo, SPLIT_DEPTH) {
+            let r = u.iter().map(|&v| (v - uo).norm()).fold(0.0, f64::max);
+            let dev = deviation(&fast, &reference, r);
+            assert!(dev < 1e-9, "{dev:e}");
+        }
+    }
 }
