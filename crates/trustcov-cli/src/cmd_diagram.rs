@@ -8,7 +8,7 @@ use clap::ValueEnum;
 use trustcov::density::{Density, DensitySpec, Uniform};
 use trustcov::geometry::{power_diagram, validate_sites, SiteError};
 use trustcov::io::{
-    diagram_geojson, diagram_json, fmt_number, parse_sites_csv_with_lines, AtomicFile,
+    fmt_number, parse_sites_csv_with_lines, write_diagram, AtomicFile, DiagramDocument,
 };
 use trustcov::{ConvexPolygon, Vec2};
 
@@ -73,6 +73,7 @@ pub fn execute(args: DiagramArgs) -> Result<(), CliError> {
     let text = read_input(&args.sites)?;
     let (sites, lines) = parse_sites_csv_with_lines(&text)
         .map_err(|e| CliError::Input(format!("{}: {e}", args.sites.display())))?;
+    drop(text);
     validate_sites(&sites, &environment).map_err(|e| {
         let line = lines[site_of(&e)];
         CliError::Input(format!("{}: line {line}: {e}", args.sites.display()))
@@ -83,28 +84,25 @@ pub fn execute(args: DiagramArgs) -> Result<(), CliError> {
         &environment,
     )?;
     let diagram = power_diagram(&sites, &environment);
-    let value = match args.format {
-        DiagramFormat::Json => diagram_json(&diagram, &sites, density.as_ref()),
-        DiagramFormat::Geojson => diagram_geojson(&diagram, &sites, density.as_ref()),
+    // Streamed cell by cell: no second copy of the diagram in memory.
+    let document = match args.format {
+        DiagramFormat::Json => DiagramDocument::Json,
+        DiagramFormat::Geojson => DiagramDocument::Geojson,
     };
-    let mut bytes = if args.compact {
-        serde_json::to_vec(&value)
-    } else {
-        serde_json::to_vec_pretty(&value)
-    }
-    .map_err(|e| CliError::Internal(format!("could not encode JSON: {e}")))?;
-    bytes.push(b'\n');
+    let pretty = !args.compact;
+    let write = |w: &mut dyn std::io::Write| {
+        write_diagram(w, document, &diagram, &sites, density.as_ref(), pretty)
+    };
     match out {
         Some(file) => {
             let path = args.out.as_deref().unwrap_or(Path::new("-"));
-            file.commit(&bytes)
+            file.commit_with(write)
                 .map_err(|e| CliError::Internal(format!("cannot write {}: {e}", path.display())))
         }
         None => {
             use std::io::Write;
-            let mut stdout = std::io::stdout().lock();
-            stdout
-                .write_all(&bytes)
+            let mut stdout = std::io::BufWriter::with_capacity(1 << 20, std::io::stdout().lock());
+            write(&mut stdout)
                 .and_then(|_| stdout.flush())
                 .map_err(|e| CliError::Internal(format!("cannot write standard output: {e}")))
         }

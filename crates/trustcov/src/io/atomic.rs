@@ -126,6 +126,27 @@ impl AtomicFile {
     }
 }
 
+impl AtomicFile {
+    /// Lets `write` stream the contents through a buffer into the temporary
+    /// file, then renames it over the destination; on an error nothing is
+    /// renamed (the temporary file is removed when `self` drops).
+    pub fn commit_with<F>(mut self, write: F) -> std::io::Result<()>
+    where
+        F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    {
+        let file = self.file.take().expect("an uncommitted file is open");
+        let mut buffered = std::io::BufWriter::with_capacity(1 << 20, file);
+        write(&mut buffered)?;
+        let file = buffered.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        drop(file);
+        let (tmp, dest) = (self.temporary.clone(), self.dest.clone());
+        cleanup::critical_section(|| std::fs::rename(&tmp, &dest))?;
+        cleanup::unregister(&self.temporary);
+        Ok(())
+    }
+}
+
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         if self.file.is_some() || self.temporary.exists() {

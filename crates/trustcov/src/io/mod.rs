@@ -10,7 +10,10 @@ mod number;
 mod sites_csv;
 
 pub use atomic::{write_atomically, AtomicFile, DestinationError};
-pub use diagram_json::{cell_reports, diagram_geojson, diagram_json, CellReport, NeighborReport};
+pub use diagram_json::{
+    cell_reports, diagram_geojson, diagram_json, write_diagram, CellReport, DiagramDocument,
+    NeighborReport,
+};
 pub use digest::{digest_file, FileDigest, Fnv1a64, HashingWriter};
 pub use number::{fmt_number, round_time};
 pub use sites_csv::{parse_sites_csv, parse_sites_csv_with_lines, SitesCsvError};
