@@ -92,6 +92,8 @@ fn is_converged(setup: &Setup, state: &SwarmState, e: &Evaluation) -> bool {
 /// steps and at the end. W is computed at every step (for
 /// `cost_W_max_increase`), H only at recorded steps. `empty_cell_steps`
 /// counts the evaluated states (t = 0 included) with at least one empty cell.
+/// Trajectory rows are written for the robots `[output] trajectory` selects
+/// ([`OutputSpec::trajectory_robots`](super::scenario::OutputSpec::trajectory_robots)).
 ///
 /// The rows are kept in memory; [`run_into`] streams them instead.
 pub fn run(setup: &Setup, progress: &mut dyn FnMut(u64, u64)) -> RunOutput {
@@ -124,9 +126,12 @@ pub fn run_into(
     let mut w_prev = cost_w_initial;
     let mut max_increase = 0.0f64;
     let mut empty_steps = u64::from(eval.massless_cell_count() > 0);
+    // The robots of trajectory.csv (`[output] trajectory`).
+    let recorded = setup.scenario.output.trajectory_robots(state.len());
     let mut record = |state: &SwarmState, e: &Evaluation, w: f64| -> std::io::Result<()> {
         let t = round_time(state.t);
-        for (i, p) in state.positions.iter().enumerate() {
+        for &i in &recorded {
+            let p = state.positions[i];
             let u = &e.updates[i];
             sink.trajectory(&TrajectoryRow {
                 t,
@@ -324,6 +329,33 @@ mod tests {
             .chain(want[1..].iter().copied())
             .collect();
         assert_eq!(probe.first_rows_at, want);
+    }
+
+    /// A sampled trajectory is exactly the full one restricted to the
+    /// sampled robots, and "none" writes no row; metrics are unchanged.
+    #[test]
+    fn output_trajectory_selects_the_recorded_robots() {
+        use crate::simulation::scenario::TrajectorySpec;
+        let mut s = Scenario::builtin("paper-a").unwrap();
+        s.apply_overrides(&Overrides {
+            t_end: Some(0.5),
+            ..Overrides::default()
+        })
+        .unwrap();
+        let full = run(&s.prepare().unwrap(), &mut |_, _| {});
+        s.output.trajectory = Some(TrajectorySpec::Sample(3));
+        let sampled = run(&s.prepare().unwrap(), &mut |_, _| {});
+        let want: Vec<&TrajectoryRow> = full
+            .trajectory
+            .iter()
+            .filter(|r| [0, 3, 6].contains(&r.robot))
+            .collect();
+        assert_eq!(sampled.trajectory.iter().collect::<Vec<_>>(), want);
+        assert_eq!(sampled.metrics, full.metrics);
+        s.output.trajectory = Some(TrajectorySpec::None);
+        let none = run(&s.prepare().unwrap(), &mut |_, _| {});
+        assert!(none.trajectory.is_empty());
+        assert_eq!(none.metrics, full.metrics);
     }
 
     #[test]

@@ -33,6 +33,9 @@
 //! record_interval = 0.1
 //! tolerance = 1e-3                  # convergence tolerance
 //! stop_at_convergence = false
+//! [output]
+//! trajectory = "all"                # or "none", { sample = K }; default: all robots
+//!                                   # when n <= 10000, else a sample of 1000
 //! # [swarm] and [faults]: kept as written, read and validated by `trustcov swarm`
 //! ```
 //!
@@ -61,6 +64,7 @@ mod de;
 pub mod error;
 pub mod limits;
 pub mod lines;
+pub mod output_spec;
 pub mod placement;
 pub mod prepare;
 pub mod schema;
@@ -69,6 +73,7 @@ pub mod values;
 
 pub use builtin::{default_out_dir, BUILTINS};
 pub use error::ScenarioError;
+pub use output_spec::{OutputSpec, TrajectorySpec};
 pub use placement::{random_positions, Positions};
 pub use prepare::Setup;
 pub use schema::{ControlSpec, EnvironmentSpec, IntegrationSpec, Overrides, RobotsSpec, Scenario};

@@ -2,6 +2,7 @@
 //! lists of fixed length (`box`, vertices, positions) refuse extra values.
 
 use super::de;
+use super::output_spec::OutputSpec;
 use super::placement::Positions;
 use super::prepare::Loaded;
 use super::values::{RobotSet, Values};
@@ -171,6 +172,9 @@ pub struct Scenario {
     /// The integrator.
     #[serde(default)]
     pub integration: IntegrationSpec,
+    /// `[output]`: what the run records (default: see [`OutputSpec`]).
+    #[serde(default, skip_serializing_if = "OutputSpec::is_default")]
+    pub output: OutputSpec,
     /// `[swarm]`: kept as written; read and validated by `trustcov swarm`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub swarm: Option<toml::Table>,
