@@ -34,6 +34,10 @@ pub struct DensityGrid {
 /// How many density contour levels are drawn.
 pub const CONTOUR_LEVELS: usize = 5;
 
+/// Above this many robots a configuration panel shows only the cells'
+/// colours: no cell outlines, robot markers or centroid crosses.
+pub const MAX_MARKED_ROBOTS: usize = 5_000;
+
 impl DensityGrid {
     /// Samples `phi` at the centres of a `res x res` grid over Q's bounding box.
     pub fn sample(env: &ConvexPolygon, phi: &dyn Fn(Vec2) -> f64, res: usize) -> DensityGrid {
@@ -271,16 +275,21 @@ impl ConfigurationFigure<'_> {
                 }
             }
         }
+        // Past MAX_MARKED_ROBOTS, outlines and markers would cover the cells
+        // (a black square at 1e5 robots): only the cells' colours are drawn.
+        let dense = panel.p.len() > MAX_MARKED_ROBOTS;
         let edge = BLACK.stroke_width(lw(2.0 * crowd, k));
-        chart
-            .draw_series(
-                panel
-                    .cells
-                    .iter()
-                    .filter(|c| c.len() >= 3)
-                    .map(|c| PathElement::new(closed(c), edge)),
-            )
-            .map_err(de)?;
+        if !dense {
+            chart
+                .draw_series(
+                    panel
+                        .cells
+                        .iter()
+                        .filter(|c| c.len() >= 3)
+                        .map(|c| PathElement::new(closed(c), edge)),
+                )
+                .map_err(de)?;
+        }
         if let Some(vor) = &panel.voronoi {
             let style = VORONOI.stroke_width(lw(2.0, k));
             for c in vor.iter().filter(|c| c.len() >= 3) {
@@ -319,24 +328,26 @@ impl ConfigurationFigure<'_> {
                 .map_err(de)?;
         }
         let cross = px(7.0 * crowd, k);
-        chart
-            .draw_series(
-                panel
-                    .centroid
-                    .iter()
-                    .flatten()
-                    .map(|c| Cross::new((c.x, c.y), cross, CENTROID.stroke_width(lw(3.0, k)))),
-            )
-            .map_err(de)?;
         let r = px(6.0 * crowd, k);
-        chart
-            .draw_series(
-                panel
-                    .p
-                    .iter()
-                    .map(|p| Circle::new((p.x, p.y), r, BLACK.filled())),
-            )
-            .map_err(de)?;
+        if !dense {
+            chart
+                .draw_series(
+                    panel
+                        .centroid
+                        .iter()
+                        .flatten()
+                        .map(|c| Cross::new((c.x, c.y), cross, CENTROID.stroke_width(lw(3.0, k)))),
+                )
+                .map_err(de)?;
+            chart
+                .draw_series(
+                    panel
+                        .p
+                        .iter()
+                        .map(|p| Circle::new((p.x, p.y), r, BLACK.filled())),
+                )
+                .map_err(de)?;
+        }
         // Index labels while they stay legible.
         if panel.p.len() <= crate::MAX_DETAILED_ROBOTS {
             let label_font = (FONT, fs(20.0, k)).into_font().color(&BLACK);
