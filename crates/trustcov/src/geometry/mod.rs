@@ -1,6 +1,7 @@
 //! Plane geometry: vectors, convex polygons, half-plane clipping and the power
 //! diagram (weighted Voronoi partition, eq. 1 of the paper).
 
+mod certified;
 mod clip;
 mod diagram;
 mod polygon;
@@ -9,6 +10,7 @@ mod site_tree;
 mod spatial_index;
 mod vec2;
 
+pub use certified::{certified_power_cell, CertifiedCell};
 pub use clip::{clip_convex, EdgeLabel, HalfPlane};
 pub use diagram::{power_diagram, validate_sites, PowerDiagram, SiteError};
 pub use polygon::{bounding_box, polygon_signed_area, ConvexPolygon};

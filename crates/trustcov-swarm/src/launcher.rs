@@ -1,0 +1,434 @@
+//! The `run` subcommand: a Zenoh router on loopback, one OS process per
+//! robot, injected crashes, the states collected into a run folder.
+//!
+//! Children are started with `PR_SET_PDEATHSIG = SIGKILL` (they die with the
+//! launcher, however it dies) and are killed and reaped by a guard on every
+//! exit path; SIGINT and SIGTERM stop the run, kill every child, remove the
+//! temporary folder and leave no half-written run folder.
+
+use crate::config::{Mode, SwarmScenario};
+use crate::keys::{key_path, keygen, team_path, Team};
+use crate::node::NodeReport;
+use crate::protocol::{Body, Verifier};
+use crate::records::{run_output, write_run_folder, Collected, RobotReport, SwarmReport};
+use crate::zenoh_transport::{check_endpoint, config, open};
+use crate::{input, SwarmError};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::channel;
+use std::time::{Duration, Instant};
+use trustcov::simulation::SwarmState;
+use trustcov::Vec2;
+use zenoh::Wait;
+
+/// The options of a launch.
+#[derive(Clone, Debug)]
+pub struct LaunchOptions {
+    /// Scenario name or file.
+    pub scenario: String,
+    /// The run folder.
+    pub out: PathBuf,
+    /// Overrides `[swarm] mode`.
+    pub mode: Option<Mode>,
+    /// Overrides `integration.t_end`.
+    pub t_end: Option<f64>,
+    /// Overrides `integration.dt`.
+    pub dt: Option<f64>,
+    /// Overrides `[faults] loss`.
+    pub loss: Option<f64>,
+    /// Adds a crash: (robot, time).
+    pub crash: Vec<(usize, f64)>,
+    /// The router's port (0: a free one).
+    pub port: u16,
+    /// The router's host (loopback unless `allow_remote`).
+    pub host: String,
+    /// Accept a non-loopback host.
+    pub allow_remote: bool,
+    /// A keygen folder (team.toml, robot-i.key); fresh keys when absent.
+    pub keys: Option<PathBuf>,
+    /// Attackers to start alongside the robots (`forge`, `replay`), for
+    /// the security tests and demos.
+    pub attackers: Vec<String>,
+    /// Bound on the whole run, seconds.
+    pub timeout: f64,
+}
+
+/// Set by SIGINT/SIGTERM.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+extern "C" fn on_signal(_: libc::c_int) {
+    STOP.store(true, Ordering::SeqCst);
+}
+
+fn install_signal_handlers() {
+    // SAFETY: the handler only stores to an atomic (async-signal-safe).
+    unsafe {
+        libc::signal(libc::SIGINT, on_signal as *const () as libc::sighandler_t);
+        libc::signal(libc::SIGTERM, on_signal as *const () as libc::sighandler_t);
+    }
+}
+
+/// Child processes, killed (SIGKILL) and reaped on drop.
+#[derive(Debug, Default)]
+pub struct Children {
+    /// (robot id or attacker name, process).
+    pub procs: Vec<(String, Option<Child>)>,
+}
+
+impl Children {
+    /// Kills one child now.
+    pub fn kill(&mut self, k: usize) {
+        if let Some(mut c) = self.procs[k].1.take() {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+impl Drop for Children {
+    fn drop(&mut self) {
+        for k in 0..self.procs.len() {
+            self.kill(k);
+        }
+    }
+}
+
+/// A command for this same binary, dying with its parent.
+pub fn self_command() -> Result<Command, SwarmError> {
+    let exe = std::env::current_exe()
+        .map_err(|e| SwarmError::Runtime(format!("cannot find this program: {e}")))?;
+    let mut c = Command::new(exe);
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::unix::process::CommandExt;
+        // SAFETY: prctl is async-signal-safe; nothing else runs in the child
+        // before exec.
+        unsafe {
+            c.pre_exec(|| {
+                libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
+                Ok(())
+            });
+        }
+    }
+    Ok(c)
+}
+
+/// A temporary folder removed on drop.
+struct TempDir(PathBuf);
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Picks the router's port: the given one, which must be free, or a free one.
+fn pick_port(host: &str, port: u16) -> Result<u16, SwarmError> {
+    let addr = if host.contains(':') && !host.starts_with('[') {
+        format!("[{host}]:{port}")
+    } else {
+        format!("{host}:{port}")
+    };
+    let l = std::net::TcpListener::bind(&addr).map_err(|e| {
+        input(format!("cannot listen on {addr}: {e} (is the port in use? pass another --port, or 0 for a free one)"))
+    })?;
+    let got = l
+        .local_addr()
+        .map_err(|e| SwarmError::Runtime(e.to_string()))?
+        .port();
+    Ok(got)
+}
+
+/// The scenario file the children read: the resolved scenario with its
+/// `[swarm]` and `[faults]` tables.
+fn scenario_text(s: &SwarmScenario) -> Result<String, SwarmError> {
+    let ser = |e: toml::ser::Error| SwarmError::Runtime(e.to_string());
+    let mut text = s.setup.scenario.to_toml();
+    let mut t = toml::Table::new();
+    t.insert("swarm".into(), toml::Value::try_from(&s.swarm).map_err(ser)?);
+    t.insert("faults".into(), toml::Value::try_from(&s.faults).map_err(ser)?);
+    text.push('\n');
+    text.push_str(&toml::to_string(&t).map_err(ser)?);
+    Ok(text)
+}
+
+/// Runs the swarm: returns the run folder's path.
+pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
+    install_signal_handlers();
+    let mut sc = SwarmScenario::load(&o.scenario)?;
+    {
+        let mut s = sc.setup.scenario.clone();
+        s.apply_overrides(&trustcov::simulation::Overrides {
+            t_end: o.t_end,
+            dt: o.dt,
+            ..Default::default()
+        })
+        .map_err(|e| input(e.to_string()))?;
+        let mut faults = sc.faults.clone();
+        if let Some(l) = o.loss {
+            faults.loss = l;
+        }
+        for &(robot, t) in &o.crash {
+            faults.crash.push(crate::config::Crash {
+                robot,
+                t,
+                restart_after: None,
+            });
+        }
+        let mut swarm = sc.swarm.clone();
+        if let Some(m) = o.mode {
+            swarm.mode = m;
+        }
+        sc = SwarmScenario::new(s, swarm, faults)?;
+    }
+    if o.faults_restart(&sc) {
+        return Err(input("[faults] crash restart_after: restarting a crashed robot is not supported yet"));
+    }
+    let n = sc.setup.initial.len();
+    let endpoint_host = if o.host.contains(':') { format!("[{}]", o.host) } else { o.host.clone() };
+    check_endpoint(&format!("tcp/{endpoint_host}:{}", o.port), o.allow_remote)?;
+    for a in &o.attackers {
+        if a != "forge" && a != "replay" {
+            return Err(input(format!("--attack {a}: expected forge or replay")));
+        }
+    }
+    let tmp = TempDir(std::env::temp_dir().join(format!(
+        "trustcov-swarm-{}-{}",
+        std::process::id(),
+        crate::node::first_seq()
+    )));
+    std::fs::create_dir_all(&tmp.0).map_err(|e| SwarmError::Runtime(format!("{}: {e}", tmp.0.display())))?;
+    let keys_dir = match &o.keys {
+        Some(d) => d.clone(),
+        None => {
+            let d = tmp.0.join("keys");
+            keygen(&sc.swarm.team, n, &d, None)?;
+            d
+        }
+    };
+    let team = Team::load(&team_path(&keys_dir))?;
+    if team.members.len() != n {
+        return Err(input(format!(
+            "team file {}: lists {} robots, the scenario has {n}",
+            team_path(&keys_dir).display(),
+            team.members.len()
+        )));
+    }
+    let scenario_file = tmp.0.join("scenario.toml");
+    std::fs::write(&scenario_file, scenario_text(&sc)?)
+        .map_err(|e| SwarmError::Runtime(format!("{}: {e}", scenario_file.display())))?;
+
+    let port = pick_port(&o.host, o.port)?;
+    let endpoint = format!("tcp/{endpoint_host}:{port}");
+    let router = open(config("router", &[endpoint.clone()], &[])?)?;
+    let (tx, rx) = channel::<Vec<u8>>();
+    let _sub = router
+        .declare_subscriber(format!("trustcov/{}/robot/*/state", team.name))
+        .callback(move |s| {
+            let _ = tx.send(s.payload().to_bytes().into_owned());
+        })
+        .wait()
+        .map_err(|e| SwarmError::Runtime(format!("zenoh: {e}")))?;
+    eprintln!("router on {endpoint}; starting {n} robot processes");
+
+    let mut children = Children::default();
+    for i in 0..n {
+        let mut c = self_command()?;
+        c.arg("robot")
+            .arg("--scenario")
+            .arg(&scenario_file)
+            .arg("--id")
+            .arg(i.to_string())
+            .arg("--key")
+            .arg(key_path(&keys_dir, i))
+            .arg("--team")
+            .arg(team_path(&keys_dir))
+            .arg("--endpoint")
+            .arg(&endpoint)
+            .arg("--report")
+            .arg(tmp.0.join(format!("report-{i}.json")))
+            .stdin(Stdio::null());
+        if o.allow_remote {
+            c.arg("--allow-remote");
+        }
+        let child = c
+            .spawn()
+            .map_err(|e| SwarmError::Runtime(format!("cannot start robot {i}: {e}")))?;
+        children.procs.push((i.to_string(), Some(child)));
+    }
+    for a in &o.attackers {
+        let mut c = self_command()?;
+        c.arg("attack")
+            .arg("--mode")
+            .arg(a)
+            .arg("--team-name")
+            .arg(&team.name)
+            .arg("--n")
+            .arg(n.to_string())
+            .arg("--endpoint")
+            .arg(&endpoint)
+            .arg("--report")
+            .arg(tmp.0.join(format!("attack-{a}.json")))
+            .stdin(Stdio::null());
+        let child = c
+            .spawn()
+            .map_err(|e| SwarmError::Runtime(format!("cannot start attacker {a}: {e}")))?;
+        children.procs.push((a.clone(), Some(child)));
+    }
+
+    // Collect the states until every robot process has exited.
+    let total = sc.setup.steps as usize;
+    let mut verifier = Verifier::new(team.clone());
+    let mut states: Vec<Vec<Option<(f64, Vec2, f64)>>> = vec![vec![None; total + 1]; n];
+    let mut crashed = vec![false; n];
+    let dt = sc.setup.simulator.dt;
+    let deadline = Instant::now() + Duration::from_secs_f64(o.timeout);
+    let mut exited = vec![false; n];
+    let mut failure = None;
+    loop {
+        while let Ok(m) = rx.recv_timeout(Duration::from_millis(5)) {
+            if let Ok(e) = verifier.check(&m) {
+                if let Body::State {
+                    step,
+                    t,
+                    position,
+                    weight,
+                } = e.body
+                {
+                    let i = e.sender as usize;
+                    if (step as usize) <= total {
+                        states[i][step as usize] = Some((t, Vec2::new(position[0], position[1]), weight));
+                    }
+                    for c in &sc.faults.crash {
+                        let crash_step = (c.t / dt).round() as u64;
+                        if c.robot == i && step >= crash_step && !crashed[i] {
+                            children.kill(i);
+                            crashed[i] = true;
+                            exited[i] = true;
+                            eprintln!("robot {i} killed (SIGKILL) at step {step} (t = {t:.3} s)");
+                        }
+                    }
+                }
+            }
+        }
+        for i in 0..n {
+            if exited[i] {
+                continue;
+            }
+            if let Some(c) = children.procs[i].1.as_mut() {
+                if let Ok(Some(status)) = c.try_wait() {
+                    exited[i] = true;
+                    if !status.success() && failure.is_none() {
+                        failure = Some(format!("robot {i} exited with {status}"));
+                    }
+                }
+            }
+        }
+        if exited.iter().all(|&e| e) {
+            break;
+        }
+        if STOP.load(Ordering::SeqCst) {
+            drop(children);
+            return Err(SwarmError::Runtime("interrupted: every robot process was stopped; no run folder written".into()));
+        }
+        if Instant::now() >= deadline {
+            drop(children);
+            return Err(SwarmError::Runtime(format!(
+                "the run did not finish within {} s; every robot process was stopped",
+                o.timeout
+            )));
+        }
+    }
+    // The last few messages.
+    while let Ok(m) = rx.recv_timeout(Duration::from_millis(100)) {
+        if let Ok(e) = verifier.check(&m) {
+            if let Body::State { step, t, position, weight } = e.body {
+                if (step as usize) <= total {
+                    states[e.sender as usize][step as usize] = Some((t, Vec2::new(position[0], position[1]), weight));
+                }
+            }
+        }
+    }
+    drop(children);
+    let _ = router.close().wait();
+    if let Some(f) = failure {
+        return Err(SwarmError::Runtime(f));
+    }
+
+    let collected = assemble(&sc, &states);
+    let mut report = SwarmReport {
+        mode: match sc.swarm.mode {
+            Mode::Sync => "sync".into(),
+            Mode::Async => "async".into(),
+        },
+        transport: "zenoh".into(),
+        team: team.name.clone(),
+        ..SwarmReport::default()
+    };
+    for i in 0..n {
+        let r: Option<NodeReport> = std::fs::read_to_string(tmp.0.join(format!("report-{i}.json")))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok());
+        report.robots.push(RobotReport {
+            robot: i,
+            counts: r.as_ref().map(|r| r.counts).unwrap_or_default(),
+            stats: r.as_ref().map(|r| r.stats).unwrap_or_default(),
+            crashed: crashed[i],
+        });
+    }
+    report.total_up();
+    let out = run_output(&sc.setup, &collected);
+    write_run_folder(&o.out, &out, &report).map_err(|e| SwarmError::Runtime(e.to_string()))?;
+    Ok(o.out.clone())
+}
+
+impl LaunchOptions {
+    fn faults_restart(&self, sc: &SwarmScenario) -> bool {
+        sc.faults.crash.iter().any(|c| c.restart_after.is_some())
+    }
+}
+
+/// The collected state of every step: a robot that has not published step
+/// k keeps its last state and counts as alive only if it published a later
+/// one (so a crashed robot is dead from its last published step on).
+pub fn assemble(sc: &SwarmScenario, states: &[Vec<Option<(f64, Vec2, f64)>>]) -> Vec<Collected> {
+    let n = states.len();
+    let total = sc.setup.steps as usize;
+    let init = &sc.setup.initial;
+    let last_published: Vec<Option<usize>> = states
+        .iter()
+        .map(|s| s.iter().rposition(|x| x.is_some()))
+        .collect();
+    let mut current: Vec<(Vec2, f64)> = (0..n).map(|i| (init.positions[i], init.weights[i])).collect();
+    let mut out = Vec::with_capacity(total + 1);
+    for k in 0..=total {
+        let mut t = k as f64 * sc.setup.simulator.dt;
+        for i in 0..n {
+            if let Some((ti, p, w)) = states[i][k] {
+                current[i] = (p, w);
+                t = ti;
+            }
+        }
+        out.push(Collected {
+            state: SwarmState {
+                t,
+                step: k as u64,
+                positions: current.iter().map(|c| c.0).collect(),
+                weights: current.iter().map(|c| c.1).collect(),
+                health: init.health.clone(),
+            },
+            alive: (0..n).map(|i| last_published[i].is_some_and(|l| l >= k)).collect(),
+        });
+    }
+    out
+}
+
+/// Where a run folder goes by default.
+pub fn default_out(scenario: &str) -> PathBuf {
+    let stem = Path::new(scenario)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "run".into());
+    PathBuf::from("runs").join(format!("{stem}-swarm"))
+}

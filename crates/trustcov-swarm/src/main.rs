@@ -1,0 +1,215 @@
+//! `trustcov-swarm`: the coverage controller as one process per robot over
+//! Zenoh on loopback.
+//!
+//! ```text
+//! trustcov-swarm keygen --team T --n N --dir D
+//! trustcov-swarm run SCENARIO [--out DIR] [--mode sync|async] [--t-end T] ...
+//! trustcov-swarm robot --scenario S --id I --key FILE --team FILE --endpoint tcp/127.0.0.1:PORT
+//! ```
+//! Exit codes: 0 success, 1 failure at run time, 2 bad input.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::time::Duration;
+use trustcov_swarm::config::Mode;
+use trustcov_swarm::launcher::{default_out, launch, LaunchOptions};
+use trustcov_swarm::node::{self, NodeOptions};
+use trustcov_swarm::SwarmError;
+
+#[derive(Parser)]
+#[command(name = "trustcov-swarm", version, about = "Run the adaptive-trust coverage controller as a real swarm: one process per robot over Zenoh (loopback), signed messages, injected faults")]
+struct Cli {
+    #[command(subcommand)]
+    command: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Start a router and one process per robot; write a run folder like `trustcov run`.
+    Run {
+        /// A built-in scenario name (paper-a, ...) or a TOML file (may hold [swarm] and [faults]).
+        scenario: String,
+        /// The run folder (default runs/<scenario>-swarm).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// sync (lock-step rounds) or async (each robot on its own clock).
+        #[arg(long)]
+        mode: Option<Mode>,
+        /// Override integration.t_end (seconds).
+        #[arg(long)]
+        t_end: Option<f64>,
+        /// Override integration.dt (seconds).
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Override [faults] loss (probability per message).
+        #[arg(long)]
+        loss: Option<f64>,
+        /// Kill robot I with SIGKILL at simulated time T: `--crash I@T` (repeatable).
+        #[arg(long, value_parser = parse_crash)]
+        crash: Vec<(usize, f64)>,
+        /// The router's TCP port (0: a free one).
+        #[arg(long, default_value_t = 0)]
+        port: u16,
+        /// The router's address (loopback unless --allow-remote).
+        #[arg(long, default_value = "127.0.0.1")]
+        host: String,
+        /// Allow a non-loopback address.
+        #[arg(long)]
+        allow_remote: bool,
+        /// A keygen folder (team.toml, robot-<i>.key); fresh keys when absent.
+        #[arg(long)]
+        keys: Option<PathBuf>,
+        /// Also start a non-member attacker: forge or replay (repeatable).
+        #[arg(long = "attack")]
+        attackers: Vec<String>,
+        /// Give up (and stop every process) after this many seconds.
+        #[arg(long, default_value_t = 600.0)]
+        timeout: f64,
+    },
+    /// Run one robot (started by `run`, or by hand on each machine).
+    Robot {
+        /// Scenario name or file.
+        #[arg(long)]
+        scenario: String,
+        /// This robot's id (0-based).
+        #[arg(long)]
+        id: usize,
+        /// This robot's secret key file.
+        #[arg(long)]
+        key: PathBuf,
+        /// The team file (public keys).
+        #[arg(long)]
+        team: PathBuf,
+        /// The router's endpoint, e.g. tcp/127.0.0.1:7447.
+        #[arg(long)]
+        endpoint: String,
+        /// Allow a non-loopback endpoint.
+        #[arg(long)]
+        allow_remote: bool,
+        /// Override [swarm] mode.
+        #[arg(long)]
+        mode: Option<Mode>,
+        /// Write the robot's counters here (JSON) at the end.
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Seconds to wait for the whole team at the start.
+        #[arg(long, default_value_t = 30.0)]
+        startup_timeout: f64,
+    },
+    /// Write N key files and a team file of public keys.
+    Keygen {
+        /// Team name.
+        #[arg(long)]
+        team: String,
+        /// Number of robots.
+        #[arg(long)]
+        n: usize,
+        /// Output folder.
+        #[arg(long)]
+        dir: PathBuf,
+    },
+    /// A non-member that forges or replays messages (security tests).
+    #[command(hide = true)]
+    Attack {
+        #[arg(long)]
+        mode: String,
+        #[arg(long)]
+        team_name: String,
+        #[arg(long)]
+        n: usize,
+        #[arg(long)]
+        endpoint: String,
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
+}
+
+fn parse_crash(s: &str) -> Result<(usize, f64), String> {
+    let (i, t) = s
+        .split_once('@')
+        .ok_or_else(|| format!("`{s}`: expected ROBOT@TIME, e.g. 3@20"))?;
+    let i = i.parse().map_err(|_| format!("`{i}` is not a robot id"))?;
+    let t = t.parse().map_err(|_| format!("`{t}` is not a time"))?;
+    Ok((i, t))
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Cmd::Run {
+            scenario,
+            out,
+            mode,
+            t_end,
+            dt,
+            loss,
+            crash,
+            port,
+            host,
+            allow_remote,
+            keys,
+            attackers,
+            timeout,
+        } => {
+            let out = out.unwrap_or_else(|| default_out(&scenario));
+            launch(&LaunchOptions {
+                scenario,
+                out,
+                mode,
+                t_end,
+                dt,
+                loss,
+                crash,
+                port,
+                host,
+                allow_remote,
+                keys,
+                attackers,
+                timeout,
+            })
+            .map(|dir| println!("{}", dir.display()))
+        }
+        Cmd::Robot {
+            scenario,
+            id,
+            key,
+            team,
+            endpoint,
+            allow_remote,
+            mode,
+            report,
+            startup_timeout,
+        } => (|| -> Result<(), SwarmError> {
+            let p = node::prepare(NodeOptions {
+                scenario,
+                id,
+                key,
+                team,
+                endpoint,
+                allow_remote,
+                mode,
+                report: report.clone(),
+                startup_timeout: Duration::from_secs_f64(startup_timeout.max(0.0)),
+            })?;
+            let r = node::run(p)?;
+            if let Some(path) = report {
+                node::write_report(&path, &r)?;
+            }
+            Ok(())
+        })(),
+        Cmd::Keygen { team, n, dir } => trustcov_swarm::keys::keygen(&team, n, &dir, None).map(|_| {
+            println!("wrote {n} keys and {}", trustcov_swarm::keys::team_path(&dir).display())
+        }),
+        Cmd::Attack {
+            mode,
+            team_name,
+            n,
+            endpoint,
+            report,
+        } => trustcov_swarm::attack::attack(&mode, &team_name, n, &endpoint, report),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e}");
+        std::process::exit(e.exit_code());
+    }
+}

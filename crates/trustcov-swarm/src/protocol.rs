@@ -1,0 +1,303 @@
+//! Messages, their wire format, signing and the receiver's checks.
+//!
+//! Every message is an [`Envelope`]: the sender's id, a per-sender sequence
+//! number, the [`Body`] and an ed25519 signature over
+//! `"trustcov/1" || team || sender || seq || body`. The wire format is
+//! postcard (varints, little-endian floats): a state message is about 100
+//! bytes including the 64-byte signature.
+
+use crate::keys::Team;
+use ed25519_dalek::{Signature, Signer, SigningKey, Verifier as _};
+use serde::{Deserialize, Serialize};
+
+/// What a robot says.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Body {
+    /// Robot `id`'s state at the start of `step`.
+    State {
+        /// The step index k.
+        step: u64,
+        /// Time t_k, seconds.
+        t: f64,
+        /// Position p_i.
+        position: [f64; 2],
+        /// Trust weight w_i.
+        weight: f64,
+    },
+    /// Robot `id`'s reading for robot `to` at `step`: `gamma_id` at the
+    /// midpoint of their shared edge (point law, eq. 14) or integrated along
+    /// it (boundary law, eq. 9); `None` when `id`'s cell has no edge with `to`.
+    Reading {
+        /// The step index k.
+        step: u64,
+        /// The neighbor the reading is for.
+        to: u32,
+        /// The reading, or `None` for no shared edge.
+        value: Option<f64>,
+    },
+}
+
+/// A signed message.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Envelope {
+    /// The sender's robot id.
+    pub sender: u32,
+    /// The sender's sequence number (strictly increasing per sender).
+    pub seq: u64,
+    /// The content.
+    pub body: Body,
+    /// ed25519 signature of [`signed_bytes`].
+    pub signature: Vec<u8>,
+}
+
+/// The bytes a signature covers.
+pub fn signed_bytes(team: &str, sender: u32, seq: u64, body: &Body) -> Vec<u8> {
+    let mut out = b"trustcov/1".to_vec();
+    out.extend_from_slice(&(team.len() as u32).to_le_bytes());
+    out.extend_from_slice(team.as_bytes());
+    out.extend_from_slice(&sender.to_le_bytes());
+    out.extend_from_slice(&seq.to_le_bytes());
+    out.extend(postcard::to_stdvec(body).unwrap_or_default());
+    out
+}
+
+/// Signs messages for one robot with increasing sequence numbers.
+pub struct Sealer {
+    team: String,
+    sender: u32,
+    key: SigningKey,
+    next_seq: u64,
+}
+
+impl std::fmt::Debug for Sealer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // Never print the key.
+        f.debug_struct("Sealer")
+            .field("team", &self.team)
+            .field("sender", &self.sender)
+            .field("next_seq", &self.next_seq)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Sealer {
+    /// A sealer for robot `sender` of `team`. `first_seq` lets a restarted
+    /// robot start above every number it used before (e.g. from the clock).
+    pub fn new(team: &str, sender: u32, key: SigningKey, first_seq: u64) -> Self {
+        Sealer {
+            team: team.to_string(),
+            sender,
+            key,
+            next_seq: first_seq,
+        }
+    }
+
+    /// Signs `body` with the next sequence number and encodes the envelope.
+    pub fn seal(&mut self, body: Body) -> Vec<u8> {
+        let seq = self.next_seq;
+        self.next_seq += 1;
+        let signature = self
+            .key
+            .sign(&signed_bytes(&self.team, self.sender, seq, &body));
+        encode(&Envelope {
+            sender: self.sender,
+            seq,
+            body,
+            signature: signature.to_bytes().to_vec(),
+        })
+    }
+}
+
+/// Encodes an envelope (postcard).
+pub fn encode(e: &Envelope) -> Vec<u8> {
+    postcard::to_stdvec(e).unwrap_or_default()
+}
+
+/// Why a message was dropped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rejection {
+    /// Not a decodable envelope.
+    Malformed,
+    /// The sender is not in the team file.
+    UnknownSender,
+    /// The signature does not verify with the sender's public key.
+    BadSignature,
+    /// A sequence number already seen or too old (replay).
+    Replay,
+}
+
+/// Counters of dropped messages, as written to `summary.json`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RejectCounts {
+    /// Messages that did not decode.
+    pub rejected_malformed: u64,
+    /// Messages from a sender not in the team file.
+    pub rejected_unknown_sender: u64,
+    /// Messages whose signature did not verify.
+    pub rejected_bad_signature: u64,
+    /// Replayed (old or repeated) sequence numbers.
+    pub rejected_replay: u64,
+    /// Messages accepted.
+    pub accepted: u64,
+}
+
+impl RejectCounts {
+    /// Adds another robot's counters.
+    pub fn add(&mut self, o: &RejectCounts) {
+        self.rejected_malformed += o.rejected_malformed;
+        self.rejected_unknown_sender += o.rejected_unknown_sender;
+        self.rejected_bad_signature += o.rejected_bad_signature;
+        self.rejected_replay += o.rejected_replay;
+        self.accepted += o.accepted;
+    }
+}
+
+/// How many sequence numbers below the highest seen are still accepted once
+/// (messages on different keys or with jitter can arrive out of order).
+pub const REPLAY_WINDOW: u64 = 64;
+
+/// The anti-replay window of one sender: the highest sequence number seen and
+/// a bitmap of the [`REPLAY_WINDOW`] numbers below it.
+#[derive(Clone, Copy, Debug, Default)]
+struct ReplayWindow {
+    highest: Option<u64>,
+    seen: u64,
+}
+
+impl ReplayWindow {
+    /// Accepts `seq` once; false for a repeat or a number below the window.
+    fn accept(&mut self, seq: u64) -> bool {
+        let Some(top) = self.highest else {
+            self.highest = Some(seq);
+            self.seen = 1;
+            return true;
+        };
+        if seq > top {
+            let shift = seq - top;
+            self.seen = if shift >= 64 { 0 } else { self.seen << shift };
+            self.seen |= 1;
+            self.highest = Some(seq);
+            true
+        } else {
+            let back = top - seq;
+            if back >= REPLAY_WINDOW {
+                return false;
+            }
+            let bit = 1u64 << back;
+            if self.seen & bit != 0 {
+                false
+            } else {
+                self.seen |= bit;
+                true
+            }
+        }
+    }
+}
+
+/// Checks incoming messages against the team file: decode, known sender,
+/// signature, replay window, in that order; counts every drop.
+#[derive(Debug)]
+pub struct Verifier {
+    team: Team,
+    windows: Vec<ReplayWindow>,
+    /// The counters so far.
+    pub counts: RejectCounts,
+}
+
+impl Verifier {
+    /// A verifier for `team`.
+    pub fn new(team: Team) -> Self {
+        let n = team.members.len();
+        Verifier {
+            team,
+            windows: vec![ReplayWindow::default(); n],
+            counts: RejectCounts::default(),
+        }
+    }
+
+    /// The envelope if it passes every check.
+    pub fn check(&mut self, bytes: &[u8]) -> Result<Envelope, Rejection> {
+        let r = self.check_inner(bytes);
+        match r {
+            Ok(_) => self.counts.accepted += 1,
+            Err(Rejection::Malformed) => self.counts.rejected_malformed += 1,
+            Err(Rejection::UnknownSender) => self.counts.rejected_unknown_sender += 1,
+            Err(Rejection::BadSignature) => self.counts.rejected_bad_signature += 1,
+            Err(Rejection::Replay) => self.counts.rejected_replay += 1,
+        }
+        r
+    }
+
+    fn check_inner(&mut self, bytes: &[u8]) -> Result<Envelope, Rejection> {
+        let e: Envelope = postcard::from_bytes(bytes).map_err(|_| Rejection::Malformed)?;
+        let key = self
+            .team
+            .members
+            .get(e.sender as usize)
+            .ok_or(Rejection::UnknownSender)?;
+        let sig: [u8; 64] = e
+            .signature
+            .as_slice()
+            .try_into()
+            .map_err(|_| Rejection::BadSignature)?;
+        key.verify(
+            &signed_bytes(&self.team.name, e.sender, e.seq, &e.body),
+            &Signature::from_bytes(&sig),
+        )
+        .map_err(|_| Rejection::BadSignature)?;
+        if !self.windows[e.sender as usize].accept(e.seq) {
+            return Err(Rejection::Replay);
+        }
+        Ok(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::keys::generate_team;
+
+    #[test]
+    fn good_forged_replayed_and_unknown_messages() {
+        let (team, keys) = generate_team("t", 3, 7);
+        let mut v = Verifier::new(team.clone());
+        let mut s = Sealer::new("t", 1, keys[1].clone(), 0);
+        let body = Body::State {
+            step: 0,
+            t: 0.0,
+            position: [1.0, 2.0],
+            weight: 1.0,
+        };
+        let m = s.seal(body.clone());
+        assert!(v.check(&m).is_ok());
+        assert_eq!(v.check(&m), Err(Rejection::Replay));
+        // Robot 2's key claiming to be robot 1.
+        let mut liar = Sealer::new("t", 1, keys[2].clone(), 100);
+        assert_eq!(v.check(&liar.seal(body.clone())), Err(Rejection::BadSignature));
+        // A sender id past the team.
+        let mut stranger = Sealer::new("t", 9, keys[0].clone(), 0);
+        assert_eq!(v.check(&stranger.seal(body.clone())), Err(Rejection::UnknownSender));
+        // Another team's signature does not verify here.
+        let mut other = Sealer::new("u", 1, keys[1].clone(), 50);
+        assert_eq!(v.check(&other.seal(body.clone())), Err(Rejection::BadSignature));
+        // A flipped bit anywhere breaks the signature or the decoding.
+        let mut bad = s.seal(body);
+        let k = bad.len() / 2;
+        bad[k] ^= 1;
+        assert!(v.check(&bad).is_err());
+        assert_eq!(v.counts.accepted, 1);
+    }
+
+    #[test]
+    fn window_accepts_reordered_but_not_repeated() {
+        let mut w = ReplayWindow::default();
+        assert!(w.accept(10));
+        assert!(w.accept(12));
+        assert!(w.accept(11));
+        assert!(!w.accept(11));
+        assert!(!w.accept(12));
+        assert!(w.accept(200));
+        assert!(!w.accept(200 - REPLAY_WINDOW));
+        assert!(w.accept(199));
+    }
+}

@@ -1,0 +1,344 @@
+//! One robot's step, from what it has heard: its cell (eq. 1) from the
+//! received states, certified; its readings for each neighbor; its update
+//! (eqs. 8 and 9/14) with the neighbors' readings; the Euler step.
+//!
+//! The same code runs in every mode and over every transport; the callers
+//! decide when a round is over (sync) or when the clock ticks (async).
+
+use crate::config::SwarmScenario;
+use crate::protocol::{Body, Sealer, Verifier};
+use crate::transport::Transport;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+use trustcov::geometry::{certified_power_cell, PowerCell, Site};
+use trustcov::model::{robot_update, Neighbourhood, RobotUpdate, SensorContext, TrustLaw};
+use trustcov::simulation::engine::project_into;
+use trustcov::Vec2;
+
+/// The last state heard from a robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeardState {
+    /// Its step.
+    pub step: u64,
+    /// Its time.
+    pub t: f64,
+    /// Its position.
+    pub position: Vec2,
+    /// Its weight.
+    pub weight: f64,
+}
+
+/// What happened to a robot over a run (written to `summary.json`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RobotStats {
+    /// Steps whose cell was not certified exact (some unheard robot could cut
+    /// it, or a neighbor's state for this step was missing and an older one
+    /// was used).
+    pub uncertified_cells: u64,
+    /// The largest radius a certificate needed.
+    pub max_required_radius: f64,
+    /// Neighbor states missing for their step (an older state was used).
+    pub stale_states: u64,
+    /// Shared edges dropped for a step because the neighbor's reading did not
+    /// arrive.
+    pub missing_readings: u64,
+    /// Steps taken.
+    pub steps: u64,
+    /// The area of the robot's last cell.
+    pub cell_area: f64,
+}
+
+/// One robot: its own state, what it has heard, its keys.
+#[derive(Debug)]
+pub struct Robot {
+    /// Robot id i (0-based).
+    pub id: usize,
+    scenario: Arc<SwarmScenario>,
+    /// Position p_i.
+    pub position: Vec2,
+    /// Weight w_i.
+    pub weight: f64,
+    health: f64,
+    /// Time t.
+    pub t: f64,
+    /// Step k.
+    pub step: u64,
+    sealer: Sealer,
+    /// The signature and replay checks, with their counters.
+    pub verifier: Verifier,
+    /// The last few states heard from each robot, by step (own slot unused).
+    pub heard: Vec<Vec<HeardState>>,
+    /// Robots declared gone (silent past the timeout, or liveliness lost).
+    pub gone: Vec<bool>,
+    readings: Vec<Option<(u64, Option<f64>)>>,
+    cell: PowerCell,
+    /// The counters.
+    pub stats: RobotStats,
+    /// The last update (moments, centroid).
+    pub last_update: RobotUpdate,
+    /// Whether the last cell built was certified exact.
+    pub last_certified: bool,
+}
+
+/// How many past states of each robot are kept.
+const HISTORY: usize = 8;
+
+struct HeardReadings<'a> {
+    values: &'a [Option<(u64, Option<f64>)>],
+}
+
+impl Neighbourhood for HeardReadings<'_> {
+    fn reading(&self, j: usize, _q: Vec2) -> f64 {
+        self.values[j].and_then(|(_, v)| v).unwrap_or(f64::NAN)
+    }
+    fn edge_integral(&self, j: usize, _a: Vec2, _b: Vec2) -> f64 {
+        self.reading(j, Vec2::ZERO)
+    }
+}
+
+impl Robot {
+    /// Robot `id` at its initial state, signing with `sealer`, checking with
+    /// `verifier`.
+    pub fn new(id: usize, scenario: Arc<SwarmScenario>, sealer: Sealer, verifier: Verifier) -> Self {
+        let s = &scenario.setup.initial;
+        let n = s.len();
+        Robot {
+            id,
+            position: s.positions[id],
+            weight: s.weights[id],
+            health: s.health[id],
+            t: s.t,
+            step: s.step,
+            scenario,
+            sealer,
+            verifier,
+            heard: vec![Vec::new(); n],
+            gone: vec![false; n],
+            readings: vec![None; n],
+            cell: PowerCell::default(),
+            stats: RobotStats::default(),
+            last_update: RobotUpdate::IDLE,
+            last_certified: false,
+        }
+    }
+
+    /// True once every step of the scenario is taken.
+    pub fn finished(&self) -> bool {
+        self.step >= self.scenario.setup.steps
+    }
+
+    /// The signed state message of the current step.
+    pub fn state_message(&mut self) -> Vec<u8> {
+        self.sealer.seal(Body::State {
+            step: self.step,
+            t: self.t,
+            position: self.position.to_array(),
+            weight: self.weight,
+        })
+    }
+
+    /// Checks and stores one received message; returns the sender when it
+    /// was accepted.
+    pub fn receive(&mut self, bytes: &[u8]) -> Option<usize> {
+        let e = self.verifier.check(bytes).ok()?;
+        let j = e.sender as usize;
+        if j == self.id {
+            return None;
+        }
+        match e.body {
+            Body::State {
+                step,
+                t,
+                position,
+                weight,
+            } => {
+                let p = Vec2::new(position[0], position[1]);
+                if !(p.is_finite() && weight.is_finite() && t.is_finite()) {
+                    return None;
+                }
+                let history = &mut self.heard[j];
+                if !history.iter().any(|h| h.step == step) {
+                    history.push(HeardState {
+                        step,
+                        t,
+                        position: p,
+                        weight,
+                    });
+                    history.sort_by_key(|h| h.step);
+                    if history.len() > HISTORY {
+                        history.remove(0);
+                    }
+                }
+            }
+            Body::Reading { step, to, value } => {
+                if to as usize != self.id || value.is_some_and(|v| !v.is_finite()) {
+                    return None;
+                }
+                if self.readings[j].map_or(true, |(s, _)| step >= s) {
+                    self.readings[j] = Some((step, value));
+                }
+            }
+        }
+        Some(j)
+    }
+
+    /// Drains the transport (waiting until `deadline` at most for the first
+    /// message).
+    pub fn drain(&mut self, transport: &mut dyn Transport) {
+        while let Some(m) = transport.receive(None) {
+            self.receive(&m);
+        }
+    }
+
+    /// The robots (not gone) whose state for the current step has not
+    /// arrived.
+    pub fn missing_states(&self) -> Vec<usize> {
+        (0..self.heard.len())
+            .filter(|&j| {
+                j != self.id && !self.gone[j] && !self.heard[j].iter().any(|h| h.step >= self.step)
+            })
+            .collect()
+    }
+
+    /// The neighbors of the current cell whose reading for this step has not
+    /// arrived.
+    pub fn missing_readings(&self) -> Vec<usize> {
+        self.cell
+            .neighbors
+            .iter()
+            .map(|e| e.site)
+            .filter(|&j| !self.gone[j] && self.readings[j].map_or(true, |(s, _)| s < self.step))
+            .collect()
+    }
+
+    /// The cell built at the current step (before edges without readings
+    /// are dropped).
+    pub fn cell(&self) -> &PowerCell {
+        &self.cell
+    }
+
+    fn context(&self) -> SensorContext {
+        SensorContext {
+            robot: self.id,
+            position: self.position,
+            health: self.health,
+            time: self.t,
+            step: self.step,
+        }
+    }
+
+    /// The state of robot j to use at the current step: the one of this step
+    /// if heard, else the latest older one (stale), else the oldest newer one
+    /// (`latest`: simply the newest, as async mode does).
+    fn state_for_step(&self, j: usize, latest: bool) -> Option<HeardState> {
+        let h = &self.heard[j];
+        if latest {
+            return h.last().copied();
+        }
+        h.iter()
+            .rev()
+            .find(|s| s.step <= self.step)
+            .or_else(|| h.first())
+            .copied()
+    }
+
+    /// Builds the cell from the heard states within the communication range
+    /// (of each robot not gone: its state of this step, or the latest with
+    /// `latest`), certifies it, and returns the signed readings to publish:
+    /// one per heard robot, with the reading on the shared edge or `None`.
+    pub fn build_cell(&mut self, latest: bool) -> Vec<(u32, Vec<u8>)> {
+        let range = self.scenario.comm_range();
+        let mut stale = 0u64;
+        let mut heard: Vec<(usize, Site)> = Vec::new();
+        for j in (0..self.heard.len()).filter(|&j| j != self.id && !self.gone[j]) {
+            let Some(h) = self.state_for_step(j, latest) else {
+                continue;
+            };
+            if h.position.distance(self.position) <= range {
+                if h.step != self.step && !latest {
+                    stale += 1;
+                }
+                heard.push((j, Site::new(h.position, h.weight)));
+            }
+        }
+        self.stats.stale_states += stale;
+        let c = certified_power_cell(
+            self.id,
+            Site::new(self.position, self.weight),
+            &heard,
+            &self.scenario.setup.environment,
+            range,
+            self.scenario.w_max(),
+        );
+        self.last_certified = c.certified && stale == 0;
+        if !self.last_certified {
+            self.stats.uncertified_cells += 1;
+        }
+        self.stats.max_required_radius = self.stats.max_required_radius.max(c.required_radius);
+        self.cell = c.cell;
+        self.stats.cell_area = self.cell.area().max(0.0);
+        let ctx = self.context();
+        let sensor = self.scenario.setup.simulator.sensor.clone();
+        let law = self.scenario.setup.simulator.control.law;
+        let step = self.step;
+        heard
+            .iter()
+            .map(|&(j, _)| {
+                let value = self.cell.neighbors.iter().find(|e| e.site == j).map(|e| match law {
+                    TrustLaw::Boundary => sensor.edge_integral(&ctx, e.start, e.end),
+                    _ => sensor.reading(&ctx, e.midpoint()),
+                });
+                let msg = self.sealer.seal(Body::Reading {
+                    step,
+                    to: j as u32,
+                    value,
+                });
+                (j as u32, msg)
+            })
+            .collect()
+    }
+
+    /// The update (eq. 8 and eq. 9/14) on the current cell, keeping the
+    /// shared edges whose neighbor reported a reading (`fresh_only`: for this
+    /// step), then one Euler step. An edge the neighbor did not see is
+    /// dropped, as the global diagram drops one-sided edges.
+    pub fn finish_step(&mut self, fresh_only: bool) {
+        let step = self.step;
+        let readings = &self.readings;
+        let mut missing = 0u64;
+        self.cell.neighbors.retain(|e| match readings[e.site] {
+            Some((s, v)) if !fresh_only || s == step => v.is_some(),
+            _ => {
+                missing += 1;
+                false
+            }
+        });
+        self.stats.missing_readings += missing;
+        let sim = &self.scenario.setup.simulator;
+        let u = robot_update(
+            &self.context(),
+            &self.cell,
+            sim.density.as_ref(),
+            sim.sensor.as_ref(),
+            &HeardReadings {
+                values: &self.readings,
+            },
+            &sim.control,
+            sim.dt,
+        );
+        self.last_update = u;
+        let total = self.scenario.setup.steps;
+        let t_end = self.scenario.setup.scenario.integration.t_end;
+        let t_next = if self.step + 1 == total {
+            t_end
+        } else {
+            ((self.step + 1) as f64 * sim.dt).min(t_end)
+        };
+        let h = t_next - self.t;
+        self.position = project_into(&sim.environment, self.position + u.p_dot * h);
+        self.weight += u.w_dot * h;
+        self.t = t_next;
+        self.step += 1;
+        self.stats.steps += 1;
+    }
+}

@@ -1,0 +1,287 @@
+//! Real processes over Zenoh on 127.0.0.1: the launcher, one process per
+//! robot, against the global simulator (`trustcov::simulation::run`).
+//! Every wait is bounded; every process is killed at the end, even when an
+//! assertion fails (the launcher's children die with it: PR_SET_PDEATHSIG).
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+use trustcov::simulation::{run, Overrides, Scenario};
+
+const BIN: &str = env!("CARGO_BIN_EXE_trustcov-swarm");
+
+/// Kills the process on drop.
+struct Guard(Option<Child>);
+
+impl Drop for Guard {
+    fn drop(&mut self) {
+        if let Some(mut c) = self.0.take() {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+/// Runs the binary with a time limit; the output.
+fn run_bin(args: &[&str], limit: Duration) -> Output {
+    let child = Command::new(BIN)
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = child.id();
+    let mut g = Guard(Some(child));
+    let end = Instant::now() + limit;
+    loop {
+        if let Some(_status) = g.0.as_mut().unwrap().try_wait().unwrap() {
+            let out = g.0.take().unwrap().wait_with_output().unwrap();
+            assert_no_children_of(pid);
+            return out;
+        }
+        assert!(Instant::now() < end, "{args:?} did not finish within {limit:?}");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// No process is left whose command line names the launcher's temporary
+/// folder (robots and attackers of launcher `pid`).
+fn assert_no_children_of(pid: u32) {
+    let tag = format!("trustcov-swarm-{pid}-");
+    let end = Instant::now() + Duration::from_secs(5);
+    loop {
+        let left: Vec<String> = std::fs::read_dir("/proc")
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter_map(|e| std::fs::read(e.path().join("cmdline")).ok())
+            .map(|c| String::from_utf8_lossy(&c).replace('\0', " "))
+            .filter(|c| c.contains(&tag))
+            .collect();
+        if left.is_empty() {
+            return;
+        }
+        assert!(Instant::now() < end, "processes left behind: {left:?}");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+fn truth(t_end: f64, dt: Option<f64>) -> trustcov::simulation::RunOutput {
+    let mut s = Scenario::builtin("paper-a").unwrap();
+    s.apply_overrides(&Overrides {
+        t_end: Some(t_end),
+        dt,
+        ..Default::default()
+    })
+    .unwrap();
+    run(&s.prepare().unwrap(), &mut |_, _| {})
+}
+
+/// trajectory.csv rows: (t, robot, x, y, w).
+fn trajectory(dir: &Path) -> Vec<(f64, usize, f64, f64, f64)> {
+    let text = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let mut lines = text.lines();
+    assert!(lines.next().unwrap().starts_with("t,robot,x,y,w"));
+    lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (
+                f[0].parse().unwrap(),
+                f[1].parse().unwrap(),
+                f[2].parse().unwrap(),
+                f[3].parse().unwrap(),
+                f[4].parse().unwrap(),
+            )
+        })
+        .collect()
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+fn assert_equal_to_truth(dir: &Path, t_end: f64) {
+    let got = trajectory(dir);
+    let want = truth(t_end, None).trajectory;
+    assert_eq!(got.len(), want.len());
+    let mut worst = 0.0f64;
+    for (g, w) in got.iter().zip(&want) {
+        assert_eq!(g.1, w.robot);
+        assert!((g.0 - w.t).abs() < 1e-12);
+        worst = worst
+            .max((g.2 - w.x).abs())
+            .max((g.3 - w.y).abs())
+            .max((g.4 - w.w).abs());
+    }
+    assert!(worst < 1e-9, "max deviation {worst}");
+}
+
+fn out_dir(name: &str) -> (tempfile::TempDir, PathBuf) {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join(name);
+    (d, p)
+}
+
+/// 10 robot processes, sync, 500 steps: every recorded step equals
+/// `trustcov::simulation::run` with t_end = 5 to 1e-9.
+#[test]
+fn ten_processes_in_sync_equal_the_simulator() {
+    let (_d, out) = out_dir("sync");
+    let o = run_bin(
+        &["run", "paper-a", "--t-end", "5", "--out", out.to_str().unwrap(), "--timeout", "50"],
+        Duration::from_secs(60),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_equal_to_truth(&out, 5.0);
+    let s = summary(&out);
+    assert_eq!(s["steps"], 500);
+    assert_eq!(s["swarm"]["uncertified_cells"], 0);
+    assert_eq!(s["swarm"]["rejected_bad_signature"], 0);
+    // No stale temporary folder next to the run folder.
+    let siblings: Vec<_> = std::fs::read_dir(out.parent().unwrap()).unwrap().collect();
+    assert_eq!(siblings.len(), 1);
+}
+
+/// One of 10 robots is SIGKILLed at t = 20 s (step 200 at dt = 0.1): the
+/// other 9 notice (liveliness), drop it and re-partition Q: their own cells'
+/// areas sum to |Q| = 100 at the end.
+#[test]
+fn a_crashed_robot_is_dropped_and_its_area_covered() {
+    let (_d, out) = out_dir("crash");
+    let o = run_bin(
+        &[
+            "run", "paper-a", "--dt", "0.1", "--t-end", "30", "--crash", "3@20", "--out",
+            out.to_str().unwrap(), "--timeout", "50",
+        ],
+        Duration::from_secs(60),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = summary(&out);
+    assert_eq!(s["steps"], 300);
+    let robots = s["swarm"]["robots"].as_array().unwrap();
+    assert_eq!(robots[3]["crashed"], true);
+    let area: f64 = robots
+        .iter()
+        .filter(|r| r["crashed"] == false)
+        .map(|r| r["cell_area"].as_f64().unwrap())
+        .sum();
+    assert!((area - 100.0).abs() < 1e-9, "the 9 robots' cells cover {area}");
+    let final_area: f64 = s["final_state"]["area"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a.as_f64().unwrap())
+        .sum();
+    assert!((final_area - 100.0).abs() < 1e-9);
+    assert_eq!(s["final_state"]["area"][3], 0.0);
+}
+
+/// A forger (a key not in the team file) and a replayer publish on the
+/// team's keys during a run: none of their messages is accepted (the run
+/// still equals the simulator) and the counters say how many were rejected.
+#[test]
+fn forged_and_replayed_messages_are_rejected_by_every_robot() {
+    let (_d, out) = out_dir("attack");
+    let o = run_bin(
+        &[
+            "run", "paper-a", "--t-end", "2", "--attack", "forge", "--attack", "replay", "--out",
+            out.to_str().unwrap(), "--timeout", "50",
+        ],
+        Duration::from_secs(60),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_equal_to_truth(&out, 2.0);
+    let s = summary(&out);
+    let sw = &s["swarm"];
+    let n = 10u64;
+    let steps = 200u64;
+    assert!(sw["rejected_bad_signature"].as_u64().unwrap() > 0);
+    assert!(sw["rejected_unknown_sender"].as_u64().unwrap() > 0);
+    assert!(sw["rejected_replay"].as_u64().unwrap() > 0);
+    // Each robot accepts at most the honest messages: n (steps + 1) states
+    // (its own included) and one reading per other robot per step.
+    for r in sw["robots"].as_array().unwrap() {
+        let accepted = r["accepted"].as_u64().unwrap();
+        assert!(accepted <= n * (steps + 1) + (n - 1) * steps, "{r}");
+        assert!(r["rejected_bad_signature"].as_u64().unwrap() > 0, "{r}");
+        assert!(r["rejected_replay"].as_u64().unwrap() > 0, "{r}");
+    }
+}
+
+fn keygen(dir: &Path, n: usize) {
+    let o = run_bin(
+        &["keygen", "--team", "t", "--n", &n.to_string(), "--dir", dir.to_str().unwrap()],
+        Duration::from_secs(10),
+    );
+    assert!(o.status.success());
+}
+
+fn robot_args<'a>(key: &'a str, team: &'a str, id: &'a str, endpoint: &'a str) -> Vec<&'a str> {
+    vec![
+        "robot", "--scenario", "paper-a", "--id", id, "--key", key, "--team", team, "--endpoint",
+        endpoint, "--startup-timeout", "1",
+    ]
+}
+
+fn assert_bad_input(o: &Output, needle: &str) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(needle), "`{needle}` not in: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// Bad input: a clear error, exit 2, nothing left running.
+#[test]
+fn bad_input_exits_2_and_leaves_nothing_running() {
+    let d = tempfile::tempdir().unwrap();
+    let keys = d.path().join("keys");
+    let other = d.path().join("other");
+    keygen(&keys, 10, );
+    keygen(&other, 10);
+    let team = keys.join("team.toml");
+    let team_s = team.to_str().unwrap();
+    let key0 = keys.join("robot-0.key");
+    let key0_s = key0.to_str().unwrap();
+    let ep = "tcp/127.0.0.1:9";
+    let limit = Duration::from_secs(20);
+
+    let missing = keys.join("nope.key");
+    let o = run_bin(&robot_args(missing.to_str().unwrap(), team_s, "0", ep), limit);
+    assert_bad_input(&o, "nope.key");
+
+    std::fs::write(d.path().join("garbage.key"), "not a key\n").unwrap();
+    let o = run_bin(&robot_args(d.path().join("garbage.key").to_str().unwrap(), team_s, "0", ep), limit);
+    assert_bad_input(&o, "64 hex digits");
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("not a key"), "the key's content was printed");
+
+    let foreign = other.join("robot-0.key");
+    let o = run_bin(&robot_args(foreign.to_str().unwrap(), team_s, "0", ep), limit);
+    assert_bad_input(&o, "does not list");
+
+    let o = run_bin(&robot_args(key0_s, team_s, "10", ep), limit);
+    assert_bad_input(&o, "out of range");
+
+    let o = run_bin(&robot_args(key0_s, team_s, "0", "tcp/10.1.2.3:7447"), limit);
+    assert_bad_input(&o, "not a loopback address");
+    let o = run_bin(&robot_args(key0_s, team_s, "0", "udp/127.0.0.1:7447"), limit);
+    assert_bad_input(&o, "tcp/HOST:PORT");
+
+    let o = run_bin(&robot_args(key0_s, d.path().join("none.toml").to_str().unwrap(), "0", ep), limit);
+    assert_bad_input(&o, "none.toml");
+
+    // The launcher: a port in use, a remote host, a bad crash id.
+    let busy = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = busy.local_addr().unwrap().port().to_string();
+    let out = d.path().join("run");
+    let out_s = out.to_str().unwrap();
+    let o = run_bin(&["run", "paper-a", "--t-end", "0.1", "--port", &port, "--out", out_s], limit);
+    assert_bad_input(&o, "in use");
+    let o = run_bin(&["run", "paper-a", "--t-end", "0.1", "--host", "192.0.2.1", "--out", out_s], limit);
+    assert_bad_input(&o, "not a loopback address");
+    let o = run_bin(&["run", "paper-a", "--t-end", "0.1", "--crash", "12@1", "--out", out_s], limit);
+    assert_bad_input(&o, "out of range");
+    let o = run_bin(&["run", "paper-a", "--t-end", "0.1", "--keys", other.to_str().unwrap(), "--out", out_s, "--crash", "x"], limit);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!out.exists(), "a run folder was written after bad input");
+    drop(busy);
+}
