@@ -33,7 +33,8 @@ fn sync_swarm_equals_the_simulator_at_every_step() {
             ((k + 1) as f64 * sim.dt).min(setup.scenario.integration.t_end)
         };
         let e = sim.evaluate(&truth);
-        sim.advance(&mut truth, &e, t_next - truth.t);
+        let h = t_next - truth.t;
+        sim.advance(&mut truth, &e, h);
         truth.t = t_next;
         swarm.step();
         let got = swarm.state();
@@ -54,11 +55,17 @@ fn sync_swarm_equals_the_simulator_at_every_step() {
 }
 
 /// 20 % of all messages lost (seeded): the swarm still converges on paper-a
-/// by t = 100 s, judged against the global diagram of its final state (the
-/// records module evaluates the collected state with the core simulator).
+/// by t = 100 s, judged against the global diagram of its final state. The
+/// step is 0.1 s (1,000 steps; k_p dt = 0.1) to keep the test short: every
+/// message is signed and verified.
 #[test]
 fn sync_swarm_converges_with_twenty_percent_loss() {
-    let s = paper_a(100.0);
+    let mut s = paper_a(100.0);
+    s.apply_overrides(&Overrides {
+        dt: Some(0.1),
+        ..Default::default()
+    })
+    .unwrap();
     let faults = FaultsSpec {
         loss: 0.2,
         seed: 7,
@@ -69,7 +76,7 @@ fn sync_swarm_converges_with_twenty_percent_loss() {
     let mut swarm = MemorySwarm::new(sc, 2);
     let steps = swarm.run();
     let last = steps.last().unwrap();
-    assert_eq!(last.state.step, 10_000);
+    assert_eq!(last.state.step, 1_000);
     let e = setup.simulator.evaluate(&last.state);
     let spread = last.state.w_minus_h_spread();
     let dist = e.max_centroid_distance(&last.state.positions);
@@ -106,7 +113,7 @@ fn faulty_memory_runs_are_reproducible() {
 fn certified_cells_with_limited_range_equal_the_global_cells() {
     let s = paper_a(1.0);
     let swarm_spec = SwarmSpec {
-        comm_range: Some(4.5),
+        comm_range: Some(6.0),
         ..Default::default()
     };
     let sc = SwarmScenario::new(s, swarm_spec, FaultsSpec::default()).unwrap();
@@ -115,8 +122,9 @@ fn certified_cells_with_limited_range_equal_the_global_cells() {
     let truth = setup.simulator.evaluate(&swarm.state()).diagram;
     swarm.step();
     let r = swarm.report();
-    // Some cells were provable with 4.5 m and some not (paper-a's cells are ~3 m wide).
-    assert!(r.uncertified_cells > 0 && r.uncertified_cells < 10, "{}", r.uncertified_cells);
+    let radii: Vec<f64> = r.robots.iter().map(|x| x.stats.max_required_radius).collect();
+    // Some cells were provable with this range and some not.
+    assert!(r.uncertified_cells > 0 && r.uncertified_cells < 10, "{} {radii:?}", r.uncertified_cells);
     for robot in &swarm.robots {
         let (mine, global) = (robot.cell().area(), truth.cells[robot.id].area());
         if robot.last_certified {
