@@ -5,7 +5,7 @@
 //!   claiming to be each robot (bad signature), and as a robot id outside
 //!   the team (unknown sender);
 //! - `replay`: re-publishes every state and reading it overhears, unchanged,
-//!   a moment later (valid signatures, old sequence numbers).
+//!   once, a moment later (valid signatures, old sequence numbers).
 //!
 //! It runs until it is killed, writing how many messages it sent to its
 //! report file after every batch.
@@ -84,10 +84,16 @@ pub fn attack(mode: &str, team: &str, n: usize, endpoint: &str, report: Option<P
                 })
                 .wait()
                 .map_err(err)?;
+            // Each overheard message is replayed once (the attacker hears its
+            // own replays too).
+            let mut replayed = std::collections::HashSet::new();
             loop {
                 let Ok((key, bytes, at)) = rx.recv() else {
                     return Ok(());
                 };
+                if !replayed.insert(bytes.clone()) {
+                    continue;
+                }
                 let due = at + Duration::from_millis(30);
                 std::thread::sleep(due.saturating_duration_since(Instant::now()));
                 session.put(key, bytes).wait().map_err(err)?;

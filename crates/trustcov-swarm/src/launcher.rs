@@ -287,7 +287,9 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
     let mut exited = vec![false; n];
     let mut failure = None;
     loop {
-        while let Ok(m) = rx.recv_timeout(Duration::from_millis(5)) {
+        // Read for at most 50 ms (attackers may flood), then check the children.
+        let slice = Instant::now() + Duration::from_millis(50);
+        while let Ok(m) = rx.recv_timeout(slice.saturating_duration_since(Instant::now())) {
             if let Ok(e) = verifier.check(&m) {
                 if let Body::State {
                     step,
@@ -310,6 +312,9 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
                         }
                     }
                 }
+            }
+            if Instant::now() >= slice {
+                break;
             }
         }
         for i in 0..n {
@@ -340,8 +345,12 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
             )));
         }
     }
-    // The last few messages.
-    while let Ok(m) = rx.recv_timeout(Duration::from_millis(100)) {
+    // The last few messages (bounded: attackers may still be sending).
+    let tail = Instant::now() + Duration::from_millis(300);
+    while let Ok(m) = rx.recv_timeout(tail.saturating_duration_since(Instant::now()).max(Duration::from_millis(1))) {
+        if Instant::now() >= tail {
+            break;
+        }
         if let Ok(e) = verifier.check(&m) {
             if let Body::State { step, t, position, weight } = e.body {
                 if (step as usize) <= total {

@@ -166,14 +166,14 @@ fn a_crashed_robot_is_dropped_and_its_area_covered() {
         .map(|r| r["cell_area"].as_f64().unwrap())
         .sum();
     assert!((area - 100.0).abs() < 1e-9, "the 9 robots' cells cover {area}");
-    let final_area: f64 = s["final_state"]["area"]
+    let final_area: f64 = s["final"]["area"]
         .as_array()
         .unwrap()
         .iter()
         .map(|a| a.as_f64().unwrap())
         .sum();
     assert!((final_area - 100.0).abs() < 1e-9);
-    assert_eq!(s["final_state"]["area"][3], 0.0);
+    assert_eq!(s["final"]["area"][3], 0.0);
 }
 
 /// A forger (a key not in the team file) and a replayer publish on the
