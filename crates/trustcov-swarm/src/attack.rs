@@ -30,7 +30,13 @@ pub struct AttackReport {
 }
 
 /// Runs an attacker until killed.
-pub fn attack(mode: &str, team: &str, n: usize, endpoint: &str, report: Option<PathBuf>) -> Result<(), SwarmError> {
+pub fn attack(
+    mode: &str,
+    team: &str,
+    n: usize,
+    endpoint: &str,
+    report: Option<PathBuf>,
+) -> Result<(), SwarmError> {
     check_endpoint(endpoint, false)?;
     let session = open(config("client", &[], &[endpoint.to_string()])?)?;
     let err = |e: zenoh::Error| SwarmError::Runtime(format!("zenoh: {e}"));
@@ -52,7 +58,10 @@ pub fn attack(mode: &str, team: &str, n: usize, endpoint: &str, report: Option<P
             let mut sealers: Vec<(usize, Sealer)> = (0..=n)
                 .map(|i| {
                     let claimed = if i == n { n + 7 } else { i };
-                    (claimed, Sealer::new(team, claimed as u32, key.clone(), u64::MAX / 2))
+                    (
+                        claimed,
+                        Sealer::new(team, claimed as u32, key.clone(), u64::MAX / 2),
+                    )
                 })
                 .collect();
             loop {
@@ -103,6 +112,8 @@ pub fn attack(mode: &str, team: &str, n: usize, endpoint: &str, report: Option<P
                 }
             }
         }
-        other => Err(crate::input(format!("--mode {other}: expected forge or replay"))),
+        other => Err(crate::input(format!(
+            "--mode {other}: expected forge or replay"
+        ))),
     }
 }

@@ -169,8 +169,8 @@ impl SwarmScenario {
             None => FaultsSpec::default(),
         };
         let core_text = blank_tables(text, &["swarm", "faults"]);
-        let scenario = Scenario::from_toml_str(&core_text, origin, base)
-            .map_err(|e| input(e.to_string()))?;
+        let scenario =
+            Scenario::from_toml_str(&core_text, origin, base).map_err(|e| input(e.to_string()))?;
         let s = SwarmScenario::new(scenario, swarm, faults)?;
         Ok(s)
     }
@@ -181,22 +181,32 @@ impl SwarmScenario {
         swarm: SwarmSpec,
         faults: FaultsSpec,
     ) -> Result<SwarmScenario, SwarmError> {
-        crate::keys::validate_team_name(&swarm.team).map_err(|e| input(format!("[swarm] team: {e}")))?;
+        crate::keys::validate_team_name(&swarm.team)
+            .map_err(|e| input(format!("[swarm] team: {e}")))?;
         if let Some(r) = swarm.comm_range {
             if !(r > 0.0) {
                 return Err(input(format!("[swarm] comm_range = {r}: must be positive")));
             }
         }
         if !(swarm.rate > 0.0 && swarm.rate.is_finite()) {
-            return Err(input(format!("[swarm] rate = {}: must be positive", swarm.rate)));
+            return Err(input(format!(
+                "[swarm] rate = {}: must be positive",
+                swarm.rate
+            )));
         }
         if swarm.round_timeout_ms == 0 {
             return Err(input("[swarm] round_timeout_ms must be positive"));
         }
         if !(0.0..1.0).contains(&faults.loss) {
-            return Err(input(format!("[faults] loss = {}: must be in [0, 1)", faults.loss)));
+            return Err(input(format!(
+                "[faults] loss = {}: must be in [0, 1)",
+                faults.loss
+            )));
         }
-        for (name, v) in [("delay_ms", faults.delay_ms), ("jitter_ms", faults.jitter_ms)] {
+        for (name, v) in [
+            ("delay_ms", faults.delay_ms),
+            ("jitter_ms", faults.jitter_ms),
+        ] {
             if !(v >= 0.0 && v.is_finite()) {
                 return Err(input(format!("[faults] {name} = {v}: must be >= 0")));
             }
@@ -294,8 +304,12 @@ mod tests {
         let bad = format!("{base}\n[faults]\n[[faults.crash]]\nrobot = 10\nt = 1.0\n");
         assert!(SwarmScenario::from_toml_str(&bad, "x", None).is_err());
         // The core still names the right line after the tables.
-        let bad = format!("[swarm]\nmode = \"sync\"\n{}", base.replace("k_p = 1.0", "k_p = -1.0"));
-        let e = SwarmScenario::from_toml_str(&bad, "x", None).unwrap_err().to_string();
+        let bad = base
+            .replace("[control]", "[swarm]\nmode = \"sync\"\n\n[control]")
+            .replace("k_p = 1.0", "k_p = -1.0");
+        let e = SwarmScenario::from_toml_str(&bad, "x", None)
+            .unwrap_err()
+            .to_string();
         let line = text_line(&bad, "k_p = -1.0");
         assert!(e.contains(&format!("line {line}")), "{e}");
     }

@@ -71,7 +71,8 @@ impl Team {
             .map_err(|e| input(format!("team file {}: {e}", path.display())))?;
         let f: TeamFile = toml::from_str(&text)
             .map_err(|e| input(format!("team file {}: {e}", path.display())))?;
-        validate_team_name(&f.team).map_err(|e| input(format!("team file {}: {e}", path.display())))?;
+        validate_team_name(&f.team)
+            .map_err(|e| input(format!("team file {}: {e}", path.display())))?;
         let members = f
             .public_keys
             .iter()
@@ -196,6 +197,9 @@ mod tests {
             let k = load_key(&key_path(dir.path(), i)).unwrap();
             assert_eq!(k.verifying_key(), t.members[i]);
         }
-        assert!(matches!(keygen("bad name", 1, dir.path(), None), Err(SwarmError::Input(_))));
+        assert!(matches!(
+            keygen("bad name", 1, dir.path(), None),
+            Err(SwarmError::Input(_))
+        ));
     }
 }

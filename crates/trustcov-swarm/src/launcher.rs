@@ -146,8 +146,14 @@ fn scenario_text(s: &SwarmScenario) -> Result<String, SwarmError> {
     let ser = |e: toml::ser::Error| SwarmError::Runtime(e.to_string());
     let mut text = s.setup.scenario.to_toml();
     let mut t = toml::Table::new();
-    t.insert("swarm".into(), toml::Value::try_from(&s.swarm).map_err(ser)?);
-    t.insert("faults".into(), toml::Value::try_from(&s.faults).map_err(ser)?);
+    t.insert(
+        "swarm".into(),
+        toml::Value::try_from(&s.swarm).map_err(ser)?,
+    );
+    t.insert(
+        "faults".into(),
+        toml::Value::try_from(&s.faults).map_err(ser)?,
+    );
     text.push('\n');
     text.push_str(&toml::to_string(&t).map_err(ser)?);
     Ok(text)
@@ -183,10 +189,16 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         sc = SwarmScenario::new(s, swarm, faults)?;
     }
     if o.faults_restart(&sc) {
-        return Err(input("[faults] crash restart_after: restarting a crashed robot is not supported yet"));
+        return Err(input(
+            "[faults] crash restart_after: restarting a crashed robot is not supported yet",
+        ));
     }
     let n = sc.setup.initial.len();
-    let endpoint_host = if o.host.contains(':') { format!("[{}]", o.host) } else { o.host.clone() };
+    let endpoint_host = if o.host.contains(':') {
+        format!("[{}]", o.host)
+    } else {
+        o.host.clone()
+    };
     check_endpoint(&format!("tcp/{endpoint_host}:{}", o.port), o.allow_remote)?;
     for a in &o.attackers {
         if a != "forge" && a != "replay" {
@@ -198,7 +210,8 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         std::process::id(),
         crate::node::first_seq()
     )));
-    std::fs::create_dir_all(&tmp.0).map_err(|e| SwarmError::Runtime(format!("{}: {e}", tmp.0.display())))?;
+    std::fs::create_dir_all(&tmp.0)
+        .map_err(|e| SwarmError::Runtime(format!("{}: {e}", tmp.0.display())))?;
     let keys_dir = match &o.keys {
         Some(d) => d.clone(),
         None => {
@@ -300,7 +313,8 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
                 {
                     let i = e.sender as usize;
                     if (step as usize) <= total {
-                        states[i][step as usize] = Some((t, Vec2::new(position[0], position[1]), weight));
+                        states[i][step as usize] =
+                            Some((t, Vec2::new(position[0], position[1]), weight));
                     }
                     for c in &sc.faults.crash {
                         let crash_step = (c.t / dt).round() as u64;
@@ -335,7 +349,9 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         }
         if STOP.load(Ordering::SeqCst) {
             drop(children);
-            return Err(SwarmError::Runtime("interrupted: every robot process was stopped; no run folder written".into()));
+            return Err(SwarmError::Runtime(
+                "interrupted: every robot process was stopped; no run folder written".into(),
+            ));
         }
         if Instant::now() >= deadline {
             drop(children);
@@ -347,14 +363,24 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
     }
     // The last few messages (bounded: attackers may still be sending).
     let tail = Instant::now() + Duration::from_millis(300);
-    while let Ok(m) = rx.recv_timeout(tail.saturating_duration_since(Instant::now()).max(Duration::from_millis(1))) {
+    while let Ok(m) = rx.recv_timeout(
+        tail.saturating_duration_since(Instant::now())
+            .max(Duration::from_millis(1)),
+    ) {
         if Instant::now() >= tail {
             break;
         }
         if let Ok(e) = verifier.check(&m) {
-            if let Body::State { step, t, position, weight } = e.body {
+            if let Body::State {
+                step,
+                t,
+                position,
+                weight,
+            } = e.body
+            {
                 if (step as usize) <= total {
-                    states[e.sender as usize][step as usize] = Some((t, Vec2::new(position[0], position[1]), weight));
+                    states[e.sender as usize][step as usize] =
+                        Some((t, Vec2::new(position[0], position[1]), weight));
                 }
             }
         }
@@ -409,7 +435,9 @@ pub fn assemble(sc: &SwarmScenario, states: &[Vec<Option<(f64, Vec2, f64)>>]) ->
         .iter()
         .map(|s| s.iter().rposition(|x| x.is_some()))
         .collect();
-    let mut current: Vec<(Vec2, f64)> = (0..n).map(|i| (init.positions[i], init.weights[i])).collect();
+    let mut current: Vec<(Vec2, f64)> = (0..n)
+        .map(|i| (init.positions[i], init.weights[i]))
+        .collect();
     let mut out = Vec::with_capacity(total + 1);
     for k in 0..=total {
         let mut t = k as f64 * sc.setup.simulator.dt;
@@ -427,7 +455,9 @@ pub fn assemble(sc: &SwarmScenario, states: &[Vec<Option<(f64, Vec2, f64)>>]) ->
                 weights: current.iter().map(|c| c.1).collect(),
                 health: init.health.clone(),
             },
-            alive: (0..n).map(|i| last_published[i].is_some_and(|l| l >= k)).collect(),
+            alive: (0..n)
+                .map(|i| last_published[i].is_some_and(|l| l >= k))
+                .collect(),
         });
     }
     out

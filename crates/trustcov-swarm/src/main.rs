@@ -17,7 +17,11 @@ use trustcov_swarm::node::{self, NodeOptions};
 use trustcov_swarm::SwarmError;
 
 #[derive(Parser)]
-#[command(name = "trustcov-swarm", version, about = "Run the adaptive-trust coverage controller as a real swarm: one process per robot over Zenoh (loopback), signed messages, injected faults")]
+#[command(
+    name = "trustcov-swarm",
+    version,
+    about = "Run the adaptive-trust coverage controller as a real swarm: one process per robot over Zenoh (loopback), signed messages, injected faults"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Cmd,
@@ -197,9 +201,14 @@ fn main() {
             }
             Ok(())
         })(),
-        Cmd::Keygen { team, n, dir } => trustcov_swarm::keys::keygen(&team, n, &dir, None).map(|_| {
-            println!("wrote {n} keys and {}", trustcov_swarm::keys::team_path(&dir).display())
-        }),
+        Cmd::Keygen { team, n, dir } => {
+            trustcov_swarm::keys::keygen(&team, n, &dir, None).map(|_| {
+                println!(
+                    "wrote {n} keys and {}",
+                    trustcov_swarm::keys::team_path(&dir).display()
+                )
+            })
+        }
         Cmd::Attack {
             mode,
             team_name,

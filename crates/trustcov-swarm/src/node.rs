@@ -126,9 +126,15 @@ pub fn run(p: Prepared) -> Result<NodeReport, SwarmError> {
     let id = o.id;
     let n = p.scenario.setup.initial.len();
     let mode = o.mode.unwrap_or(p.scenario.swarm.mode);
-    let mut transport = ZenohTransport::connect(&p.team.name, id as u32, &o.endpoint, &p.scenario.faults)?;
+    let mut transport =
+        ZenohTransport::connect(&p.team.name, id as u32, &o.endpoint, &p.scenario.faults)?;
     let sealer = Sealer::new(&p.team.name, id as u32, p.key.clone(), first_seq());
-    let mut robot = Robot::new(id, p.scenario.clone(), sealer, Verifier::new(p.team.clone()));
+    let mut robot = Robot::new(
+        id,
+        p.scenario.clone(),
+        sealer,
+        Verifier::new(p.team.clone()),
+    );
 
     // Wait for the whole team's liveliness tokens.
     let mut alive = vec![false; n];
@@ -159,11 +165,15 @@ pub fn run(p: Prepared) -> Result<NodeReport, SwarmError> {
             while !robot.finished() {
                 let m = robot.state_message();
                 transport.publish_state(m);
-                wait_for(&mut robot, &mut transport, round, |r| r.missing_states().is_empty());
+                wait_for(&mut robot, &mut transport, round, |r| {
+                    r.missing_states().is_empty()
+                });
                 for (to, m) in robot.build_cell(false) {
                     transport.publish_reading(to, m);
                 }
-                wait_for(&mut robot, &mut transport, round, |r| r.missing_readings().is_empty());
+                wait_for(&mut robot, &mut transport, round, |r| {
+                    r.missing_readings().is_empty()
+                });
                 robot.finish_step(true);
             }
         }
@@ -190,7 +200,11 @@ pub fn run(p: Prepared) -> Result<NodeReport, SwarmError> {
     let m = robot.state_message();
     transport.publish_state(m);
     transport.flush_all(Duration::from_secs(2));
-    pump(&mut robot, &mut transport, Some(Instant::now() + Duration::from_millis(300)));
+    pump(
+        &mut robot,
+        &mut transport,
+        Some(Instant::now() + Duration::from_millis(300)),
+    );
     let report = NodeReport {
         robot: id,
         counts: robot.verifier.counts,

@@ -26,14 +26,16 @@ pub enum Body {
     },
     /// Robot `id`'s reading for robot `to` at `step`: `gamma_id` at the
     /// midpoint of their shared edge (point law, eq. 14) or integrated along
-    /// it (boundary law, eq. 9); `None` when `id`'s cell has no edge with `to`.
+    /// it (boundary law, eq. 9), with the edge `[x0, y0, x1, y1]` as `id`
+    /// computed it; `None` when `id`'s cell has no edge with `to`.
     Reading {
         /// The step index k.
         step: u64,
         /// The neighbor the reading is for.
         to: u32,
-        /// The reading, or `None` for no shared edge.
-        value: Option<f64>,
+        /// The reading and the edge it was taken on, or `None` for no
+        /// shared edge.
+        value: Option<(f64, [f64; 4])>,
     },
 }
 
@@ -273,13 +275,22 @@ mod tests {
         assert_eq!(v.check(&m), Err(Rejection::Replay));
         // Robot 2's key claiming to be robot 1.
         let mut liar = Sealer::new("t", 1, keys[2].clone(), 100);
-        assert_eq!(v.check(&liar.seal(body.clone())), Err(Rejection::BadSignature));
+        assert_eq!(
+            v.check(&liar.seal(body.clone())),
+            Err(Rejection::BadSignature)
+        );
         // A sender id past the team.
         let mut stranger = Sealer::new("t", 9, keys[0].clone(), 0);
-        assert_eq!(v.check(&stranger.seal(body.clone())), Err(Rejection::UnknownSender));
+        assert_eq!(
+            v.check(&stranger.seal(body.clone())),
+            Err(Rejection::UnknownSender)
+        );
         // Another team's signature does not verify here.
         let mut other = Sealer::new("u", 1, keys[1].clone(), 50);
-        assert_eq!(v.check(&other.seal(body.clone())), Err(Rejection::BadSignature));
+        assert_eq!(
+            v.check(&other.seal(body.clone())),
+            Err(Rejection::BadSignature)
+        );
         // A flipped bit anywhere breaks the signature or the decoding.
         let mut bad = s.seal(body);
         let k = bad.len() / 2;

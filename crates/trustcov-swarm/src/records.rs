@@ -286,7 +286,11 @@ fn unreachable_metrics(s: Snapshot, w: f64) -> (Snapshot, SummaryMetrics) {
 
 /// Writes the run folder `dest` atomically: the core's three records, with
 /// the `swarm` object added to `summary.json`.
-pub fn write_run_folder(dest: &Path, out: &RunOutput, report: &SwarmReport) -> Result<(), OutputError> {
+pub fn write_run_folder(
+    dest: &Path,
+    out: &RunOutput,
+    report: &SwarmReport,
+) -> Result<(), OutputError> {
     trustcov::simulation::output::write_folder_atomically(dest, |dir| {
         let mut summary = serde_json::to_value(&out.summary)
             .map_err(|e| OutputError::new(&dir.join("summary.json"), e))?;

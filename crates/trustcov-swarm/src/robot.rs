@@ -70,7 +70,7 @@ pub struct Robot {
     pub heard: Vec<Vec<HeardState>>,
     /// Robots declared gone (silent past the timeout, or liveliness lost).
     pub gone: Vec<bool>,
-    readings: Vec<Option<(u64, Option<f64>)>>,
+    readings: Vec<Option<(u64, Option<Reading>)>>,
     cell: PowerCell,
     /// The counters.
     pub stats: RobotStats,
@@ -83,23 +83,63 @@ pub struct Robot {
 /// How many past states of each robot are kept.
 const HISTORY: usize = 8;
 
+/// A neighbor's reading and the shared edge as the neighbor computed it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Reading {
+    value: f64,
+    start: Vec2,
+    end: Vec2,
+}
+
+/// The neighbors' readings, moved to this robot's points: `robot_update`
+/// compares `gamma_i(q)` with `reading(j, q)`, and this returns
+/// `gamma_j(q_j) + gamma_i(q) - gamma_i(q_j)`, so the comparison is
+/// `gamma_i(q_j) - gamma_j(q_j)`: both readings at the neighbor's point
+/// `q_j`. In sync mode `q_j = q` up to round-off; in async mode or with
+/// stale states the two robots' edges differ, and comparing readings taken
+/// at different points would bias the consensus (with the quadratic sensor
+/// the difference grows with the squared distance between the points).
 struct HeardReadings<'a> {
-    values: &'a [Option<(u64, Option<f64>)>],
+    values: &'a [Option<(u64, Option<Reading>)>],
+    own: &'a SensorContext,
+    sensor: &'a dyn trustcov::model::SensorModel,
+}
+
+impl HeardReadings<'_> {
+    fn get(&self, j: usize) -> Option<Reading> {
+        self.values[j].and_then(|(_, v)| v)
+    }
 }
 
 impl Neighbourhood for HeardReadings<'_> {
-    fn reading(&self, j: usize, _q: Vec2) -> f64 {
-        self.values[j].and_then(|(_, v)| v).unwrap_or(f64::NAN)
+    fn reading(&self, j: usize, q: Vec2) -> f64 {
+        let Some(r) = self.get(j) else {
+            return f64::NAN;
+        };
+        let qj = r.start.lerp(r.end, 0.5);
+        if qj == q {
+            return r.value;
+        }
+        r.value + self.sensor.reading(self.own, q) - self.sensor.reading(self.own, qj)
     }
-    fn edge_integral(&self, j: usize, _a: Vec2, _b: Vec2) -> f64 {
-        self.reading(j, Vec2::ZERO)
+    fn edge_integral(&self, j: usize, a: Vec2, b: Vec2) -> f64 {
+        let Some(r) = self.get(j) else {
+            return f64::NAN;
+        };
+        r.value + self.sensor.edge_integral(self.own, a, b)
+            - self.sensor.edge_integral(self.own, r.start, r.end)
     }
 }
 
 impl Robot {
     /// Robot `id` at its initial state, signing with `sealer`, checking with
     /// `verifier`.
-    pub fn new(id: usize, scenario: Arc<SwarmScenario>, sealer: Sealer, verifier: Verifier) -> Self {
+    pub fn new(
+        id: usize,
+        scenario: Arc<SwarmScenario>,
+        sealer: Sealer,
+        verifier: Verifier,
+    ) -> Self {
         let s = &scenario.setup.initial;
         let n = s.len();
         Robot {
@@ -171,10 +211,18 @@ impl Robot {
                 }
             }
             Body::Reading { step, to, value } => {
-                if to as usize != self.id || value.is_some_and(|v| !v.is_finite()) {
+                if to as usize != self.id
+                    || value
+                        .is_some_and(|(v, e)| !v.is_finite() || e.iter().any(|x| !x.is_finite()))
+                {
                     return None;
                 }
                 if self.readings[j].map_or(true, |(s, _)| step >= s) {
+                    let value = value.map(|(value, e)| Reading {
+                        value,
+                        start: Vec2::new(e[0], e[1]),
+                        end: Vec2::new(e[2], e[3]),
+                    });
                     self.readings[j] = Some((step, value));
                 }
             }
@@ -284,9 +332,12 @@ impl Robot {
         heard
             .iter()
             .map(|&(j, _)| {
-                let value = self.cell.neighbors.iter().find(|e| e.site == j).map(|e| match law {
-                    TrustLaw::Boundary => sensor.edge_integral(&ctx, e.start, e.end),
-                    _ => sensor.reading(&ctx, e.midpoint()),
+                let value = self.cell.neighbors.iter().find(|e| e.site == j).map(|e| {
+                    let v = match law {
+                        TrustLaw::Boundary => sensor.edge_integral(&ctx, e.start, e.end),
+                        _ => sensor.reading(&ctx, e.midpoint()),
+                    };
+                    (v, [e.start.x, e.start.y, e.end.x, e.end.y])
                 });
                 let msg = self.sealer.seal(Body::Reading {
                     step,
@@ -315,13 +366,16 @@ impl Robot {
         });
         self.stats.missing_readings += missing;
         let sim = &self.scenario.setup.simulator;
+        let own = self.context();
         let u = robot_update(
-            &self.context(),
+            &own,
             &self.cell,
             sim.density.as_ref(),
             sim.sensor.as_ref(),
             &HeardReadings {
                 values: &self.readings,
+                own: &own,
+                sensor: sim.sensor.as_ref(),
             },
             &sim.control,
             sim.dt,

@@ -35,8 +35,11 @@ pub fn check_endpoint(endpoint: &str, allow_remote: bool) -> Result<(), SwarmErr
     let (host, port) = rest
         .rsplit_once(':')
         .ok_or_else(|| input(format!("endpoint `{endpoint}`: missing :PORT")))?;
-    port.parse::<u16>()
-        .map_err(|_| input(format!("endpoint `{endpoint}`: port `{port}` is not a number in 0-65535")))?;
+    port.parse::<u16>().map_err(|_| {
+        input(format!(
+            "endpoint `{endpoint}`: port `{port}` is not a number in 0-65535"
+        ))
+    })?;
     let host = host.trim_start_matches('[').trim_end_matches(']');
     let loopback = host == "localhost"
         || host
@@ -52,7 +55,11 @@ pub fn check_endpoint(endpoint: &str, allow_remote: bool) -> Result<(), SwarmErr
 
 /// A Zenoh configuration: `mode` ("router", "peer" or "client"), listening
 /// on `listen` and connecting to `connect`, with every kind of scouting off.
-pub fn config(mode: &str, listen: &[String], connect: &[String]) -> Result<zenoh::Config, SwarmError> {
+pub fn config(
+    mode: &str,
+    listen: &[String],
+    connect: &[String],
+) -> Result<zenoh::Config, SwarmError> {
     let mut c = zenoh::Config::default();
     let set = |c: &mut zenoh::Config, k: &str, v: String| {
         c.insert_json5(k, &v)
@@ -61,8 +68,16 @@ pub fn config(mode: &str, listen: &[String], connect: &[String]) -> Result<zenoh
     set(&mut c, "mode", format!("\"{mode}\""))?;
     set(&mut c, "scouting/multicast/enabled", "false".into())?;
     set(&mut c, "scouting/gossip/enabled", "false".into())?;
-    set(&mut c, "listen/endpoints", serde_json::to_string(listen).unwrap_or_default())?;
-    set(&mut c, "connect/endpoints", serde_json::to_string(connect).unwrap_or_default())?;
+    set(
+        &mut c,
+        "listen/endpoints",
+        serde_json::to_string(listen).unwrap_or_default(),
+    )?;
+    set(
+        &mut c,
+        "connect/endpoints",
+        serde_json::to_string(connect).unwrap_or_default(),
+    )?;
     set(&mut c, "metadata", "{ name: \"trustcov-swarm\" }".into()).ok();
     Ok(c)
 }

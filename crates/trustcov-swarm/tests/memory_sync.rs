@@ -50,7 +50,10 @@ fn sync_swarm_equals_the_simulator_at_every_step() {
     let report = swarm.report();
     assert_eq!(report.uncertified_cells, 0);
     assert_eq!(report.missing_readings, 0);
-    assert_eq!(report.total.rejected_bad_signature + report.total.rejected_replay, 0);
+    assert_eq!(
+        report.total.rejected_bad_signature + report.total.rejected_replay,
+        0
+    );
     eprintln!("max deviation over 2000 steps: {worst:e}");
 }
 
@@ -122,13 +125,25 @@ fn certified_cells_with_limited_range_equal_the_global_cells() {
     let truth = setup.simulator.evaluate(&swarm.state()).diagram;
     swarm.step();
     let r = swarm.report();
-    let radii: Vec<f64> = r.robots.iter().map(|x| x.stats.max_required_radius).collect();
+    let radii: Vec<f64> = r
+        .robots
+        .iter()
+        .map(|x| x.stats.max_required_radius)
+        .collect();
     // Some cells were provable with this range and some not.
-    assert!(r.uncertified_cells > 0 && r.uncertified_cells < 10, "{} {radii:?}", r.uncertified_cells);
+    assert!(
+        r.uncertified_cells > 0 && r.uncertified_cells < 10,
+        "{} {radii:?}",
+        r.uncertified_cells
+    );
     for robot in &swarm.robots {
         let (mine, global) = (robot.cell().area(), truth.cells[robot.id].area());
         if robot.last_certified {
-            assert!((mine - global).abs() < 1e-9, "robot {}: {mine} vs {global}", robot.id);
+            assert!(
+                (mine - global).abs() < 1e-9,
+                "robot {}: {mine} vs {global}",
+                robot.id
+            );
         } else {
             assert!(mine >= global - 1e-9);
         }
@@ -142,7 +157,8 @@ fn forged_and_replayed_messages_are_rejected() {
     use trustcov_swarm::keys::generate_team;
     use trustcov_swarm::protocol::{Body, Sealer};
     let make = || {
-        let sc = SwarmScenario::new(paper_a(0.2), SwarmSpec::default(), FaultsSpec::default()).unwrap();
+        let sc =
+            SwarmScenario::new(paper_a(0.2), SwarmSpec::default(), FaultsSpec::default()).unwrap();
         MemorySwarm::new(sc, 1)
     };
     let mut honest = make();

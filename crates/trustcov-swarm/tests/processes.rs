@@ -40,7 +40,10 @@ fn run_bin(args: &[&str], limit: Duration) -> Output {
             assert_no_children_of(pid);
             return out;
         }
-        assert!(Instant::now() < end, "{args:?} did not finish within {limit:?}");
+        assert!(
+            Instant::now() < end,
+            "{args:?} did not finish within {limit:?}"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
 }
@@ -128,7 +131,16 @@ fn out_dir(name: &str) -> (tempfile::TempDir, PathBuf) {
 fn ten_processes_in_sync_equal_the_simulator() {
     let (_d, out) = out_dir("sync");
     let o = run_bin(
-        &["run", "paper-a", "--t-end", "5", "--out", out.to_str().unwrap(), "--timeout", "50"],
+        &[
+            "run",
+            "paper-a",
+            "--t-end",
+            "5",
+            "--out",
+            out.to_str().unwrap(),
+            "--timeout",
+            "50",
+        ],
         Duration::from_secs(60),
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -150,8 +162,18 @@ fn a_crashed_robot_is_dropped_and_its_area_covered() {
     let (_d, out) = out_dir("crash");
     let o = run_bin(
         &[
-            "run", "paper-a", "--dt", "0.1", "--t-end", "30", "--crash", "3@20", "--out",
-            out.to_str().unwrap(), "--timeout", "50",
+            "run",
+            "paper-a",
+            "--dt",
+            "0.1",
+            "--t-end",
+            "30",
+            "--crash",
+            "3@20",
+            "--out",
+            out.to_str().unwrap(),
+            "--timeout",
+            "50",
         ],
         Duration::from_secs(60),
     );
@@ -165,7 +187,10 @@ fn a_crashed_robot_is_dropped_and_its_area_covered() {
         .filter(|r| r["crashed"] == false)
         .map(|r| r["cell_area"].as_f64().unwrap())
         .sum();
-    assert!((area - 100.0).abs() < 1e-9, "the 9 robots' cells cover {area}");
+    assert!(
+        (area - 100.0).abs() < 1e-9,
+        "the 9 robots' cells cover {area}"
+    );
     let final_area: f64 = s["final"]["area"]
         .as_array()
         .unwrap()
@@ -184,8 +209,18 @@ fn forged_and_replayed_messages_are_rejected_by_every_robot() {
     let (_d, out) = out_dir("attack");
     let o = run_bin(
         &[
-            "run", "paper-a", "--t-end", "2", "--attack", "forge", "--attack", "replay", "--out",
-            out.to_str().unwrap(), "--timeout", "50",
+            "run",
+            "paper-a",
+            "--t-end",
+            "2",
+            "--attack",
+            "forge",
+            "--attack",
+            "replay",
+            "--out",
+            out.to_str().unwrap(),
+            "--timeout",
+            "50",
         ],
         Duration::from_secs(60),
     );
@@ -210,7 +245,15 @@ fn forged_and_replayed_messages_are_rejected_by_every_robot() {
 
 fn keygen(dir: &Path, n: usize) {
     let o = run_bin(
-        &["keygen", "--team", "t", "--n", &n.to_string(), "--dir", dir.to_str().unwrap()],
+        &[
+            "keygen",
+            "--team",
+            "t",
+            "--n",
+            &n.to_string(),
+            "--dir",
+            dir.to_str().unwrap(),
+        ],
         Duration::from_secs(10),
     );
     assert!(o.status.success());
@@ -218,8 +261,19 @@ fn keygen(dir: &Path, n: usize) {
 
 fn robot_args<'a>(key: &'a str, team: &'a str, id: &'a str, endpoint: &'a str) -> Vec<&'a str> {
     vec![
-        "robot", "--scenario", "paper-a", "--id", id, "--key", key, "--team", team, "--endpoint",
-        endpoint, "--startup-timeout", "1",
+        "robot",
+        "--scenario",
+        "paper-a",
+        "--id",
+        id,
+        "--key",
+        key,
+        "--team",
+        team,
+        "--endpoint",
+        endpoint,
+        "--startup-timeout",
+        "1",
     ]
 }
 
@@ -236,7 +290,7 @@ fn bad_input_exits_2_and_leaves_nothing_running() {
     let d = tempfile::tempdir().unwrap();
     let keys = d.path().join("keys");
     let other = d.path().join("other");
-    keygen(&keys, 10, );
+    keygen(&keys, 10);
     keygen(&other, 10);
     let team = keys.join("team.toml");
     let team_s = team.to_str().unwrap();
@@ -246,16 +300,33 @@ fn bad_input_exits_2_and_leaves_nothing_running() {
     let limit = Duration::from_secs(20);
 
     let missing = keys.join("nope.key");
-    let o = run_bin(&robot_args(missing.to_str().unwrap(), team_s, "0", ep), limit);
+    let o = run_bin(
+        &robot_args(missing.to_str().unwrap(), team_s, "0", ep),
+        limit,
+    );
     assert_bad_input(&o, "nope.key");
 
     std::fs::write(d.path().join("garbage.key"), "not a key\n").unwrap();
-    let o = run_bin(&robot_args(d.path().join("garbage.key").to_str().unwrap(), team_s, "0", ep), limit);
+    let o = run_bin(
+        &robot_args(
+            d.path().join("garbage.key").to_str().unwrap(),
+            team_s,
+            "0",
+            ep,
+        ),
+        limit,
+    );
     assert_bad_input(&o, "64 hex digits");
-    assert!(!String::from_utf8_lossy(&o.stderr).contains("not a key"), "the key's content was printed");
+    assert!(
+        !String::from_utf8_lossy(&o.stderr).contains("not a key"),
+        "the key's content was printed"
+    );
 
     let foreign = other.join("robot-0.key");
-    let o = run_bin(&robot_args(foreign.to_str().unwrap(), team_s, "0", ep), limit);
+    let o = run_bin(
+        &robot_args(foreign.to_str().unwrap(), team_s, "0", ep),
+        limit,
+    );
     assert_bad_input(&o, "does not list");
 
     let o = run_bin(&robot_args(key0_s, team_s, "10", ep), limit);
@@ -263,10 +334,21 @@ fn bad_input_exits_2_and_leaves_nothing_running() {
 
     let o = run_bin(&robot_args(key0_s, team_s, "0", "tcp/10.1.2.3:7447"), limit);
     assert_bad_input(&o, "not a loopback address");
-    let o = run_bin(&robot_args(key0_s, team_s, "0", "udp/127.0.0.1:7447"), limit);
+    let o = run_bin(
+        &robot_args(key0_s, team_s, "0", "udp/127.0.0.1:7447"),
+        limit,
+    );
     assert_bad_input(&o, "tcp/HOST:PORT");
 
-    let o = run_bin(&robot_args(key0_s, d.path().join("none.toml").to_str().unwrap(), "0", ep), limit);
+    let o = run_bin(
+        &robot_args(
+            key0_s,
+            d.path().join("none.toml").to_str().unwrap(),
+            "0",
+            ep,
+        ),
+        limit,
+    );
     assert_bad_input(&o, "none.toml");
 
     // The launcher: a port in use, a remote host, a bad crash id.
@@ -274,13 +356,49 @@ fn bad_input_exits_2_and_leaves_nothing_running() {
     let port = busy.local_addr().unwrap().port().to_string();
     let out = d.path().join("run");
     let out_s = out.to_str().unwrap();
-    let o = run_bin(&["run", "paper-a", "--t-end", "0.1", "--port", &port, "--out", out_s], limit);
+    let o = run_bin(
+        &[
+            "run", "paper-a", "--t-end", "0.1", "--port", &port, "--out", out_s,
+        ],
+        limit,
+    );
     assert_bad_input(&o, "in use");
-    let o = run_bin(&["run", "paper-a", "--t-end", "0.1", "--host", "192.0.2.1", "--out", out_s], limit);
+    let o = run_bin(
+        &[
+            "run",
+            "paper-a",
+            "--t-end",
+            "0.1",
+            "--host",
+            "192.0.2.1",
+            "--out",
+            out_s,
+        ],
+        limit,
+    );
     assert_bad_input(&o, "not a loopback address");
-    let o = run_bin(&["run", "paper-a", "--t-end", "0.1", "--crash", "12@1", "--out", out_s], limit);
+    let o = run_bin(
+        &[
+            "run", "paper-a", "--t-end", "0.1", "--crash", "12@1", "--out", out_s,
+        ],
+        limit,
+    );
     assert_bad_input(&o, "out of range");
-    let o = run_bin(&["run", "paper-a", "--t-end", "0.1", "--keys", other.to_str().unwrap(), "--out", out_s, "--crash", "x"], limit);
+    let o = run_bin(
+        &[
+            "run",
+            "paper-a",
+            "--t-end",
+            "0.1",
+            "--keys",
+            other.to_str().unwrap(),
+            "--out",
+            out_s,
+            "--crash",
+            "x",
+        ],
+        limit,
+    );
     assert_eq!(o.status.code(), Some(2));
     assert!(!out.exists(), "a run folder was written after bad input");
     drop(busy);
