@@ -184,7 +184,7 @@ impl SwarmScenario {
         crate::keys::validate_team_name(&swarm.team)
             .map_err(|e| input(format!("[swarm] team: {e}")))?;
         if let Some(r) = swarm.comm_range {
-            if !(r > 0.0) {
+            if r.is_nan() || r <= 0.0 {
                 return Err(input(format!("[swarm] comm_range = {r}: must be positive")));
             }
         }
@@ -271,7 +271,7 @@ fn blank_tables(text: &str, names: &[&str]) -> String {
         if t.starts_with('[') {
             let inner = t.trim_start_matches('[').trim_start();
             let head = inner
-                .split(|c: char| c == ']' || c == '.')
+                .split([']', '.'])
                 .next()
                 .unwrap_or("")
                 .trim()

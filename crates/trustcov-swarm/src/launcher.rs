@@ -234,7 +234,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
 
     let port = pick_port(&o.host, o.port)?;
     let endpoint = format!("tcp/{endpoint_host}:{port}");
-    let router = open(config("router", &[endpoint.clone()], &[])?)?;
+    let router = open(config("router", std::slice::from_ref(&endpoint), &[])?)?;
     let (tx, rx) = channel::<Vec<u8>>();
     let _sub = router
         .declare_subscriber(format!("trustcov/{}/robot/*/state", team.name))
@@ -293,7 +293,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
     // Collect the states until every robot process has exited.
     let total = sc.setup.steps as usize;
     let mut verifier = Verifier::new(team.clone());
-    let mut states: Vec<Vec<Option<(f64, Vec2, f64)>>> = vec![vec![None; total + 1]; n];
+    let mut states: Vec<Vec<Option<Published>>> = vec![vec![None; total + 1]; n];
     let mut crashed = vec![false; n];
     let dt = sc.setup.simulator.dt;
     let deadline = Instant::now() + Duration::from_secs_f64(o.timeout);
@@ -331,13 +331,13 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
                 break;
             }
         }
-        for i in 0..n {
-            if exited[i] {
+        for (i, done) in exited.iter_mut().enumerate() {
+            if *done {
                 continue;
             }
             if let Some(c) = children.procs[i].1.as_mut() {
                 if let Ok(Some(status)) = c.try_wait() {
-                    exited[i] = true;
+                    *done = true;
                     if !status.success() && failure.is_none() {
                         failure = Some(format!("robot {i} exited with {status}"));
                     }
@@ -401,7 +401,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         team: team.name.clone(),
         ..SwarmReport::default()
     };
-    for i in 0..n {
+    for (i, &crashed) in crashed.iter().enumerate() {
         let r: Option<NodeReport> = std::fs::read_to_string(tmp.0.join(format!("report-{i}.json")))
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok());
@@ -409,7 +409,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
             robot: i,
             counts: r.as_ref().map(|r| r.counts).unwrap_or_default(),
             stats: r.as_ref().map(|r| r.stats).unwrap_or_default(),
-            crashed: crashed[i],
+            crashed,
         });
     }
     report.total_up();
@@ -424,10 +424,13 @@ impl LaunchOptions {
     }
 }
 
+/// A published state: time, position, weight.
+pub type Published = (f64, Vec2, f64);
+
 /// The collected state of every step: a robot that has not published step
 /// k keeps its last state and counts as alive only if it published a later
 /// one (so a crashed robot is dead from its last published step on).
-pub fn assemble(sc: &SwarmScenario, states: &[Vec<Option<(f64, Vec2, f64)>>]) -> Vec<Collected> {
+pub fn assemble(sc: &SwarmScenario, states: &[Vec<Option<Published>>]) -> Vec<Collected> {
     let n = states.len();
     let total = sc.setup.steps as usize;
     let init = &sc.setup.initial;
@@ -441,9 +444,9 @@ pub fn assemble(sc: &SwarmScenario, states: &[Vec<Option<(f64, Vec2, f64)>>]) ->
     let mut out = Vec::with_capacity(total + 1);
     for k in 0..=total {
         let mut t = k as f64 * sc.setup.simulator.dt;
-        for i in 0..n {
-            if let Some((ti, p, w)) = states[i][k] {
-                current[i] = (p, w);
+        for (cur, published) in current.iter_mut().zip(states) {
+            if let Some((ti, p, w)) = published[k] {
+                *cur = (p, w);
                 t = ti;
             }
         }

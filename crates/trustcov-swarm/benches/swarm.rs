@@ -1,0 +1,93 @@
+//! Swarm throughput on this machine (a bench binary, not a test):
+//! `cargo bench -p trustcov-swarm --bench swarm`.
+//!
+//! - in-memory bus, sync mode, all robots in one process: steps per second
+//!   and verified messages per second for 10, 50 and 100 robots;
+//! - Zenoh on loopback, one OS process per robot (the launcher): steps per
+//!   second, per-step latency and messages per second for 10 and 50 robots.
+//!
+//! Every message is signed and verified in both.
+
+use std::process::Command;
+use std::time::Instant;
+use trustcov::simulation::{Overrides, Scenario};
+use trustcov_swarm::config::{FaultsSpec, SwarmScenario, SwarmSpec};
+use trustcov_swarm::memory::MemorySwarm;
+
+/// paper-a scaled to `n` robots (the box grows with sqrt(n) to keep the
+/// cells' size), robot 1 with low health.
+fn scaled(n: usize, t_end: f64) -> Scenario {
+    let mut s = Scenario::builtin("paper-a").unwrap();
+    let side = 10.0 * (n as f64 / 10.0).sqrt();
+    s.environment.bbox = Some([0.0, 0.0, side, side]);
+    s.robots.n = n;
+    s.robots.w0 = vec![1.0; n];
+    s.robots.h = (0..n).map(|i| if i == 1 { 0.2 } else { 1.0 }).collect();
+    s.apply_overrides(&Overrides {
+        t_end: Some(t_end),
+        ..Default::default()
+    })
+    .unwrap();
+    s
+}
+
+fn memory(n: usize, steps: usize) {
+    let sc = SwarmScenario::new(
+        scaled(n, steps as f64 * 0.01),
+        SwarmSpec::default(),
+        FaultsSpec::default(),
+    )
+    .unwrap();
+    let mut swarm = MemorySwarm::new(sc, 1);
+    let start = Instant::now();
+    for _ in 0..steps {
+        swarm.step();
+    }
+    let secs = start.elapsed().as_secs_f64();
+    let msgs = swarm.report().total.accepted;
+    println!(
+        "memory  n = {n:>3}: {:>8.1} steps/s, {:>9.0} messages/s, {:>7.2} ms/step",
+        steps as f64 / secs,
+        msgs as f64 / secs,
+        1e3 * secs / steps as f64
+    );
+}
+
+fn zenoh(n: usize, steps: usize) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("scaled.toml");
+    std::fs::write(&file, scaled(n, steps as f64 * 0.01).to_toml()).unwrap();
+    let out = dir.path().join("run");
+    let start = Instant::now();
+    let o = Command::new(env!("CARGO_BIN_EXE_trustcov-swarm"))
+        .args(["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args(["--timeout", "300"])
+        .output()
+        .unwrap();
+    let wall = start.elapsed().as_secs_f64();
+    if !o.status.success() {
+        println!("zenoh   n = {n:>3}: failed: {}", String::from_utf8_lossy(&o.stderr));
+        return;
+    }
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let msgs = s["swarm"]["accepted"].as_u64().unwrap();
+    println!(
+        "zenoh   n = {n:>3}: {:>8.1} steps/s, {:>9.0} messages/s, {:>7.2} ms/step (wall {wall:.1} s with start-up, {n} processes)",
+        steps as f64 / wall,
+        msgs as f64 / wall,
+        1e3 * wall / steps as f64
+    );
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--list") {
+        return;
+    }
+    for (n, steps) in [(10, 500), (50, 100), (100, 50)] {
+        memory(n, steps);
+    }
+    for (n, steps) in [(10, 500), (50, 100)] {
+        zenoh(n, steps);
+    }
+}
