@@ -60,13 +60,21 @@ fn zenoh(n: usize, steps: usize) {
     let out = dir.path().join("run");
     let start = Instant::now();
     let o = Command::new(env!("CARGO_BIN_EXE_trustcov-swarm"))
-        .args(["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .args(["--timeout", "300"])
         .output()
         .unwrap();
     let wall = start.elapsed().as_secs_f64();
     if !o.status.success() {
-        println!("zenoh   n = {n:>3}: failed: {}", String::from_utf8_lossy(&o.stderr));
+        println!(
+            "zenoh   n = {n:>3}: failed: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         return;
     }
     let s: serde_json::Value =

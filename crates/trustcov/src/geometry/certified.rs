@@ -101,7 +101,10 @@ mod tests {
             .map(|k| {
                 let t = k as f64;
                 Site::new(
-                    Vec2::new((t * 0.754_877).fract() * 10.0, (t * 0.569_84).fract() * 10.0),
+                    Vec2::new(
+                        (t * 0.754_877).fract() * 10.0,
+                        (t * 0.569_84).fract() * 10.0,
+                    ),
                     0.3 * (t * 2.3).sin(),
                 )
             })
