@@ -2,6 +2,7 @@
 //! diagram (weighted Voronoi partition, eq. 1 of the paper).
 
 mod cell_search;
+mod certified;
 mod clip;
 mod diagram;
 mod polygon;
@@ -10,6 +11,7 @@ mod site_grid;
 mod site_tree;
 mod vec2;
 
+pub use certified::{certified_power_cell, CertifiedCell};
 pub use clip::{clip_convex, EdgeLabel, HalfPlane};
 pub use diagram::{
     power_diagram, power_diagram_with_stats, validate_sites, DiagramStats, PowerDiagram, SiteError,
