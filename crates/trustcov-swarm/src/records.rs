@@ -116,28 +116,6 @@ pub fn evaluate_alive(setup: &Setup, c: &Collected) -> Evaluation {
     }
 }
 
-fn snapshot(state: &SwarmState, e: &Evaluation) -> Snapshot {
-    Snapshot {
-        t: state.t,
-        p: state.positions.iter().map(|p| p.to_array()).collect(),
-        w: state.weights.clone(),
-        h: state.health.clone(),
-        w_minus_h: state
-            .weights
-            .iter()
-            .zip(&state.health)
-            .map(|(w, h)| w - h)
-            .collect(),
-        mass: e.updates.iter().map(|u| u.moments.mass).collect(),
-        area: e.diagram.cells.iter().map(|c| c.area().max(0.0)).collect(),
-        centroid: e
-            .updates
-            .iter()
-            .map(|u| u.centroid.map(|c| c.to_array()))
-            .collect(),
-    }
-}
-
 /// `max(w - h) - min(w - h)` over the alive robots.
 pub fn spread_alive(c: &Collected) -> f64 {
     let xs: Vec<f64> = (0..c.state.len())
@@ -213,7 +191,7 @@ pub fn run_output(setup: &Setup, steps: &[Collected]) -> RunOutput {
             });
         }
         if k == 0 {
-            first = Some((snapshot(&c.state, &e), w));
+            first = Some((Snapshot::of(&c.state, &e), w));
         }
         if is_last {
             last = Some((c, e, w));
@@ -225,7 +203,7 @@ pub fn run_output(setup: &Setup, steps: &[Collected]) -> RunOutput {
             alive: vec![true; setup.initial.len()],
         };
         let e = evaluate_alive(setup, &c);
-        (snapshot(&c.state, &e), e.cost_w(&c.state.weights))
+        (Snapshot::of(&c.state, &e), e.cost_w(&c.state.weights))
     });
     let (final_state, metrics_final) = match &last {
         Some((c, e, w)) => {
@@ -233,7 +211,7 @@ pub fn run_output(setup: &Setup, steps: &[Collected]) -> RunOutput {
             let converged = e.max_centroid_distance(&c.state.positions) <= tol
                 && (!sim.control.law.is_adaptive() || spread_alive(c) <= tol);
             (
-                snapshot(&c.state, e),
+                Snapshot::of(&c.state, e),
                 SummaryMetrics {
                     cost_W_initial: cost_w_initial,
                     cost_W_final: *w,

@@ -37,6 +37,32 @@ pub struct Snapshot {
     pub centroid: Vec<Option<[f64; 2]>>,
 }
 
+impl Snapshot {
+    /// The snapshot of `state` with the cells, masses and centroids of its
+    /// evaluation `e` (the `initial` and `final` objects of `summary.json`).
+    pub fn of(state: &super::SwarmState, e: &super::Evaluation) -> Snapshot {
+        Snapshot {
+            t: state.t,
+            p: state.positions.iter().map(|p| p.to_array()).collect(),
+            w: state.weights.clone(),
+            h: state.health.clone(),
+            w_minus_h: state
+                .weights
+                .iter()
+                .zip(&state.health)
+                .map(|(w, h)| w - h)
+                .collect(),
+            mass: e.updates.iter().map(|u| u.moments.mass).collect(),
+            area: e.diagram.cells.iter().map(|c| c.area().max(0.0)).collect(),
+            centroid: e
+                .updates
+                .iter()
+                .map(|u| u.centroid.map(|c| c.to_array()))
+                .collect(),
+        }
+    }
+}
+
 /// The end-of-run figures written under `metrics` in `summary.json`.
 #[allow(non_snake_case)]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

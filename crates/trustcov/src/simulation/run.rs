@@ -51,28 +51,6 @@ impl RecordSink for MemorySink {
     }
 }
 
-fn snapshot(state: &SwarmState, e: &Evaluation) -> Snapshot {
-    Snapshot {
-        t: state.t,
-        p: state.positions.iter().map(|p| p.to_array()).collect(),
-        w: state.weights.clone(),
-        h: state.health.clone(),
-        w_minus_h: state
-            .weights
-            .iter()
-            .zip(&state.health)
-            .map(|(w, h)| w - h)
-            .collect(),
-        mass: e.updates.iter().map(|u| u.moments.mass).collect(),
-        area: e.diagram.cells.iter().map(|c| c.area().max(0.0)).collect(),
-        centroid: e
-            .updates
-            .iter()
-            .map(|u| u.centroid.map(|c| c.to_array()))
-            .collect(),
-    }
-}
-
 /// Whether a state meets the tolerance: every robot within `tol` of its
 /// centroid and, for the adaptive laws, the spread of `w - h` within `tol`.
 fn is_converged(setup: &Setup, state: &SwarmState, e: &Evaluation) -> bool {
@@ -121,7 +99,7 @@ pub fn run_into(
     let total = setup.steps;
     let mut state = setup.initial.clone();
     let mut eval = sim.evaluate(&state);
-    let initial = snapshot(&state, &eval);
+    let initial = Snapshot::of(&state, &eval);
     let cost_w_initial = eval.cost_w(&state.weights);
     let mut w_prev = cost_w_initial;
     let mut max_increase = 0.0f64;
@@ -189,7 +167,7 @@ pub fn run_into(
             }
         }
     }
-    let final_state = snapshot(&state, &eval);
+    let final_state = Snapshot::of(&state, &eval);
     let summary = Summary {
         scenario: setup.scenario.name.clone(),
         n: state.len(),
