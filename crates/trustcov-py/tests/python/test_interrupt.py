@@ -7,7 +7,11 @@ import textwrap
 
 SCRIPT = textwrap.dedent(
     """
-    import sys, time, trustcov
+    import signal, sys, time, trustcov
+    # A process started in the background inherits SIGINT as ignored (CI
+    # runners do this), and Python then installs no KeyboardInterrupt
+    # handler. Install it explicitly so the test sees what a terminal user sees.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     print("started", flush=True)
     t0 = time.monotonic()
     try:
