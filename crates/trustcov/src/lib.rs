@@ -12,6 +12,7 @@
 //! | [`density`] | importance densities phi (uniform, Gaussian mixture, raster) and their exact moments over convex polygons |
 //! | [`model`] | sensor models gamma (eq. 7), the position law (eq. 8), the trust laws (eqs. 9 and 14) and the costs (eqs. 2 and 4) |
 //! | [`io`] | sites from CSV, diagrams as JSON and GeoJSON, atomic file writes |
+//! | [`limits`] | the ranges of numbers accepted everywhere (coordinates, densities, weights, steps) |
 //! | [`simulation`] | scenarios, swarm state, the time step, integrators, metrics and the records a run writes |
 //!
 //! Every function that implements an equation of the paper names it in its
@@ -37,6 +38,7 @@
 pub mod density;
 pub mod geometry;
 pub mod io;
+pub mod limits;
 pub mod model;
 pub mod simulation;
 

@@ -7,7 +7,7 @@ use super::{
 };
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::io::de;
-use crate::simulation::scenario::limits::{self, fmt_num};
+use crate::limits::{self, fmt_num};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

@@ -16,5 +16,6 @@ pub use diagram_json::{
     NeighborReport,
 };
 pub use digest::{digest_file, FileDigest, Fnv1a64, HashingWriter};
+pub(crate) use number::fmt_plain_within;
 pub use number::{fmt_number, round_time};
 pub use sites_csv::{parse_sites_csv, parse_sites_csv_with_lines, SitesCsvError};

@@ -4,8 +4,13 @@
 /// in scientific notation when it would otherwise need more than about 16
 /// digits (`1e300`, not three hundred digits; `1.5e-9`, not `0.0000000015`).
 pub fn fmt_number(v: f64) -> String {
-    let a = v.abs();
-    if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
+    fmt_plain_within(v, 1e-5..1e16)
+}
+
+/// `v` in the shortest form that reads back to `v`: plain when `|v|` lies in
+/// `plain` (or `v` is zero or not finite), scientific otherwise.
+pub(crate) fn fmt_plain_within(v: f64, plain: std::ops::Range<f64>) -> String {
+    if v == 0.0 || !v.is_finite() || plain.contains(&v.abs()) {
         format!("{v}")
     } else {
         format!("{v:e}")

@@ -62,7 +62,6 @@
 pub mod builtin;
 mod de;
 pub mod error;
-pub mod limits;
 pub mod lines;
 pub mod output_spec;
 pub mod placement;
@@ -73,6 +72,9 @@ pub mod validate;
 pub mod values;
 
 pub use builtin::{default_out_dir, BUILTINS};
+/// The accepted ranges of numbers, kept at [`crate::limits`] (the density and
+/// geometry layers use them too); re-exported here for scenario code.
+pub use crate::limits;
 pub use error::ScenarioError;
 pub use output_spec::{OutputSpec, TrajectorySpec};
 pub use placement::{random_positions, Positions};

@@ -1,5 +1,6 @@
-//! The ranges of numbers a scenario may hold, in one place, and the way
-//! numbers are printed in messages.
+//! The ranges of numbers a scenario, a density or a set of sites may hold, in
+//! one place for every layer (geometry, density, scenario validation), and
+//! the way numbers are printed in messages.
 //!
 //! Outside these ranges `f64` arithmetic no longer gives the right answer
 //! silently: second moments of a cell grow as `phi * L^4` (`L` = the size of
@@ -38,12 +39,7 @@ pub const MAX_STEPS: f64 = 1e9;
 /// ordinary magnitudes (`0.25`, `1000`), scientific otherwise (`1e300`,
 /// `1.5e-140`), never hundreds of digits.
 pub fn fmt_num(x: f64) -> String {
-    let a = x.abs();
-    if x == 0.0 || !x.is_finite() || (1e-4..1e9).contains(&a) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
+    crate::io::fmt_plain_within(x, 1e-4..1e9)
 }
 /// Largest number of robots.
 pub const MAX_ROBOTS: usize = 10_000_000;
