@@ -2,6 +2,7 @@
 
 use crate::error::CliError;
 use std::path::PathBuf;
+use trustcov::simulation::output::{FolderUpdate, OutputError};
 
 /// Arguments of `trustcov plot`.
 #[derive(clap::Args, Debug)]
@@ -26,6 +27,14 @@ pub struct PlotArgs {
     pub max_frames: usize,
 }
 
+fn output_error(e: OutputError) -> CliError {
+    if e.refused {
+        CliError::Input(e.to_string())
+    } else {
+        CliError::Internal(e.to_string())
+    }
+}
+
 fn viz_error(e: trustcov_viz::VizError) -> CliError {
     if e.is_input() {
         CliError::Input(e.to_string())
@@ -35,8 +44,9 @@ fn viz_error(e: trustcov_viz::VizError) -> CliError {
 }
 
 /// Runs `trustcov plot`. Every input (each run of a comparison included) is
-/// read and checked, file digests too, before the first figure is written:
-/// a broken folder gets no figure at all.
+/// read and checked, file digests too, before the first figure is drawn, and
+/// the figures enter the folder only when all were written: a broken folder,
+/// or a failure midway, leaves the folder as it was.
 pub fn execute(args: PlotArgs) -> Result<(), CliError> {
     let highlight = args
         .highlight
@@ -54,10 +64,22 @@ pub fn execute(args: PlotArgs) -> Result<(), CliError> {
         max_frames: args.max_frames,
         ..trustcov_viz::PlotOptions::default()
     };
-    if args.dir.is_dir() {
-        trustcov_viz::check_folder(&args.dir).map_err(viz_error)?;
+    if !args.dir.is_dir() {
+        // Missing, or not a folder: the viz crate's message names it.
+        trustcov_viz::plot_dir(&args.dir, &options).map_err(viz_error)?;
+        return Err(CliError::Input(format!("{}: not a folder", args.dir.display())));
     }
-    let files = trustcov_viz::plot_dir(&args.dir, &options).map_err(viz_error)?;
+    trustcov_viz::check_folder(&args.dir).map_err(viz_error)?;
+    // All or nothing: the figures are drawn into a mirror of the folder and
+    // moved in only when every one was written.
+    let update = FolderUpdate::begin(&args.dir).map_err(output_error)?;
+    let mirror = update.path().display().to_string();
+    let here = args.dir.display().to_string();
+    let files = trustcov_viz::plot_dir(update.path(), &options).map_err(|e| match viz_error(e) {
+        CliError::Input(m) => CliError::Input(m.replace(&mirror, &here)),
+        CliError::Internal(m) => CliError::Internal(m.replace(&mirror, &here)),
+    })?;
+    let files = update.commit(&files).map_err(output_error)?;
     let report = files.iter().rev().find(|f| f.ends_with("report.html"));
     println!("wrote {} files", files.len());
     if let Some(r) = report {

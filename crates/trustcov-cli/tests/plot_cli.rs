@@ -115,3 +115,90 @@ fn bad_folders_exit_2_naming_the_file() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("numbered from 1"));
 }
+
+/// Every file below `dir` (hidden ones included) with its contents; folders
+/// as `None`.
+fn tree(dir: &std::path::Path) -> std::collections::BTreeMap<String, Option<Vec<u8>>> {
+    let mut out = std::collections::BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            let rel = p.strip_prefix(dir).unwrap().display().to_string();
+            if p.is_dir() {
+                stack.push(p);
+                out.insert(rel, None);
+            } else {
+                out.insert(rel, Some(std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn a_failure_midway_leaves_the_folder_as_it_was() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("run");
+    write_run_fixture(&dir, &FixtureSpec::paper_a_like(4, 6)).unwrap();
+    // The configuration and cost figures come first; `w_minus_h.png` is a
+    // folder, so drawing fails after several figures were made.
+    std::fs::create_dir(dir.join("w_minus_h.png")).unwrap();
+    std::fs::write(dir.join("w_minus_h.png/notes.txt"), "mine").unwrap();
+    let before = tree(&dir);
+    let out = trustcov()
+        .args(["plot", "--no-animation"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    // The message names the user's folder, not the temporary mirror.
+    assert!(
+        err.contains(&dir.join("w_minus_h.png").display().to_string()) && !err.contains(".tmp-"),
+        "{err}"
+    );
+    assert_eq!(tree(&dir), before, "the folder changed");
+    assert!(!dir.join("configuration.svg").exists());
+    // Nothing is left beside it either.
+    let siblings: Vec<_> = std::fs::read_dir(root.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(siblings, vec![std::ffi::OsString::from("run")]);
+
+    // Once the obstacle is gone, every figure arrives, the data files untouched.
+    std::fs::remove_dir_all(dir.join("w_minus_h.png")).unwrap();
+    trustcov()
+        .args(["plot", "--no-animation"])
+        .arg(&dir)
+        .assert()
+        .success();
+    let after = tree(&dir);
+    for (name, bytes) in &before {
+        if !name.starts_with("w_minus_h.png") {
+            assert_eq!(after.get(name), Some(bytes), "{name}");
+        }
+    }
+    for f in ["configuration.svg", "cost.png", "w_minus_h.png", "report.html"] {
+        assert!(dir.join(f).is_file(), "{f}");
+    }
+}
+
+#[test]
+fn a_compare_folder_is_updated_all_or_nothing() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("cmp");
+    write_compare_fixture(&dir, &FixtureSpec::paper_a_like(4, 6)).unwrap();
+    // The first law's figures are drawn, then the top-level report fails.
+    std::fs::create_dir(dir.join("report.html")).unwrap();
+    let before = tree(&dir);
+    let out = trustcov()
+        .args(["plot", "--no-animation"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert_eq!(tree(&dir), before, "the folder changed");
+    assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 1);
+}

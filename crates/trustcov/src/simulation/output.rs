@@ -14,6 +14,9 @@
 //!   registered with [`crate::io::cleanup`] so that a signal removes it, and
 //!   temporary folders of processes that are no longer running are removed by
 //!   the next run.
+//! - **Figures added all at once.** [`FolderUpdate`] writes new files for an
+//!   existing folder into a mirror of it and moves them in only when all
+//!   were written.
 //! - **Streamed records.** [`RunFilesWriter`] writes the CSV rows as the run
 //!   makes them and records each file's length and hash in `summary.json`.
 
@@ -595,6 +598,101 @@ impl Drop for PendingFolder {
     }
 }
 
+/// New files for an existing output folder (figures for `trustcov plot`),
+/// all or nothing: the folder is mirrored into a hidden temporary sibling
+/// `.NAME.tmp-PID-NANOS` (hard links, or copies where links fail), the files
+/// are written there, and [`FolderUpdate::commit`] moves them into the folder
+/// only when every one was written. Dropped uncommitted, the sibling is
+/// removed and the folder is as it was. The folder's lock is held throughout,
+/// so that a run cannot replace it meanwhile.
+#[derive(Debug)]
+pub struct FolderUpdate {
+    dir: PathBuf,
+    tmp: PathBuf,
+    _lock: FolderLock,
+}
+
+/// Mirrors the tree `from` into the new folder `to`: folders are created,
+/// everything else is hard-linked (copied where the file system refuses).
+fn mirror(from: &Path, to: &Path) -> std::io::Result<()> {
+    std::fs::create_dir(to)?;
+    for entry in std::fs::read_dir(from)? {
+        let entry = entry?;
+        let (src, dst) = (entry.path(), to.join(entry.file_name()));
+        if entry.file_type()?.is_dir() {
+            mirror(&src, &dst)?;
+        } else if std::fs::hard_link(&src, &dst).is_err() {
+            std::fs::copy(&src, &dst)?;
+        }
+    }
+    Ok(())
+}
+
+impl FolderUpdate {
+    /// Locks the existing folder `dir`, removes stale temporary siblings of
+    /// dead processes and mirrors `dir` into a new one. Errors name `dir`.
+    pub fn begin(dir: &Path) -> Result<FolderUpdate, OutputError> {
+        let absolute =
+            std::fs::canonicalize(dir).map_err(|e| OutputError::refused(dir, e))?;
+        let (parent, name) = split_dest(&absolute)?;
+        let lock = FolderLock::acquire(&parent, &name, dir)?;
+        remove_stale_temporaries(&parent, &name);
+        let tmp = parent.join(format!(".{name}.tmp-{}-{}", std::process::id(), nanos()));
+        cleanup::register(&tmp);
+        let update = FolderUpdate {
+            dir: dir.to_path_buf(),
+            tmp,
+            _lock: lock,
+        };
+        mirror(&absolute, &update.tmp)
+            .map_err(|e| OutputError::new(dir, format!("cannot write beside it: {e}")))?;
+        Ok(update)
+    }
+
+    /// The working copy to write into.
+    pub fn path(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// `path` (inside the working copy) as the user's folder names it.
+    pub fn in_folder(&self, path: &Path) -> PathBuf {
+        path.strip_prefix(&self.tmp)
+            .map_or_else(|_| path.to_path_buf(), |rel| self.dir.join(rel))
+    }
+
+    /// Moves `written` (files inside the working copy) into the folder, each
+    /// by a rename over a missing path or a regular file (all are checked
+    /// before the first is moved); returns their paths in the folder.
+    pub fn commit(self, written: &[PathBuf]) -> Result<Vec<PathBuf>, OutputError> {
+        let moves: Vec<(&PathBuf, PathBuf)> =
+            written.iter().map(|w| (w, self.in_folder(w))).collect();
+        for (_, dest) in &moves {
+            match std::fs::symlink_metadata(dest) {
+                Ok(m) if !m.is_file() => {
+                    return Err(OutputError::new(dest, "exists and is not a regular file"))
+                }
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(OutputError::new(dest, e))
+                }
+                _ => {}
+            }
+        }
+        cleanup::critical_section(|| {
+            moves
+                .iter()
+                .try_for_each(|(from, dest)| std::fs::rename(from, dest).map_err(|e| OutputError::new(dest, e)))
+        })?;
+        Ok(moves.into_iter().map(|(_, dest)| dest).collect())
+    }
+}
+
+impl Drop for FolderUpdate {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.tmp);
+        cleanup::unregister(&self.tmp);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -645,5 +743,31 @@ mod tests {
             .commit()
             .unwrap();
         assert_eq!(folder_owner(&dest), Some(owner("y")));
+    }
+
+    #[test]
+    fn a_folder_update_moves_all_files_in_or_none() {
+        let root = tempfile::tempdir().unwrap();
+        let dir = root.path().join("d");
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        std::fs::write(dir.join("data"), "old").unwrap();
+        {
+            let u = FolderUpdate::begin(&dir).unwrap();
+            // The mirror holds the folder's files; writing it leaves them alone.
+            assert_eq!(std::fs::read_to_string(u.path().join("data")).unwrap(), "old");
+            crate::io::write_atomically(&u.path().join("fig"), b"new").unwrap();
+        }
+        assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 1);
+        assert!(!dir.join("fig").exists());
+        let u = FolderUpdate::begin(&dir).unwrap();
+        let written = vec![u.path().join("fig"), u.path().join("sub/fig")];
+        for w in &written {
+            crate::io::write_atomically(w, b"new").unwrap();
+        }
+        let moved = u.commit(&written).unwrap();
+        assert_eq!(moved, vec![dir.join("fig"), dir.join("sub/fig")]);
+        assert_eq!(std::fs::read_to_string(dir.join("sub/fig")).unwrap(), "new");
+        assert_eq!(std::fs::read_to_string(dir.join("data")).unwrap(), "old");
+        assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 1);
     }
 }
