@@ -67,7 +67,10 @@ pub fn execute(args: PlotArgs) -> Result<(), CliError> {
     if !args.dir.is_dir() {
         // Missing, or not a folder: the viz crate's message names it.
         trustcov_viz::plot_dir(&args.dir, &options).map_err(viz_error)?;
-        return Err(CliError::Input(format!("{}: not a folder", args.dir.display())));
+        return Err(CliError::Input(format!(
+            "{}: not a folder",
+            args.dir.display()
+        )));
     }
     trustcov_viz::check_folder(&args.dir).map_err(viz_error)?;
     // All or nothing: the figures are drawn into a mirror of the folder and
@@ -75,10 +78,11 @@ pub fn execute(args: PlotArgs) -> Result<(), CliError> {
     let update = FolderUpdate::begin(&args.dir).map_err(output_error)?;
     let mirror = update.path().display().to_string();
     let here = args.dir.display().to_string();
-    let files = trustcov_viz::plot_dir(update.path(), &options).map_err(|e| match viz_error(e) {
-        CliError::Input(m) => CliError::Input(m.replace(&mirror, &here)),
-        CliError::Internal(m) => CliError::Internal(m.replace(&mirror, &here)),
-    })?;
+    let files =
+        trustcov_viz::plot_dir(update.path(), &options).map_err(|e| match viz_error(e) {
+            CliError::Input(m) => CliError::Input(m.replace(&mirror, &here)),
+            CliError::Internal(m) => CliError::Internal(m.replace(&mirror, &here)),
+        })?;
     let files = update.commit(&files).map_err(output_error)?;
     let report = files.iter().rev().find(|f| f.ends_with("report.html"));
     println!("wrote {} files", files.len());

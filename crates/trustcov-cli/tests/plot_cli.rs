@@ -180,7 +180,12 @@ fn a_failure_midway_leaves_the_folder_as_it_was() {
             assert_eq!(after.get(name), Some(bytes), "{name}");
         }
     }
-    for f in ["configuration.svg", "cost.png", "w_minus_h.png", "report.html"] {
+    for f in [
+        "configuration.svg",
+        "cost.png",
+        "w_minus_h.png",
+        "report.html",
+    ] {
         assert!(dir.join(f).is_file(), "{f}");
     }
 }

@@ -6,6 +6,52 @@
 use crate::geometry::Vec2;
 use std::sync::OnceLock;
 
+/// Work counters of this thread's quadrature, for the tests that bound the
+/// work of an integral (compiled into unit tests only).
+#[cfg(test)]
+pub(crate) mod work {
+    use std::cell::Cell;
+
+    /// The work done since the last [`take`].
+    #[derive(Clone, Copy, Debug, Default)]
+    pub struct Work {
+        /// Integrand evaluations at quadrature nodes, over all rules.
+        pub nodes: u64,
+        /// Calls of the adaptive integrator.
+        pub adaptive_calls: u64,
+        /// Bisections of the busiest adaptive call.
+        pub most_bisections: u32,
+    }
+
+    thread_local! {
+        static WORK: Cell<Work> = Cell::new(Work::default());
+    }
+
+    /// Counts `n` evaluations at quadrature nodes.
+    pub fn add_nodes(n: usize) {
+        WORK.with(|w| {
+            let mut v = w.get();
+            v.nodes += n as u64;
+            w.set(v);
+        });
+    }
+
+    /// Records one adaptive call that bisected `bisections` intervals.
+    pub fn adaptive_call(bisections: u32) {
+        WORK.with(|w| {
+            let mut v = w.get();
+            v.adaptive_calls += 1;
+            v.most_bisections = v.most_bisections.max(bisections);
+            w.set(v);
+        });
+    }
+
+    /// The work since the last call, and a fresh count.
+    pub fn take() -> Work {
+        WORK.with(|w| w.replace(Work::default()))
+    }
+}
+
 /// A Gauss–Legendre rule on `[0, 1]`: nodes and weights.
 #[derive(Clone, Debug)]
 pub(crate) struct GaussLegendre {
@@ -88,6 +134,8 @@ pub(crate) fn gauss_legendre(m: usize) -> &'static GaussLegendre {
 
 fn apply<const N: usize>(f: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> ([f64; N], [f64; N]) {
     let rule = gl12();
+    #[cfg(test)]
+    work::add_nodes(rule.nodes.len());
     let h = b - a;
     let mut sum = [0.0; N];
     let mut abs = [0.0; N];
@@ -104,6 +152,8 @@ fn apply<const N: usize>(f: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> ([f64;
 /// The 12-point estimate of `int_a^b f`.
 fn apply_sum<const N: usize>(f: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> [f64; N] {
     let rule = gl12();
+    #[cfg(test)]
+    work::add_nodes(rule.nodes.len());
     let h = b - a;
     let mut sum = [0.0; N];
     for (&x, &w) in rule.nodes.iter().zip(&rule.weights) {
@@ -150,6 +200,8 @@ pub(crate) fn integrate_adaptive<const N: usize>(
     let mut out = [0.0; N];
     let mut budget = MAX_BISECTIONS;
     refine(f, a, b, whole, 0, &tol, &mut budget, &mut out);
+    #[cfg(test)]
+    work::adaptive_call(MAX_BISECTIONS - budget);
     out
 }
 
@@ -193,6 +245,8 @@ fn refine<const N: usize>(
 /// Exact for polynomials of total degree up to 30.
 pub(crate) fn triangle_rule(a: Vec2, b: Vec2, c: Vec2, mut visit: impl FnMut(Vec2, f64)) {
     let rule = gl16();
+    #[cfg(test)]
+    work::add_nodes(rule.nodes.len() * rule.nodes.len());
     let ab = b - a;
     let bc = c - b;
     let twice_area = ab.cross(c - a);

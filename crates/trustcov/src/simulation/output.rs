@@ -632,8 +632,7 @@ impl FolderUpdate {
     /// Locks the existing folder `dir`, removes stale temporary siblings of
     /// dead processes and mirrors `dir` into a new one. Errors name `dir`.
     pub fn begin(dir: &Path) -> Result<FolderUpdate, OutputError> {
-        let absolute =
-            std::fs::canonicalize(dir).map_err(|e| OutputError::refused(dir, e))?;
+        let absolute = std::fs::canonicalize(dir).map_err(|e| OutputError::refused(dir, e))?;
         let (parent, name) = split_dest(&absolute)?;
         let lock = FolderLock::acquire(&parent, &name, dir)?;
         remove_stale_temporaries(&parent, &name);
@@ -678,9 +677,9 @@ impl FolderUpdate {
             }
         }
         cleanup::critical_section(|| {
-            moves
-                .iter()
-                .try_for_each(|(from, dest)| std::fs::rename(from, dest).map_err(|e| OutputError::new(dest, e)))
+            moves.iter().try_for_each(|(from, dest)| {
+                std::fs::rename(from, dest).map_err(|e| OutputError::new(dest, e))
+            })
         })?;
         Ok(moves.into_iter().map(|(_, dest)| dest).collect())
     }
@@ -754,7 +753,10 @@ mod tests {
         {
             let u = FolderUpdate::begin(&dir).unwrap();
             // The mirror holds the folder's files; writing it leaves them alone.
-            assert_eq!(std::fs::read_to_string(u.path().join("data")).unwrap(), "old");
+            assert_eq!(
+                std::fs::read_to_string(u.path().join("data")).unwrap(),
+                "old"
+            );
             crate::io::write_atomically(&u.path().join("fig"), b"new").unwrap();
         }
         assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 1);

@@ -63,6 +63,8 @@
 //! moments of a single [`GaussianComponent`] are never cut off that way).
 
 mod component;
+#[cfg(test)]
+mod conditioning_tests;
 mod local;
 mod mixture;
 mod polar;

@@ -237,6 +237,8 @@ pub(super) fn slab_moments(u: &[Vec2], mean: Vec2, uo: Vec2) -> Option<WhiteMome
                 continue;
             };
             let rule = gauss_legendre(m);
+            #[cfg(test)]
+            crate::density::quadrature::work::add_nodes(m);
             let len = sb - sa;
             for (&t, &wt) in rule.nodes.iter().zip(&rule.weights) {
                 let x = sa + len * t;

@@ -71,10 +71,10 @@ pub mod sensor_spec;
 pub mod validate;
 pub mod values;
 
-pub use builtin::{default_out_dir, BUILTINS};
 /// The accepted ranges of numbers, kept at [`crate::limits`] (the density and
 /// geometry layers use them too); re-exported here for scenario code.
 pub use crate::limits;
+pub use builtin::{default_out_dir, BUILTINS};
 pub use error::ScenarioError;
 pub use output_spec::{OutputSpec, TrajectorySpec};
 pub use placement::{random_positions, Positions};
