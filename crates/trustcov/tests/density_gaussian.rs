@@ -4,6 +4,9 @@ use std::f64::consts::{PI, SQRT_2};
 use trustcov::density::{Density, GaussianComponent, GaussianMixture, Moments};
 use trustcov::Vec2;
 
+mod common;
+use common::{rect, rel};
+
 /// erf(b) - erf(a) without cancellation in the tails.
 fn erf_diff(a: f64, b: f64) -> f64 {
     if a >= 0.0 {
@@ -72,19 +75,6 @@ fn gauss_1d(m: f64, s: f64, x0: f64, x1: f64, o: f64) -> (f64, f64, f64) {
     let g2 = s * s * (s * (z0 * e0 - z1 * e1) + g0); // int (x - m)^2
     let d = m - o;
     (g0, g1 + d * g0, g2 + 2.0 * d * g1 + d * d * g0)
-}
-
-fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Vec2> {
-    vec![
-        Vec2::new(x0, y0),
-        Vec2::new(x1, y0),
-        Vec2::new(x1, y1),
-        Vec2::new(x0, y1),
-    ]
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
 }
 
 fn check(got: Moments, want: Moments, tol: f64, what: &str) {
@@ -401,8 +391,6 @@ fn values_and_validation() {
     assert!((phi.value(Vec2::new(100.0, 0.0)) - 0.5).abs() < 1e-15);
     assert_eq!(phi.moments(&[], Vec2::ZERO), Moments::ZERO);
 }
-
-mod common;
 
 mod random {
     use super::common;

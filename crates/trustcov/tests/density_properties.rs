@@ -2,6 +2,7 @@
 //! have: additivity under splitting and the parallel-axis theorem.
 
 mod common;
+use common::rel;
 
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -9,10 +10,6 @@ use trustcov::density::{
     polygon_area_moments, Density, GaussianComponent, GaussianMixture, Moments, Raster, Uniform,
 };
 use trustcov::Vec2;
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
-}
 
 #[test]
 fn rectangle_moments_about_any_origin() {

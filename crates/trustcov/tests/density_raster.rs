@@ -8,18 +8,8 @@ use trustcov::density::{
 };
 use trustcov::Vec2;
 
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
-}
-
-fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Vec2> {
-    vec![
-        Vec2::new(x0, y0),
-        Vec2::new(x1, y0),
-        Vec2::new(x1, y1),
-        Vec2::new(x0, y1),
-    ]
-}
+mod common;
+use common::{rect, rel};
 
 fn sample_raster() -> Raster {
     // 6 x 4 pixels of size 0.5 x 1 over [1, 4] x [0, 4].
@@ -284,58 +274,49 @@ fn write_png(
 
 #[test]
 fn png_round_trips() {
+    use png::{BitDepth, ColorType};
     let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join("g8.png");
-    write_png(
-        &p,
-        2,
-        2,
-        png::ColorType::Grayscale,
-        png::BitDepth::Eight,
+    // A `w` x `h` PNG of `data`, read back as a raster grid.
+    let read = |name: &str, (w, h): (u32, u32), color, depth, data: &[u8]| {
+        let p = dir.path().join(name);
+        write_png(&p, w, h, color, depth, data);
+        read_raster_file(&p).unwrap()
+    };
+    let g = read(
+        "g8.png",
+        (2, 2),
+        ColorType::Grayscale,
+        BitDepth::Eight,
         &[0, 255, 51, 102],
     );
-    assert_eq!(
-        read_raster_file(&p).unwrap().values,
-        vec![0.0, 1.0, 0.2, 0.4]
-    );
+    assert_eq!(g.values, vec![0.0, 1.0, 0.2, 0.4]);
 
-    let p = dir.path().join("g16.png");
-    write_png(
-        &p,
-        2,
-        1,
-        png::ColorType::Grayscale,
-        png::BitDepth::Sixteen,
+    let g = read(
+        "g16.png",
+        (2, 1),
+        ColorType::Grayscale,
+        BitDepth::Sixteen,
         &[0xff, 0xff, 0x00, 0x01],
     );
-    assert_eq!(
-        read_raster_file(&p).unwrap().values,
-        vec![1.0, 1.0 / 65535.0]
-    );
+    assert_eq!(g.values, vec![1.0, 1.0 / 65535.0]);
 
-    let p = dir.path().join("rgb.png");
-    write_png(
-        &p,
-        2,
-        1,
-        png::ColorType::Rgb,
-        png::BitDepth::Eight,
+    let g = read(
+        "rgb.png",
+        (2, 1),
+        ColorType::Rgb,
+        BitDepth::Eight,
         &[255, 0, 0, 10, 20, 30],
     );
-    let g = read_raster_file(&p).unwrap();
     assert!((g.values[0] - 0.299).abs() < 1e-12);
     assert!((g.values[1] - (0.299 * 10.0 + 0.587 * 20.0 + 0.114 * 30.0) / 255.0).abs() < 1e-12);
 
-    let p = dir.path().join("rgba.png");
-    write_png(
-        &p,
-        1,
-        2,
-        png::ColorType::Rgba,
-        png::BitDepth::Eight,
+    let g = read(
+        "rgba.png",
+        (1, 2),
+        ColorType::Rgba,
+        BitDepth::Eight,
         &[0, 255, 0, 7, 0, 0, 255, 255],
     );
-    let g = read_raster_file(&p).unwrap();
     assert_eq!((g.width, g.height), (1, 2));
     assert!((g.values[0] - 0.587).abs() < 1e-12 && (g.values[1] - 0.114).abs() < 1e-12);
 

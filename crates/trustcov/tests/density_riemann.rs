@@ -7,9 +7,8 @@ use trustcov::density::{
 use trustcov::geometry::{power_diagram, Site};
 use trustcov::{ConvexPolygon, Vec2};
 
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
-}
+mod common;
+use common::rel;
 
 /// Sum over cells of the relative errors of mass, first and second moments.
 fn diagram_error(phi: &dyn Density, env: &ConvexPolygon, sites: &[Site], n: usize) -> f64 {

@@ -6,13 +6,11 @@ use trustcov::model::TrustLaw;
 use trustcov::simulation::scenario::{Scenario, ScenarioError};
 use trustcov::simulation::sweep::{run_metrics, RunMetrics};
 
-fn scenario(base: &str, extra: &str) -> Result<Scenario, ScenarioError> {
-    let text = format!("{}\n{}", Scenario::builtin_toml(base).unwrap(), extra);
-    Scenario::from_toml_str(&text, "test.toml", None)
-}
+mod common;
+use common::builtin_with;
 
 fn metrics(base: &str, extra: &str, law: TrustLaw, seed: u64) -> RunMetrics {
-    let mut s = scenario(base, extra).unwrap();
+    let mut s = builtin_with(base, extra).unwrap();
     s.control.law = law;
     s.seed = seed;
     s.integration.t_end = 60.0;
@@ -95,7 +93,7 @@ fn invalid(e: ScenarioError) -> (String, Option<usize>, String) {
 fn the_adversary_table_is_strict() {
     let base_lines = Scenario::builtin_toml("paper-a").unwrap().lines().count();
     let (field, line, message) = invalid(
-        scenario(
+        builtin_with(
             "paper-a",
             "[[adversary]]\nrobot = 10\nkind = \"constant\"\nvalue = 1.0\n",
         )
@@ -104,16 +102,16 @@ fn the_adversary_table_is_strict() {
     assert_eq!(field, "adversary[0].robot");
     assert_eq!(line, Some(base_lines + 3));
     assert!(message.contains("10 robots"), "{message}");
-    let e = scenario("paper-a", "[[adversary]]\nrobot = 1\nkind = \"liar\"\n").unwrap_err();
+    let e = builtin_with("paper-a", "[[adversary]]\nrobot = 1\nkind = \"liar\"\n").unwrap_err();
     assert!(matches!(e, ScenarioError::Parse { .. }), "{e}");
-    let e = scenario(
+    let e = builtin_with(
         "paper-a",
         "[[adversary]]\nrobot = 1\nkind = \"constant\"\nvalu = 1\n",
     )
     .unwrap_err();
     assert!(matches!(e, ScenarioError::Parse { .. }), "{e}");
     let (field, _, _) = invalid(
-        scenario(
+        builtin_with(
             "paper-a",
             "[[adversary]]\nrobot = 1\nkind = \"constant\"\nrate = 1.0\n",
         )
@@ -121,7 +119,7 @@ fn the_adversary_table_is_strict() {
     );
     assert_eq!(field, "adversary[0].rate");
     let (field, _, _) = invalid(
-        scenario(
+        builtin_with(
             "paper-a",
             "[[adversary]]\nrobot = 1\nkind = \"weight-grab\"\nrate = 1.0\nstart = -1.0\n",
         )

@@ -9,10 +9,8 @@ use trustcov::model::{Quadratic, SensorContext, SensorModel, TrustLaw};
 use trustcov::simulation::scenario::{Scenario, ScenarioError};
 use trustcov::simulation::{run, RunOutput};
 
-fn scenario(base: &str, extra: &str) -> Result<Scenario, ScenarioError> {
-    let text = format!("{}\n{}", Scenario::builtin_toml(base).unwrap(), extra);
-    Scenario::from_toml_str(&text, "test.toml", None)
-}
+mod common;
+use common::builtin_with;
 
 fn run_to(mut s: Scenario, t_end: f64) -> RunOutput {
     s.integration.t_end = t_end;
@@ -22,8 +20,9 @@ fn run_to(mut s: Scenario, t_end: f64) -> RunOutput {
 #[test]
 fn noise_of_sigma_zero_is_the_quadratic_run_bit_for_bit() {
     for law in [TrustLaw::Point, TrustLaw::Boundary] {
-        let mut plain = scenario("paper-a", "").unwrap();
-        let mut noisy = scenario("paper-a", "[sensor]\nmodel = \"noisy\"\nsigma = 0.0\n").unwrap();
+        let mut plain = builtin_with("paper-a", "").unwrap();
+        let mut noisy =
+            builtin_with("paper-a", "[sensor]\nmodel = \"noisy\"\nsigma = 0.0\n").unwrap();
         plain.control.law = law;
         noisy.control.law = law;
         let a = run_to(plain, 5.0);
@@ -33,7 +32,7 @@ fn noise_of_sigma_zero_is_the_quadratic_run_bit_for_bit() {
         assert_eq!(a.summary.metrics, b.summary.metrics);
         // and noise of sigma > 0 does change it
         let c = run_to(
-            scenario("paper-a", "[sensor]\nmodel = \"noisy\"\nsigma = 0.01\n").unwrap(),
+            builtin_with("paper-a", "[sensor]\nmodel = \"noisy\"\nsigma = 0.01\n").unwrap(),
             5.0,
         );
         assert_ne!(a.summary.final_state, c.summary.final_state);
@@ -93,7 +92,7 @@ fn after_a_health_step_the_drifting_robot_reconverges() {
     let drift =
         "[sensor]\nmodel = \"drift\"\n[[sensor.drift]]\nrobot = 0\nstep = { t = 30.0, h = 0.4 }\n";
     for law in [TrustLaw::Point, TrustLaw::Boundary] {
-        let mut s = scenario("paper-a", drift).unwrap();
+        let mut s = builtin_with("paper-a", drift).unwrap();
         s.control.law = law;
         // just after the step the spread of w - h is the health change (0.6)
         // plus what was left of the initial disagreement
@@ -119,10 +118,10 @@ fn after_a_health_step_the_drifting_robot_reconverges() {
 #[test]
 fn a_creeping_health_follows_its_schedule() {
     let creep = "[sensor]\nmodel = \"drift\"\n[[sensor.drift]]\nrobot = 2\ncreep = { rate = -0.02, from = 1.0, min = 0.5 }\n";
-    let out = run_to(scenario("paper-a", creep).unwrap(), 11.0);
+    let out = run_to(builtin_with("paper-a", creep).unwrap(), 11.0);
     let h = out.summary.final_state.h[2];
     assert!((h - (1.0 - 0.02 * 10.0)).abs() < 1e-9, "{h}");
-    let out = run_to(scenario("paper-a", creep).unwrap(), 40.0);
+    let out = run_to(builtin_with("paper-a", creep).unwrap(), 40.0);
     assert_eq!(out.summary.final_state.h[2], 0.5);
 }
 
@@ -166,7 +165,7 @@ fn the_power_model_makes_the_reading_difference_vary_along_an_edge() {
 #[test]
 fn power_model_point_and_boundary_laws_end_differently() {
     let power = "[sensor]\nmodel = \"power\"\nexponent = 3.0\n";
-    let mut point = scenario("paper-a", power).unwrap();
+    let mut point = builtin_with("paper-a", power).unwrap();
     point.control.law = TrustLaw::Point;
     let mut boundary = point.clone();
     boundary.control.law = TrustLaw::Boundary;
@@ -190,20 +189,20 @@ fn invalid_line(e: ScenarioError) -> (String, Option<usize>) {
 
 #[test]
 fn the_sensor_table_is_strict() {
-    let e = scenario("paper-a", "[sensor]\nmodel = \"noisy\"\nsigmaa = 0.1\n").unwrap_err();
+    let e = builtin_with("paper-a", "[sensor]\nmodel = \"noisy\"\nsigmaa = 0.1\n").unwrap_err();
     assert!(matches!(e, ScenarioError::Parse { .. }));
     assert!(e.to_string().contains("sigmaa"), "{e}");
     let base_lines = Scenario::builtin_toml("paper-a").unwrap().lines().count();
     let (field, line) = invalid_line(
-        scenario("paper-a", "[sensor]\nmodel = \"noisy\"\nsigma = -0.1\n").unwrap_err(),
+        builtin_with("paper-a", "[sensor]\nmodel = \"noisy\"\nsigma = -0.1\n").unwrap_err(),
     );
     assert_eq!(field, "sensor.sigma");
     assert_eq!(line, Some(base_lines + 4));
     let (field, _) =
-        invalid_line(scenario("paper-a", "[sensor]\nmodel = \"noisy\"\n").unwrap_err());
+        invalid_line(builtin_with("paper-a", "[sensor]\nmodel = \"noisy\"\n").unwrap_err());
     assert_eq!(field, "sensor.model");
     let (field, _) = invalid_line(
-        scenario(
+        builtin_with(
             "paper-a",
             "[sensor]\nmodel = \"quadratic\"\nexponent = 3.0\n",
         )
@@ -211,11 +210,11 @@ fn the_sensor_table_is_strict() {
     );
     assert_eq!(field, "sensor.exponent");
     // control.alpha = 1.0 is written in paper-a: a different sensor.alpha is refused
-    let (field, _) = invalid_line(scenario("paper-a", "[sensor]\nalpha = 2.0\n").unwrap_err());
+    let (field, _) = invalid_line(builtin_with("paper-a", "[sensor]\nalpha = 2.0\n").unwrap_err());
     assert_eq!(field, "sensor.alpha");
-    assert!(scenario("paper-a", "[sensor]\nalpha = 1.0\n").is_ok());
+    assert!(builtin_with("paper-a", "[sensor]\nalpha = 1.0\n").is_ok());
     let (field, line) = invalid_line(
-        scenario(
+        builtin_with(
             "paper-a",
             "[sensor]\nmodel = \"drift\"\n[[sensor.drift]]\nrobot = 10\nstep = { t = 1.0, h = 0.1 }\n",
         )

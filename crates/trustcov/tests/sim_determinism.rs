@@ -3,30 +3,24 @@
 
 use trustcov::simulation::{run, Scenario};
 
+mod common;
+
 fn big() -> Scenario {
     let n = 120;
-    let text = format!(
-        r#"name = "threads"
-seed = 99
-[environment]
-box = [0.0, 0.0, 40.0, 40.0]
-[robots]
-n = {n}
-w0 = [{w0}]
-h = [{h}]
-[integration]
-method = "heun"
-dt = 0.02
-t_end = 0.4
-record_interval = 0.1
-"#,
-        w0 = vec!["1.0"; n].join(", "),
-        h = (0..n)
-            .map(|i| format!("{}", (i % 7) as f64 / 7.0))
-            .collect::<Vec<_>>()
-            .join(", "),
-    );
-    Scenario::from_toml_str(&text, "threads", None).unwrap()
+    let h: Vec<String> = (0..n)
+        .map(|i| format!("{}", (i % 7) as f64 / 7.0))
+        .collect();
+    common::box_scenario(
+        "threads",
+        99,
+        [0.0, 0.0, 40.0, 40.0],
+        &format!(
+            "n = {n}\nw0 = [{}]\nh = [{}]",
+            vec!["1.0"; n].join(", "),
+            h.join(", ")
+        ),
+        "[integration]\nmethod = \"heun\"\ndt = 0.02\nt_end = 0.4\nrecord_interval = 0.1",
+    )
 }
 
 fn bytes(threads: usize) -> (String, String) {

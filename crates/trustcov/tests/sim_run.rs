@@ -7,22 +7,16 @@ use trustcov::geometry::{power_diagram, Site};
 use trustcov::simulation::{run, Scenario};
 use trustcov::Vec2;
 
+mod common;
+
 fn scenario(extra: &str) -> Scenario {
-    let text = format!(
-        r#"name = "loop"
-seed = 4
-[environment]
-box = [0.0, 0.0, 8.0, 6.0]
-[robots]
-n = 5
-w0 = [1.0, 1.0, 1.0, 1.0, 1.0]
-h = [1.0, 0.4, 1.0, 0.7, 1.0]
-[integration]
-dt = 0.01
-{extra}
-"#
-    );
-    Scenario::from_toml_str(&text, "loop", None).unwrap()
+    common::box_scenario(
+        "loop",
+        4,
+        [0.0, 0.0, 8.0, 6.0],
+        "n = 5\nw0 = [1.0, 1.0, 1.0, 1.0, 1.0]\nh = [1.0, 0.4, 1.0, 0.7, 1.0]",
+        &format!("[integration]\ndt = 0.01\n{extra}"),
+    )
 }
 
 #[test]

@@ -6,6 +6,9 @@ use trustcov::simulation::scenario::Values;
 use trustcov::simulation::{Overrides, Positions, Scenario, ScenarioError};
 use trustcov::{ConvexPolygon, Vec2};
 
+mod common;
+use common::refusal;
+
 const GOOD: &str = r#"name = "tiny"
 seed = 7
 [environment]
@@ -22,10 +25,12 @@ dt = 0.05
 t_end = 1.0
 "#;
 
-fn err(text: &str) -> String {
-    match Scenario::from_toml_str(text, "test.toml", None) {
-        Ok(_) => panic!("accepted:\n{text}"),
-        Err(e) => e.to_string(),
+/// Each `(from, to, field, line)`: `GOOD` with `from` replaced by `to` is
+/// refused with a message naming `field` and `line`.
+fn assert_edits_refused(cases: &[(&str, &str, &str, &str)]) {
+    for (from, to, field, line) in cases {
+        let e = refusal(&GOOD.replace(from, to));
+        assert!(e.contains(field) && e.contains(line), "{to}: {e}");
     }
 }
 
@@ -100,17 +105,17 @@ fn oracle_starts_from_the_health() {
 #[test]
 fn unknown_keys_name_the_key_and_line() {
     let text = GOOD.replace("[control]\n", "[control]\nk_q = 2.0\n");
-    let e = err(&text);
+    let e = refusal(&text);
     assert!(e.contains("k_q") && e.contains("line 11"), "{e}");
-    let e = err(&GOOD.replace("seed = 7", "seed = 7\ncolour = \"red\""));
+    let e = refusal(&GOOD.replace("seed = 7", "seed = 7\ncolour = \"red\""));
     assert!(e.contains("colour") && e.contains("line 3"), "{e}");
 }
 
 #[test]
 fn syntax_errors_have_a_line() {
-    let e = err(&GOOD.replace("n = 3", "n = = 3"));
+    let e = refusal(&GOOD.replace("n = 3", "n = = 3"));
     assert!(e.contains("line 6"), "{e}");
-    let e = err(&GOOD.replace("law = \"boundary\"", "law = \"best\""));
+    let e = refusal(&GOOD.replace("law = \"boundary\"", "law = \"best\""));
     assert!(e.contains("best") && e.contains("line 11"), "{e}");
 }
 
@@ -149,10 +154,7 @@ fn semantic_errors_name_field_and_line() {
         ),
         ("law = \"boundary\"", "k_p = -1.0", "control.k_p", "line 11"),
     ];
-    for (from, to, field, line) in cases {
-        let e = err(&GOOD.replace(from, to));
-        assert!(e.contains(field) && e.contains(line), "{to}: {e}");
-    }
+    assert_edits_refused(cases);
 }
 
 #[test]
@@ -161,7 +163,7 @@ fn polygons_must_be_convex_and_counter_clockwise() {
         "box = [0.0, 0.0, 4.0, 2.0]",
         "polygon = [[0.0, 0.0], [0.0, 2.0], [4.0, 2.0], [4.0, 0.0]]",
     );
-    let e = err(&text);
+    let e = refusal(&text);
     assert!(
         e.contains("environment.polygon") && e.contains("clockwise"),
         "{e}"
@@ -230,10 +232,7 @@ fn lists_with_extra_or_missing_values_are_rejected() {
         ),
         ("[[1.0, 1.0],", "[[1.0],", "robots.positions", "line 7"),
     ];
-    for (from, to, field, line) in cases {
-        let e = err(&GOOD.replace(from, to));
-        assert!(e.contains(field) && e.contains(line), "{to}: {e}");
-    }
+    assert_edits_refused(cases);
 }
 
 #[test]
@@ -252,7 +251,7 @@ fn names_must_be_plain_file_names() {
         "c:drive",
         " padded",
     ] {
-        let e = err(&GOOD.replace("name = \"tiny\"", &format!("name = \"{bad}\"")));
+        let e = refusal(&GOOD.replace("name = \"tiny\"", &format!("name = \"{bad}\"")));
         assert!(e.contains("`name`") && e.contains("line 1"), "{bad:?}: {e}");
     }
     for good in ["my-run", "swarm_1000", "Run 2 (v3)", "a.b"] {
@@ -274,9 +273,11 @@ fn steps_are_exposed_and_bounded_with_a_message_about_t_end_and_dt() {
             .steps(),
         1_000_000_000
     );
-    let e = err(&GOOD
-        .replace("dt = 0.05", "dt = 0.01")
-        .replace("t_end = 1.0", "t_end = 1e12"));
+    let e = refusal(
+        &GOOD
+            .replace("dt = 0.05", "dt = 0.01")
+            .replace("t_end = 1.0", "t_end = 1e12"),
+    );
     assert!(
         e.contains("integration.t_end")
             && e.contains("line 14")
@@ -356,7 +357,7 @@ fn numbers_outside_the_documented_ranges_are_refused() {
         ("t_end = 1.0", "t_end = 1.0\ntolerance = -1e-300", "integration.tolerance", "line 15", "-1e-300"),
     ];
     for (from, to, field, line, says) in cases {
-        let e = err(&GOOD.replace(from, to));
+        let e = refusal(&GOOD.replace(from, to));
         assert!(
             e.contains(field) && e.contains(line) && e.contains(says) && brief(&e),
             "{to}: {e}"

@@ -5,6 +5,9 @@
 use trustcov::simulation::scenario::Values;
 use trustcov::simulation::{Overrides, Scenario};
 
+mod common;
+use common::refusal;
+
 /// A scenario with `robots` as the body of `[robots]` (after `n`).
 fn with_robots(n: usize, robots: &str) -> String {
     format!(
@@ -17,13 +20,6 @@ fn setup(text: &str) -> trustcov::simulation::Setup {
         .unwrap_or_else(|e| panic!("{e}\n{text}"))
         .prepare()
         .unwrap()
-}
-
-fn err(text: &str) -> String {
-    match Scenario::from_toml_str(text, "test.toml", None) {
-        Ok(_) => panic!("accepted:\n{text}"),
-        Err(e) => e.to_string(),
-    }
 }
 
 #[test]
@@ -80,47 +76,34 @@ fn overrides_are_zero_based_and_applied_in_order() {
 fn overrides_out_of_range_or_malformed_name_the_entry_and_line() {
     // robot = 10 with n = 10: robots are 0..=9. `[[robots.set]]` is line 9.
     let base = with_robots(10, "w0 = 1.0\nh = 1.0\n[[robots.set]]");
-    let e = err(&base.replace("[[robots.set]]", "[[robots.set]]\nrobot = 10\nh = 0.2"));
-    assert!(
-        e.contains("robots.set[0].robot") && e.contains("line 10") && e.contains("0 to 9"),
-        "{e}"
-    );
-    let e = err(&base.replace(
-        "[[robots.set]]",
-        "[[robots.set]]\nrobots = [2, 12]\nh = 0.2",
-    ));
-    assert!(
-        e.contains("robots.set[0].robots") && e.contains("line 10"),
-        "{e}"
-    );
-    let e = err(&base.replace(
-        "[[robots.set]]",
-        "[[robots.set]]\nrobots = { first = 5, last = 1000000000000 }\nh = 0.2",
-    ));
-    assert!(
-        e.contains("robots.set[0].robots") && e.contains("line 10"),
-        "{e}"
-    );
-    let e = err(&base.replace("[[robots.set]]", "[[robots.set]]\nrobot = 2"));
-    assert!(
-        e.contains("robots.set[0]") && e.contains("sets nothing"),
-        "{e}"
-    );
-    let e = err(&base.replace("[[robots.set]]", "[[robots.set]]\nh = 0.5"));
-    assert!(
-        e.contains("robots.set[0].robot") && e.contains("missing"),
-        "{e}"
-    );
-    let e = err(&base.replace(
-        "[[robots.set]]",
-        "[[robots.set]]\nrobot = 1\nh = 0.5\n[[robots.set]]\nrobot = 2\nh = inf",
-    ));
-    assert!(
-        e.contains("robots.set[1].h") && e.contains("line 14"),
-        "{e}"
-    );
-    let e = err(&base.replace("[[robots.set]]", "[[robots.set]]\nrobot = 1\nhealth = 0.5"));
-    assert!(e.contains("health") && e.contains("line 11"), "{e}");
+    // (the entries written after `[[robots.set]]`, what the message must name)
+    let cases: [(&str, &[&str]); 7] = [
+        (
+            "robot = 10\nh = 0.2",
+            &["robots.set[0].robot", "line 10", "0 to 9"],
+        ),
+        (
+            "robots = [2, 12]\nh = 0.2",
+            &["robots.set[0].robots", "line 10"],
+        ),
+        (
+            "robots = { first = 5, last = 1000000000000 }\nh = 0.2",
+            &["robots.set[0].robots", "line 10"],
+        ),
+        ("robot = 2", &["robots.set[0]", "sets nothing"]),
+        ("h = 0.5", &["robots.set[0].robot", "missing"]),
+        (
+            "robot = 1\nh = 0.5\n[[robots.set]]\nrobot = 2\nh = inf",
+            &["robots.set[1].h", "line 14"],
+        ),
+        ("robot = 1\nhealth = 0.5", &["health", "line 11"]),
+    ];
+    for (entries, names) in cases {
+        let e = refusal(&base.replace("[[robots.set]]", &format!("[[robots.set]]\n{entries}")));
+        for name in names {
+            assert!(e.contains(name), "{entries}: {e} (should name {name})");
+        }
+    }
 }
 
 fn mean_sd(v: &[f64]) -> (f64, f64) {
@@ -186,7 +169,7 @@ fn normal_values_have_their_mean_and_sd_and_are_clamped() {
         "{ normal = { mean = 2.0, sd = 1.0, min = 3.0, max = 1.0 } }",
         "{ uniform = [1.0, 0.5] }",
     ] {
-        let e = err(&with_robots(3, &format!("w0 = {bad}\nh = 1.0")));
+        let e = refusal(&with_robots(3, &format!("w0 = {bad}\nh = 1.0")));
         assert!(
             e.contains("robots.w0") && e.contains("line 7"),
             "{bad}: {e}"
@@ -197,7 +180,7 @@ fn normal_values_have_their_mean_and_sd_and_are_clamped() {
         "{ poisson = 3 }",
         "{ normal = { mean = 1.0 } }",
     ] {
-        let e = err(&with_robots(3, &format!("w0 = {bad}\nh = 1.0")));
+        let e = refusal(&with_robots(3, &format!("w0 = {bad}\nh = 1.0")));
         assert!(e.contains("line 7"), "{bad}: {e}");
     }
 }
@@ -262,7 +245,7 @@ fn swarm_and_faults_tables_are_kept_as_written() {
     let back = Scenario::from_toml_str(&s.to_toml(), "back", None).unwrap();
     assert_eq!(s, back);
     // Other unknown tables are still errors.
-    let e = err(&(with_robots(3, "w0 = 1.0\nh = 1.0") + "[sensors]\nnoise = 1.0\n"));
+    let e = refusal(&(with_robots(3, "w0 = 1.0\nh = 1.0") + "[sensors]\nnoise = 1.0\n"));
     assert!(e.contains("sensors"), "{e}");
     // Without them, nothing is written.
     let plain = Scenario::from_toml_str(&with_robots(3, "w0 = 1.0\nh = 1.0"), "t", None).unwrap();

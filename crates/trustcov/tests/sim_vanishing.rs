@@ -9,29 +9,24 @@
 
 use trustcov::simulation::{Scenario, SwarmState};
 
+mod common;
+
 fn small(mass_floor: bool) -> Scenario {
     small_with(mass_floor, "euler")
 }
 
 fn small_with(mass_floor: bool, method: &str) -> Scenario {
-    let text = format!(
-        r#"name = "vanishing"
-seed = 2017
-[environment]
-box = [0.0, 0.0, 1.0, 1.0]
-[robots]
-n = 10
-w0 = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
-h = [1.0, 0.2, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
-[control]
-mass_floor = {mass_floor}
-[integration]
-method = "{method}"
-dt = 0.001
-t_end = 0.5
-"#
-    );
-    Scenario::from_toml_str(&text, "vanishing", None).unwrap()
+    common::box_scenario(
+        "vanishing",
+        2017,
+        [0.0, 0.0, 1.0, 1.0],
+        "n = 10\nw0 = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]\n\
+         h = [1.0, 0.2, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]",
+        &format!(
+            "[control]\nmass_floor = {mass_floor}\n\
+             [integration]\nmethod = \"{method}\"\ndt = 0.001\nt_end = 0.5"
+        ),
+    )
 }
 
 struct Trace {

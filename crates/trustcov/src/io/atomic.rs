@@ -117,16 +117,9 @@ impl AtomicFile {
     pub fn commit(mut self, bytes: &[u8]) -> std::io::Result<()> {
         let mut file = self.file.take().expect("an uncommitted file is open");
         file.write_all(bytes)?;
-        file.sync_all()?;
-        drop(file);
-        let (tmp, dest) = (self.temporary.clone(), self.dest.clone());
-        cleanup::critical_section(|| std::fs::rename(&tmp, &dest))?;
-        cleanup::unregister(&self.temporary);
-        Ok(())
+        self.install(file)
     }
-}
 
-impl AtomicFile {
     /// Lets `write` stream the contents through a buffer into the temporary
     /// file, then renames it over the destination; on an error nothing is
     /// renamed (the temporary file is removed when `self` drops).
@@ -138,10 +131,16 @@ impl AtomicFile {
         let mut buffered = std::io::BufWriter::with_capacity(1 << 20, file);
         write(&mut buffered)?;
         let file = buffered.into_inner().map_err(|e| e.into_error())?;
+        self.install(file)
+    }
+
+    /// Flushes the written temporary `file` to disk and renames it over the
+    /// destination.
+    fn install(&mut self, file: std::fs::File) -> std::io::Result<()> {
         file.sync_all()?;
         drop(file);
-        let (tmp, dest) = (self.temporary.clone(), self.dest.clone());
-        cleanup::critical_section(|| std::fs::rename(&tmp, &dest))?;
+        let (tmp, dest) = (&self.temporary, &self.dest);
+        cleanup::critical_section(|| std::fs::rename(tmp, dest))?;
         cleanup::unregister(&self.temporary);
         Ok(())
     }

@@ -1,9 +1,28 @@
 //! Deserialization helpers shared by scenario files and density files:
 //! fixed-length lists that refuse extra or missing values (serde's arrays
-//! ignore the values past their length).
+//! ignore the values past their length), and the two halves of a visitor for
+//! values written either as a list or as a table.
 
-use serde::de::Error;
+use serde::de::{Error, MapAccess, SeqAccess};
 use serde::{Deserialize, Deserializer};
+
+/// Every element of the list a visitor was given, read as `T`.
+pub(crate) fn seq_items<'de, T: Deserialize<'de>, A: SeqAccess<'de>>(
+    mut seq: A,
+) -> Result<Vec<T>, A::Error> {
+    let mut out = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(4096));
+    while let Some(x) = seq.next_element::<T>()? {
+        out.push(x);
+    }
+    Ok(out)
+}
+
+/// The table a visitor was given, read as `T`.
+pub(crate) fn map_table<'de, T: Deserialize<'de>, A: MapAccess<'de>>(
+    map: A,
+) -> Result<T, A::Error> {
+    T::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+}
 
 /// Exactly `N` values, or an error naming `what` and the count found.
 pub(crate) fn exact<'de, D: Deserializer<'de>, T: Deserialize<'de>, const N: usize>(

@@ -210,46 +210,44 @@ pub fn check(
         let factor = number("factor", a.factor)?;
         let value = number("value", a.value)?;
         let rate = number("rate", a.rate)?;
-        let unused = |key: &str, v: Option<f64>| -> Result<(), ScenarioError> {
-            match v {
-                Some(_) => Err(err(
-                    key,
-                    format!("does not apply to kind = \"{}\"", a.kind.name()),
-                )),
-                None => Ok(()),
-            }
+        // The keys each kind reads; any other one given is an error.
+        let uses: &[&str] = match a.kind {
+            AdversaryKind::Inflate => &["offset", "factor"],
+            AdversaryKind::Constant => &["value"],
+            AdversaryKind::WeightGrab => &["rate"],
+        };
+        let given = [
+            ("offset", offset),
+            ("factor", factor),
+            ("value", value),
+            ("rate", rate),
+        ];
+        if let Some((key, _)) = given
+            .iter()
+            .find(|(key, v)| v.is_some() && !uses.contains(key))
+        {
+            return Err(err(
+                key,
+                format!("does not apply to kind = \"{}\"", a.kind.name()),
+            ));
+        }
+        let needs = |v: Option<f64>, what: &str| {
+            v.ok_or_else(|| err("kind", format!("\"{}\" needs {what}", a.kind.name())))
         };
         let behavior = match a.kind {
             AdversaryKind::Inflate => {
-                unused("value", value)?;
-                unused("rate", rate)?;
-                if offset.is_none() && factor.is_none() {
-                    return Err(err(
-                        "kind",
-                        "\"inflate\" needs `offset` and/or `factor`".into(),
-                    ));
-                }
+                needs(offset.or(factor), "`offset` and/or `factor`")?;
                 Behavior::Inflate {
                     factor: factor.unwrap_or(1.0),
                     offset: offset.unwrap_or(0.0),
                 }
             }
-            AdversaryKind::Constant => {
-                unused("offset", offset)?;
-                unused("factor", factor)?;
-                unused("rate", rate)?;
-                Behavior::Constant {
-                    value: value.ok_or_else(|| err("kind", "\"constant\" needs `value`".into()))?,
-                }
-            }
-            AdversaryKind::WeightGrab => {
-                unused("offset", offset)?;
-                unused("factor", factor)?;
-                unused("value", value)?;
-                Behavior::WeightGrab {
-                    rate: rate.ok_or_else(|| err("kind", "\"weight-grab\" needs `rate`".into()))?,
-                }
-            }
+            AdversaryKind::Constant => Behavior::Constant {
+                value: needs(value, "`value`")?,
+            },
+            AdversaryKind::WeightGrab => Behavior::WeightGrab {
+                rate: needs(rate, "`rate`")?,
+            },
         };
         out.push(Adversary {
             robot: a.robot,

@@ -344,6 +344,11 @@ fn nanos() -> u128 {
         .unwrap_or(0)
 }
 
+/// A new hidden sibling `.NAME.TAG-PID-NANOS` of `parent/name`.
+fn sibling(parent: &Path, name: &str, tag: &str) -> PathBuf {
+    parent.join(format!(".{name}.{tag}-{}-{}", std::process::id(), nanos()))
+}
+
 /// `(tag, pid)` of a hidden sibling `.NAME.TAG-PID-NANOS`, for `name`.
 fn parse_sibling(entry: &str, name: &str) -> Option<(String, u32)> {
     let rest = entry
@@ -527,7 +532,7 @@ impl PendingFolder {
         let lock = FolderLock::acquire(&parent, &name, dest)?;
         check_replaceable(dest, owner, force)?;
         remove_stale_temporaries(&parent, &name);
-        let tmp = parent.join(format!(".{name}.tmp-{}-{}", std::process::id(), nanos()));
+        let tmp = sibling(&parent, &name, "tmp");
         std::fs::create_dir(&tmp)
             .map_err(|e| OutputError::refused(dest, format!("cannot write here: {e}")))?;
         cleanup::register(&tmp);
@@ -558,12 +563,7 @@ impl PendingFolder {
     pub fn commit(mut self) -> Result<(), OutputError> {
         write_marker(&self.tmp, &self.owner)?;
         check_replaceable(&self.dest, &self.owner, self.force)?;
-        let old = self.parent.join(format!(
-            ".{}.old-{}-{}",
-            self.name,
-            std::process::id(),
-            nanos()
-        ));
+        let old = sibling(&self.parent, &self.name, "old");
         let (tmp, dest) = (&self.tmp, &self.dest);
         let moved_old = cleanup::critical_section(|| -> Result<bool, OutputError> {
             let had_old = dest.exists();
@@ -636,7 +636,7 @@ impl FolderUpdate {
         let (parent, name) = split_dest(&absolute)?;
         let lock = FolderLock::acquire(&parent, &name, dir)?;
         remove_stale_temporaries(&parent, &name);
-        let tmp = parent.join(format!(".{name}.tmp-{}-{}", std::process::id(), nanos()));
+        let tmp = sibling(&parent, &name, "tmp");
         cleanup::register(&tmp);
         let update = FolderUpdate {
             dir: dir.to_path_buf(),

@@ -1,6 +1,55 @@
-//! Shared by the integration tests: the property-test configuration.
+//! Shared by the integration tests: the property-test configuration, small
+//! geometric helpers and scenario builders. (Each test binary uses a part.)
+#![allow(dead_code)]
 
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
+use trustcov::simulation::{Scenario, ScenarioError};
+use trustcov::Vec2;
+
+/// `|a - b| / |b|` (with `|b|` at least the smallest positive `f64`).
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
+}
+
+/// The rectangle `[x0, x1] x [y0, y1]`, counter-clockwise.
+pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Vec2> {
+    vec![
+        Vec2::new(x0, y0),
+        Vec2::new(x1, y0),
+        Vec2::new(x1, y1),
+        Vec2::new(x0, y1),
+    ]
+}
+
+/// A scenario file on the box `[x0, y0, x1, y1]`: `name`, `seed`, the lines
+/// of the `[robots]` table, then `rest` (further tables) verbatim.
+pub fn box_scenario_text(name: &str, seed: u64, b: [f64; 4], robots: &str, rest: &str) -> String {
+    format!(
+        "name = \"{name}\"\nseed = {seed}\n[environment]\nbox = [{:?}, {:?}, {:?}, {:?}]\n[robots]\n{robots}\n{rest}\n",
+        b[0], b[1], b[2], b[3]
+    )
+}
+
+/// [`box_scenario_text`], parsed (panics with the text on an error).
+pub fn box_scenario(name: &str, seed: u64, b: [f64; 4], robots: &str, rest: &str) -> Scenario {
+    let text = box_scenario_text(name, seed, b, robots, rest);
+    Scenario::from_toml_str(&text, name, None).unwrap_or_else(|e| panic!("{e}\n{text}"))
+}
+
+/// The built-in scenario `base` with the TOML `extra` appended.
+pub fn builtin_with(base: &str, extra: &str) -> Result<Scenario, ScenarioError> {
+    let text = format!("{}\n{}", Scenario::builtin_toml(base).unwrap(), extra);
+    Scenario::from_toml_str(&text, "test.toml", None)
+}
+
+/// The message with which the scenario file `text` is refused (panics when
+/// it is accepted).
+pub fn refusal(text: &str) -> String {
+    match Scenario::from_toml_str(text, "test.toml", None) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
 
 /// The seed of every property test when `PROPTEST_RNG_SEED` is not set.
 pub const DEFAULT_PROPTEST_SEED: u64 = 20_170_913;

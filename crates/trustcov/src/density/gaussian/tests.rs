@@ -69,10 +69,11 @@ fn vertex_mean(u: &[Vec2]) -> Vec2 {
     u.iter().fold(Vec2::ZERO, |s, &v| s + v) / u.len() as f64
 }
 
-/// Largest deviation of `a` from `b`, relative to the natural scales
-/// `mass`, `mass * r` and `mass * r^2` (`r` the polygon's farthest vertex
-/// from the origin of the moments).
-fn deviation(a: &WhiteMoments, b: &WhiteMoments, r: f64) -> f64 {
+/// Largest deviation of `a` from `b`, the moments over the polygon `u`
+/// about `uo`, relative to the natural scales `mass`, `mass * r` and
+/// `mass * r^2` (`r` the polygon's farthest vertex from `uo`).
+fn deviation(a: &WhiteMoments, b: &WhiteMoments, u: &[Vec2], uo: Vec2) -> f64 {
+    let r = u.iter().map(|&v| (v - uo).norm()).fold(0.0, f64::max);
     let m = b.mass;
     let mut worst = (a.mass - b.mass).abs() / m;
     worst = worst.max((a.first - b.first).norm() / (m * r));
@@ -131,8 +132,7 @@ fn slab_reduction_on_fixed_cases() {
     for (k, (u, uo)) in cases.iter().enumerate() {
         let fast = slab_moments(u, vertex_mean(u), *uo).expect("slab path applies");
         let reference = local_moments(u, *uo);
-        let r = u.iter().map(|&v| (v - *uo).norm()).fold(0.0, f64::max);
-        let dev = deviation(&fast, &reference, r);
+        let dev = deviation(&fast, &reference, u, *uo);
         assert!(dev < 1e-13, "case {k}: {dev:e}");
     }
 }
@@ -190,6 +190,39 @@ fn order_table_grows_with_both_parameters() {
 mod random {
     use super::*;
     use proptest::prelude::*;
+    use proptest::test_runner::TestCaseError;
+
+    /// `u`, unless it has fewer than 3 vertices or is a sliver seen from the
+    /// centre (the polar fan's signed triangles then cancel: its error grows
+    /// with the fan's total area over the polygon's).
+    fn non_sliver(u: Vec<Vec2>) -> Result<Vec<Vec2>, TestCaseError> {
+        prop_assume!(u.len() >= 3);
+        let n = u.len();
+        let area: f64 = (0..n).map(|k| u[k].cross(u[(k + 1) % n])).sum::<f64>() / 2.0;
+        let fan: f64 = (0..n)
+            .map(|k| u[k].cross(u[(k + 1) % n]).abs())
+            .sum::<f64>()
+            / 2.0;
+        prop_assume!(area > 0.0 && fan <= 30.0 * area);
+        Ok(u)
+    }
+
+    /// A slab reduction's moments `fast` (when it applied) against the polar
+    /// reduction's over `u` about `uo`, at 1e-12 of the natural scales.
+    fn against_polar(
+        fast: Option<WhiteMoments>,
+        u: &[Vec2],
+        uo: Vec2,
+    ) -> Result<(), TestCaseError> {
+        prop_assume!(fast.is_some());
+        let fast = fast.unwrap();
+        let tails = distance_to_polygon(u) >= 1.0;
+        let reference = whitened_polar_about(u, uo, tails);
+        prop_assume!(reference.mass > 1e-250);
+        let dev = deviation(&fast, &reference, u, uo);
+        prop_assert!(dev < 1e-12, "{dev:e}");
+        Ok(())
+    }
 
     proptest! {
         #![proptest_config(ProptestConfig {
@@ -222,8 +255,7 @@ mod random {
             let fast = fast.unwrap();
             let reference = local_moments(&u, uo);
             prop_assume!(reference.mass > 1e-250);
-            let r = u.iter().map(|&v| (v - uo).norm()).fold(0.0, f64::max);
-            let dev = deviation(&fast, &reference, r);
+            let dev = deviation(&fast, &reference, &u, uo);
             prop_assert!(dev < 1e-12, "{dev:e}");
         }
 
@@ -240,22 +272,9 @@ mod random {
             ox in -3.0f64..3.0, oy in -3.0f64..3.0,
         ) {
             let c = Vec2::new(cx, cy);
-            let u = ellipse_polygon(c, ra, rb, rot, ts);
-            prop_assume!(u.len() >= 3);
-            let n = u.len();
-            let area: f64 = (0..n).map(|k| u[k].cross(u[(k + 1) % n])).sum::<f64>() / 2.0;
-            let fan: f64 = (0..n).map(|k| u[k].cross(u[(k + 1) % n]).abs()).sum::<f64>() / 2.0;
-            prop_assume!(area > 0.0 && fan <= 30.0 * area);
+            let u = non_sliver(ellipse_polygon(c, ra, rb, rot, ts))?;
             let uo = c + Vec2::new(ox, oy);
-            let fast = slab_moments(&u, vertex_mean(&u), uo);
-            prop_assume!(fast.is_some());
-            let fast = fast.unwrap();
-            let tails = distance_to_polygon(&u) >= 1.0;
-            let reference = whitened_polar_about(&u, uo, tails);
-            prop_assume!(reference.mass > 1e-250);
-            let r = u.iter().map(|&v| (v - uo).norm()).fold(0.0, f64::max);
-            let dev = deviation(&fast, &reference, r);
-            prop_assert!(dev < 1e-12, "{dev:e}");
+            against_polar(slab_moments(&u, vertex_mean(&u), uo), &u, uo)?;
         }
 
         /// Big whitened polygons (up to 10 across) that need halving by
@@ -269,22 +288,9 @@ mod random {
             ox in -3.0f64..3.0, oy in -3.0f64..3.0,
         ) {
             let c = Vec2::new(cx, cy);
-            let u = ellipse_polygon(c, ra, rb, rot, ts);
-            prop_assume!(u.len() >= 3);
-            let n = u.len();
-            let area: f64 = (0..n).map(|k| u[k].cross(u[(k + 1) % n])).sum::<f64>() / 2.0;
-            let fan: f64 = (0..n).map(|k| u[k].cross(u[(k + 1) % n]).abs()).sum::<f64>() / 2.0;
-            prop_assume!(area > 0.0 && fan <= 30.0 * area);
+            let u = non_sliver(ellipse_polygon(c, ra, rb, rot, ts))?;
             let uo = c + Vec2::new(ox, oy);
-            let fast = split_slab_moments(&u, vertex_mean(&u), uo, SPLIT_DEPTH);
-            prop_assume!(fast.is_some());
-            let fast = fast.unwrap();
-            let tails = distance_to_polygon(&u) >= 1.0;
-            let reference = whitened_polar_about(&u, uo, tails);
-            prop_assume!(reference.mass > 1e-250);
-            let r = u.iter().map(|&v| (v - uo).norm()).fold(0.0, f64::max);
-            let dev = deviation(&fast, &reference, r);
-            prop_assert!(dev < 1e-12, "{dev:e}");
+            against_polar(split_slab_moments(&u, vertex_mean(&u), uo, SPLIT_DEPTH), &u, uo)?;
         }
     }
 
@@ -317,8 +323,7 @@ mod random {
         let reference = whitened_polar_about(&u, uo, tails);
         assert!(reference.mass.is_finite() && reference.mass > 0.0);
         if let Some(fast) = split_slab_moments(&u, vertex_mean(&u), uo, SPLIT_DEPTH) {
-            let r = u.iter().map(|&v| (v - uo).norm()).fold(0.0, f64::max);
-            let dev = deviation(&fast, &reference, r);
+            let dev = deviation(&fast, &reference, &u, uo);
             assert!(dev < 1e-9, "{dev:e}");
         }
     }

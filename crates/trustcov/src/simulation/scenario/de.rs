@@ -1,7 +1,7 @@
 //! Deserialization helpers of scenario files; the generic fixed-length lists
 //! live in [`crate::io::de`], shared with density files.
 
-pub(crate) use crate::io::de::{exact, pairs, to_pairs};
+pub(crate) use crate::io::de::{exact, map_table, pairs, seq_items, to_pairs};
 use serde::Deserializer;
 
 /// `box = [x0, y0, x1, y1]`, exactly four numbers.

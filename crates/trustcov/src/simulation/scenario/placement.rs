@@ -17,7 +17,7 @@
 //! versions); for thinner Q, uniform by area over a fan of triangles, so the
 //! work stays bounded on any sliver.
 
-use super::de;
+use super::de::{self, map_table, seq_items};
 use crate::geometry::{ConvexPolygon, Vec2};
 use rand::Rng;
 use serde::de::{Error, MapAccess, SeqAccess, Visitor};
@@ -132,18 +132,13 @@ impl<'de> Deserialize<'de> for Positions {
                     ))),
                 }
             }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Positions, A::Error> {
-                let mut out = Vec::new();
-                while let Some(p) = seq.next_element::<Vec<f64>>()? {
-                    out.push(p);
-                }
-                de::to_pairs(out, "`robots.positions`")
+            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Positions, A::Error> {
+                de::to_pairs(seq_items(seq)?, "`robots.positions`")
                     .map(Positions::Explicit)
                     .map_err(A::Error::custom)
             }
             fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Positions, A::Error> {
-                let t =
-                    PositionsTable::deserialize(serde::de::value::MapAccessDeserializer::new(map))?;
+                let t: PositionsTable = map_table(map)?;
                 match t {
                     PositionsTable {
                         grid: Some(g),

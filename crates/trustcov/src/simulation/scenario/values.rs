@@ -20,7 +20,7 @@
 //! separate stream per field ([`STREAM_W0`], [`STREAM_H`]; the positions use
 //! stream 0), so adding or changing one field never changes the others.
 
-use super::de;
+use super::de::{self, map_table, seq_items};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::de::{Error, MapAccess, SeqAccess, Visitor};
@@ -180,16 +180,11 @@ impl<'de> Deserialize<'de> for Values {
             fn visit_u64<E: Error>(self, v: u64) -> Result<Values, E> {
                 Ok(Values::All(v as f64))
             }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Values, A::Error> {
-                let mut out = Vec::new();
-                while let Some(x) = seq.next_element::<f64>()? {
-                    out.push(x);
-                }
-                Ok(Values::Each(out))
+            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Values, A::Error> {
+                seq_items(seq).map(Values::Each)
             }
             fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Values, A::Error> {
-                Distribution::deserialize(serde::de::value::MapAccessDeserializer::new(map))
-                    .map(Values::Drawn)
+                map_table(map).map(Values::Drawn)
             }
         }
         d.deserialize_any(V)
@@ -239,15 +234,11 @@ impl<'de> Deserialize<'de> for RobotList {
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str("a list of robot indices [1, 5] or { first = 10, last = 19 }")
             }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<RobotList, A::Error> {
-                let mut out = Vec::new();
-                while let Some(x) = seq.next_element::<usize>()? {
-                    out.push(x);
-                }
-                Ok(RobotList::List(out))
+            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<RobotList, A::Error> {
+                seq_items(seq).map(RobotList::List)
             }
             fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<RobotList, A::Error> {
-                let r = RangeTable::deserialize(serde::de::value::MapAccessDeserializer::new(map))?;
+                let r: RangeTable = map_table(map)?;
                 Ok(RobotList::Range {
                     first: r.first,
                     last: r.last,
