@@ -4,31 +4,46 @@
 //! value, and nothing on standard output; values just inside it still work.
 
 use assert_cmd::Command;
-use std::path::{Path, PathBuf};
 
-fn trustcov() -> Command {
-    Command::cargo_bin("trustcov").unwrap()
+/// `trustcov diagram args` run in a new folder holding `files` (name,
+/// contents), so that `args` name them as they are.
+fn diagram(files: &[(&str, &str)], args: &[&str]) -> assert_cmd::assert::Assert {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text) in files {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
+    Command::cargo_bin("trustcov")
+        .unwrap()
+        .current_dir(dir.path())
+        .arg("diagram")
+        .args(args)
+        .assert()
 }
 
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
-}
-
-/// Runs `trustcov diagram` with `args`, expects exit 2 and returns stderr.
-fn refused(args: &[&str]) -> String {
-    let out = trustcov().arg("diagram").args(args).assert().code(2);
+/// [`diagram`], expecting exit 2 and nothing on standard output; returns
+/// stderr.
+fn refused(files: &[(&str, &str)], args: &[&str]) -> String {
+    let out = diagram(files, args).code(2);
     let out = out.get_output();
     assert!(out.stdout.is_empty(), "nothing on standard output");
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
+/// Two sites in the box [0, 4]^2 with the density file `d.toml` holding
+/// `density`: refused, stderr returned.
+fn density_refused(density: &str) -> String {
+    refused(
+        &[("sites.csv", "x,y\n1,1\n3,3\n"), ("d.toml", density)],
+        &["sites.csv", "--box", "0,0,4,4", "--density", "d.toml"],
+    )
+}
+
 #[test]
 fn coordinates_of_1e120_are_refused_naming_the_value() {
-    let dir = tempfile::tempdir().unwrap();
-    let sites = write(dir.path(), "sites.csv", "x,y\n1e120,1e120\n");
-    let err = refused(&[sites.to_str().unwrap(), "--box", "0,0,2e120,2e120"]);
+    let err = refused(
+        &[("sites.csv", "x,y\n1e120,1e120\n")],
+        &["sites.csv", "--box", "0,0,2e120,2e120"],
+    );
     assert!(err.contains("2e120"), "{err}");
     assert!(err.contains("supported range"), "{err}");
 }
@@ -38,104 +53,67 @@ fn a_site_beyond_the_range_in_a_normal_box_is_refused_with_its_line() {
     // The environment is checked first; a site far outside a normal box is
     // outside the environment either way. Here the box is in range and the
     // site is too, but its weight is not.
-    let dir = tempfile::tempdir().unwrap();
-    let sites = write(dir.path(), "sites.csv", "x,y,w\n1,1,0\n2,2,1e30\n");
-    let err = refused(&[sites.to_str().unwrap(), "--box", "0,0,4,4"]);
+    let err = refused(
+        &[("sites.csv", "x,y,w\n1,1,0\n2,2,1e30\n")],
+        &["sites.csv", "--box", "0,0,4,4"],
+    );
     assert!(err.contains("line 3"), "{err}");
     assert!(err.contains("1e30"), "{err}");
 }
 
 #[test]
 fn a_tiny_environment_of_1e_minus_140_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let sites = write(dir.path(), "sites.csv", "x,y\n1e-140,1e-140\n");
-    let err = refused(&[sites.to_str().unwrap(), "--box", "0,0,2e-140,2e-140"]);
+    let err = refused(
+        &[("sites.csv", "x,y\n1e-140,1e-140\n")],
+        &["sites.csv", "--box", "0,0,2e-140,2e-140"],
+    );
     assert!(err.contains("diameter"), "{err}");
     assert!(err.contains("e-140"), "{err}");
 }
 
 #[test]
 fn a_uniform_density_of_1e307_is_refused_naming_the_value() {
-    let dir = tempfile::tempdir().unwrap();
-    let sites = write(dir.path(), "sites.csv", "x,y\n1,1\n3,3\n");
-    let density = write(
-        dir.path(),
-        "d.toml",
-        "[density]\nkind = \"uniform\"\nvalue = 1e307\n",
-    );
-    let err = refused(&[
-        sites.to_str().unwrap(),
-        "--box",
-        "0,0,4,4",
-        "--density",
-        density.to_str().unwrap(),
-    ]);
+    let err = density_refused("[density]\nkind = \"uniform\"\nvalue = 1e307\n");
     assert!(err.contains("density.value"), "{err}");
     assert!(err.contains("1e307"), "{err}");
 }
 
 #[test]
 fn raster_values_of_1e307_and_1_7e308_are_refused_naming_the_value() {
-    let dir = tempfile::tempdir().unwrap();
-    let sites = write(dir.path(), "sites.csv", "x,y\n1,1\n3,3\n");
-    for (value, shown) in [("1e307", "1e307"), ("1.7e308", "1.7e308")] {
-        let raster = write(dir.path(), "r.csv", &format!("1,{value}\n{value},1\n"));
-        let err = refused(&[
-            sites.to_str().unwrap(),
-            "--box",
-            "0,0,4,4",
-            "--raster",
-            raster.to_str().unwrap(),
-        ]);
-        assert!(err.contains(shown), "{err}");
+    for value in ["1e307", "1.7e308"] {
+        let raster = format!("1,{value}\n{value},1\n");
+        let err = refused(
+            &[("sites.csv", "x,y\n1,1\n3,3\n"), ("r.csv", &raster)],
+            &["sites.csv", "--box", "0,0,4,4", "--raster", "r.csv"],
+        );
+        assert!(err.contains(value), "{err}");
         assert!(err.contains("supported range"), "{err}");
     }
 }
 
 #[test]
 fn a_mixture_amplitude_of_1e307_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let sites = write(dir.path(), "sites.csv", "x,y\n1,1\n3,3\n");
-    let density = write(
-        dir.path(),
-        "d.toml",
+    let err = density_refused(
         "[density]\nkind = \"gaussian-mixture\"\nfloor = 1\n\
          components = [ { mean = [2, 2], sigma = 1, amplitude = 1e307 } ]\n",
     );
-    let err = refused(&[
-        sites.to_str().unwrap(),
-        "--box",
-        "0,0,4,4",
-        "--density",
-        density.to_str().unwrap(),
-    ]);
     assert!(err.contains("density.components[0].amplitude"), "{err}");
     assert!(err.contains("1e307"), "{err}");
 }
 
 #[test]
 fn values_at_the_edge_of_the_range_still_work() {
-    let dir = tempfile::tempdir().unwrap();
-    let sites = write(dir.path(), "sites.csv", "x,y\n1e8,1e8\n3e8,3e8\n");
-    let density = write(
-        dir.path(),
-        "d.toml",
-        "[density]\nkind = \"uniform\"\nvalue = 1e100\n",
-    );
-    let out = trustcov()
-        .args([
-            "diagram",
-            sites.to_str().unwrap(),
-            "--box",
-            "0,0,4e8,4e8",
-            "--density",
-            density.to_str().unwrap(),
-        ])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
+    let out = diagram(
+        &[
+            ("sites.csv", "x,y\n1e8,1e8\n3e8,3e8\n"),
+            ("d.toml", "[density]\nkind = \"uniform\"\nvalue = 1e100\n"),
+        ],
+        &["sites.csv", "--box", "0,0,4e8,4e8", "--density", "d.toml"],
+    )
+    .success()
+    .get_output()
+    .stdout
+    .clone();
     let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
     let mass: f64 = v["cells"]
         .as_array()

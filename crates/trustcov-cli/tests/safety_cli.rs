@@ -32,20 +32,17 @@ fn entries(dir: &Path) -> Vec<String> {
     v
 }
 
+/// `trustcov run SCENARIO --t-end T_END --quiet --no-plots --out OUT`.
+fn run_into(scenario: &str, t_end: &str, out: &Path) -> std::process::Command {
+    let mut c = std::process::Command::new(binary());
+    c.args(["run", scenario, "--t-end", t_end, "--quiet", "--no-plots", "--out"])
+        .arg(out);
+    c
+}
+
 /// A short run of paper-a into `out` (0.1 s, 10 steps).
 fn short_run(out: &Path) -> Command {
-    let mut c = trustcov();
-    c.args([
-        "run",
-        "paper-a",
-        "--t-end",
-        "0.1",
-        "--quiet",
-        "--no-plots",
-        "--out",
-    ])
-    .arg(out);
-    c
+    Command::from_std(run_into("paper-a", "0.1", out))
 }
 
 /// Polls until `dir` holds an entry whose name contains `needle`; the run
@@ -97,50 +94,18 @@ fn another_scenarios_folder_needs_force_and_the_same_scenario_does_not() {
     assert_eq!(marker["scenario"], "paper-a");
     assert_eq!(marker["kind"], "run");
     // The same scenario replaces its own folder (with other options too).
-    trustcov()
-        .args([
-            "run",
-            "paper-a",
-            "--t-end",
-            "0.2",
-            "--quiet",
-            "--no-plots",
-            "--out",
-        ])
-        .arg(&d)
+    Command::from_std(run_into("paper-a", "0.2", &d))
         .assert()
         .success();
     assert_eq!(read_json(&d.join("summary.json"))["steps"], 20);
     // Another scenario does not...
-    let mut other = trustcov();
-    other
-        .args([
-            "run",
-            "paper-b",
-            "--t-end",
-            "0.1",
-            "--quiet",
-            "--no-plots",
-            "--out",
-        ])
-        .arg(&d);
-    let out = other.output().unwrap();
+    let out = run_into("paper-b", "0.1", &d).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr_of(&out).contains("paper-a") && stderr_of(&out).contains("--force"));
     assert_eq!(read_json(&d.join("summary.json"))["scenario"], "paper-a");
     // ... unless forced.
-    trustcov()
-        .args([
-            "run",
-            "paper-b",
-            "--t-end",
-            "0.1",
-            "--quiet",
-            "--no-plots",
-            "--force",
-            "--out",
-        ])
-        .arg(&d)
+    Command::from_std(run_into("paper-b", "0.1", &d))
+        .arg("--force")
         .assert()
         .success();
     assert_eq!(read_json(&d.join("summary.json"))["scenario"], "paper-b");
@@ -171,18 +136,8 @@ fn a_scenario_file_defaults_to_out_slash_its_stem() {
     );
     // The file's folder has the built-in's scenario name: running it into
     // the built-in's folder needs --force.
-    trustcov()
+    Command::from_std(run_into("my.toml", "0.1", Path::new("out/paper-a")))
         .current_dir(tmp.path())
-        .args([
-            "run",
-            "my.toml",
-            "--t-end",
-            "0.1",
-            "--quiet",
-            "--no-plots",
-            "--out",
-            "out/paper-a",
-        ])
         .assert()
         .code(2);
 }
@@ -194,19 +149,9 @@ fn the_current_folder_and_its_parents_are_refused_clearly() {
     std::fs::create_dir(&sub).unwrap();
     std::fs::write(sub.join("keep.txt"), "x").unwrap();
     for out in [".", "..", "./", "../work", "/"] {
-        let o = trustcov()
+        let o = run_into("paper-a", "0.1", Path::new(out))
+            .arg("--force")
             .current_dir(&sub)
-            .args([
-                "run",
-                "paper-a",
-                "--t-end",
-                "0.1",
-                "--quiet",
-                "--no-plots",
-                "--force",
-                "--out",
-                out,
-            ])
             .output()
             .unwrap();
         assert_eq!(o.status.code(), Some(2), "--out {out}");
@@ -225,17 +170,7 @@ fn two_runs_on_one_folder_one_refuses_and_the_folder_is_valid_afterwards() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("o");
     // A long run (500,000 steps) holds the lock...
-    let mut first = std::process::Command::new(binary())
-        .args([
-            "run",
-            "paper-a",
-            "--t-end",
-            "5000",
-            "--quiet",
-            "--no-plots",
-            "--out",
-        ])
-        .arg(&out)
+    let mut first = run_into("paper-a", "5000", &out)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -266,17 +201,7 @@ fn two_runs_on_one_folder_one_refuses_and_the_folder_is_valid_afterwards() {
 fn sigterm_during_a_long_run_leaves_no_temporary_folder() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("o");
-    let mut child = std::process::Command::new(binary())
-        .args([
-            "run",
-            "paper-a",
-            "--t-end",
-            "90000",
-            "--quiet",
-            "--no-plots",
-            "--out",
-        ])
-        .arg(&out)
+    let mut child = run_into("paper-a", "90000", &out)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()

@@ -21,7 +21,7 @@
 use std::sync::Arc;
 use trustcov::density::Uniform;
 use trustcov::model::{ControlParams, TrustLaw};
-use trustcov::simulation::{Method, Simulator, SwarmState};
+use trustcov::simulation::{Evaluation, Method, Simulator, SwarmState};
 use trustcov::{ConvexPolygon, Vec2};
 
 fn simulator(
@@ -224,61 +224,54 @@ fn hand_case_is_what_the_test_thinks_it_is() {
     }
 }
 
-#[test]
-fn one_euler_step_of_the_point_law_matches_the_hand_computation() {
+/// One Euler step of `law` on the strip: every rate `w_dot_i` and every
+/// weight after the step match `hand_w_dot` (eq. 14 or eq. 9 by hand).
+/// Returns the case, the evaluation and the state after the step, for the
+/// checks of the positions.
+fn euler_step_matches_hand_weights(
+    law: TrustLaw,
+    hand_w_dot: fn(&StripCase, usize) -> f64,
+) -> (StripCase, Evaluation, SwarmState) {
     let case = StripCase::paper_like();
-    let sim = case.simulator(TrustLaw::Point);
+    let sim = case.simulator(law);
     let mut state = case.state();
     let e = sim.evaluate(&state);
+    for i in 0..3 {
+        let want = hand_w_dot(&case, i);
+        assert_close(e.updates[i].w_dot, want, &format!("w_dot of robot {i}"));
+    }
+    sim.advance(&mut state, &e, case.dt);
+    for i in 0..3 {
+        let want = case.w[i] + case.dt * hand_w_dot(&case, i);
+        assert_close(state.weights[i], want, "w after step");
+    }
+    (case, e, state)
+}
+
+#[test]
+fn one_euler_step_of_the_point_law_matches_the_hand_computation() {
+    let (case, e, state) =
+        euler_step_matches_hand_weights(TrustLaw::Point, StripCase::w_dot_point);
     for i in 0..3 {
         let u = e.updates[i];
         let (vx, vy) = case.p_dot(i);
         assert_close(u.moments.mass, case.mass(i), "mass");
         assert_close(u.p_dot.x, vx, &format!("p_dot.x of robot {i}"));
         assert_close(u.p_dot.y, vy, &format!("p_dot.y of robot {i}"));
-        assert_close(u.w_dot, case.w_dot_point(i), &format!("w_dot of robot {i}"));
         assert!(!u.limited);
-    }
-    sim.advance(&mut state, &e, case.dt);
-    for i in 0..3 {
-        let (vx, vy) = case.p_dot(i);
         assert_close(
             state.positions[i].x,
             case.x[i] + case.dt * vx,
             "x after step",
         );
         assert_close(state.positions[i].y, case.c + case.dt * vy, "y after step");
-        assert_close(
-            state.weights[i],
-            case.w[i] + case.dt * case.w_dot_point(i),
-            "w after step",
-        );
     }
     assert_close(state.t, case.dt, "t");
 }
 
 #[test]
 fn one_euler_step_of_the_boundary_law_matches_the_hand_computation() {
-    let case = StripCase::paper_like();
-    let sim = case.simulator(TrustLaw::Boundary);
-    let mut state = case.state();
-    let e = sim.evaluate(&state);
-    for i in 0..3 {
-        let u = e.updates[i];
-        assert_close(
-            u.w_dot,
-            case.w_dot_boundary(i),
-            &format!("w_dot of robot {i}"),
-        );
-    }
-    sim.advance(&mut state, &e, case.dt);
-    for i in 0..3 {
-        assert_close(
-            state.weights[i],
-            case.w[i] + case.dt * case.w_dot_boundary(i),
-            "w after step",
-        );
-    }
+    euler_step_matches_hand_weights(TrustLaw::Boundary, StripCase::w_dot_boundary);
 }
 
 #[test]

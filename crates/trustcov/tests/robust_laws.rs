@@ -7,7 +7,7 @@ use trustcov::simulation::scenario::{Scenario, ScenarioError};
 use trustcov::simulation::sweep::{run_metrics, RunMetrics};
 
 mod common;
-use common::builtin_with;
+use common::{builtin_with, invalid, invalid_parts};
 
 fn metrics(base: &str, extra: &str, law: TrustLaw, seed: u64) -> RunMetrics {
     let mut s = builtin_with(base, extra).unwrap();
@@ -77,28 +77,10 @@ fn a_weight_grabber_takes_area_from_the_honest_robots() {
     assert!(grabbed.honest_sensing_cost < honest.honest_sensing_cost - 5.0);
 }
 
-fn invalid(e: ScenarioError) -> (String, Option<usize>, String) {
-    match e {
-        ScenarioError::Invalid {
-            field,
-            line,
-            message,
-            ..
-        } => (field, line, message),
-        other => panic!("expected Invalid, got {other}"),
-    }
-}
-
 #[test]
 fn the_adversary_table_is_strict() {
     let base_lines = Scenario::builtin_toml("paper-a").unwrap().lines().count();
-    let (field, line, message) = invalid(
-        builtin_with(
-            "paper-a",
-            "[[adversary]]\nrobot = 10\nkind = \"constant\"\nvalue = 1.0\n",
-        )
-        .unwrap_err(),
-    );
+    let (field, line, message) = invalid("paper-a", "[[adversary]]\nrobot = 10\nkind = \"constant\"\nvalue = 1.0\n");
     assert_eq!(field, "adversary[0].robot");
     assert_eq!(line, Some(base_lines + 3));
     assert!(message.contains("10 robots"), "{message}");
@@ -110,21 +92,9 @@ fn the_adversary_table_is_strict() {
     )
     .unwrap_err();
     assert!(matches!(e, ScenarioError::Parse { .. }), "{e}");
-    let (field, _, _) = invalid(
-        builtin_with(
-            "paper-a",
-            "[[adversary]]\nrobot = 1\nkind = \"constant\"\nrate = 1.0\n",
-        )
-        .unwrap_err(),
-    );
+    let (field, _, _) = invalid("paper-a", "[[adversary]]\nrobot = 1\nkind = \"constant\"\nrate = 1.0\n");
     assert_eq!(field, "adversary[0].rate");
-    let (field, _, _) = invalid(
-        builtin_with(
-            "paper-a",
-            "[[adversary]]\nrobot = 1\nkind = \"weight-grab\"\nrate = 1.0\nstart = -1.0\n",
-        )
-        .unwrap_err(),
-    );
+    let (field, _, _) = invalid("paper-a", "[[adversary]]\nrobot = 1\nkind = \"weight-grab\"\nrate = 1.0\nstart = -1.0\n");
     assert_eq!(field, "adversary[0].start");
 }
 
@@ -138,7 +108,7 @@ fn resilient_f_too_large_is_an_error_naming_the_line() {
         .position(|l| l.starts_with("resilient_f"))
         .unwrap()
         + 1;
-    let (field, at, message) = invalid(Scenario::from_toml_str(&text, "f.toml", None).unwrap_err());
+    let (field, at, message) = invalid_parts(Scenario::from_toml_str(&text, "f.toml", None).unwrap_err());
     assert_eq!(field, "control.resilient_f");
     assert_eq!(at, Some(line));
     assert!(message.contains("2F + 1"), "{message}");
@@ -155,6 +125,6 @@ fn resilient_f_too_large_is_an_error_naming_the_line() {
             "h = [1.0, 0.2, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]",
             "h = 1.0",
         );
-    let (field, _, _) = invalid(Scenario::from_toml_str(&small, "f.toml", None).unwrap_err());
+    let (field, _, _) = invalid_parts(Scenario::from_toml_str(&small, "f.toml", None).unwrap_err());
     assert_eq!(field, "control.resilient_f");
 }

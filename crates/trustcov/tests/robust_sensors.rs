@@ -10,7 +10,7 @@ use trustcov::simulation::scenario::{Scenario, ScenarioError};
 use trustcov::simulation::{run, RunOutput};
 
 mod common;
-use common::builtin_with;
+use common::{builtin_with, invalid};
 
 fn run_to(mut s: Scenario, t_end: f64) -> RunOutput {
     s.integration.t_end = t_end;
@@ -180,46 +180,24 @@ fn power_model_point_and_boundary_laws_end_differently() {
     assert!(gap > 1e-3, "point and boundary agree to {gap}");
 }
 
-fn invalid_line(e: ScenarioError) -> (String, Option<usize>) {
-    match e {
-        ScenarioError::Invalid { field, line, .. } => (field, line),
-        other => panic!("expected Invalid, got {other}"),
-    }
-}
-
 #[test]
 fn the_sensor_table_is_strict() {
     let e = builtin_with("paper-a", "[sensor]\nmodel = \"noisy\"\nsigmaa = 0.1\n").unwrap_err();
     assert!(matches!(e, ScenarioError::Parse { .. }));
     assert!(e.to_string().contains("sigmaa"), "{e}");
     let base_lines = Scenario::builtin_toml("paper-a").unwrap().lines().count();
-    let (field, line) = invalid_line(
-        builtin_with("paper-a", "[sensor]\nmodel = \"noisy\"\nsigma = -0.1\n").unwrap_err(),
-    );
+    let (field, line, _) = invalid("paper-a", "[sensor]\nmodel = \"noisy\"\nsigma = -0.1\n");
     assert_eq!(field, "sensor.sigma");
     assert_eq!(line, Some(base_lines + 4));
-    let (field, _) =
-        invalid_line(builtin_with("paper-a", "[sensor]\nmodel = \"noisy\"\n").unwrap_err());
+    let (field, _, _) = invalid("paper-a", "[sensor]\nmodel = \"noisy\"\n");
     assert_eq!(field, "sensor.model");
-    let (field, _) = invalid_line(
-        builtin_with(
-            "paper-a",
-            "[sensor]\nmodel = \"quadratic\"\nexponent = 3.0\n",
-        )
-        .unwrap_err(),
-    );
+    let (field, _, _) = invalid("paper-a", "[sensor]\nmodel = \"quadratic\"\nexponent = 3.0\n");
     assert_eq!(field, "sensor.exponent");
     // control.alpha = 1.0 is written in paper-a: a different sensor.alpha is refused
-    let (field, _) = invalid_line(builtin_with("paper-a", "[sensor]\nalpha = 2.0\n").unwrap_err());
+    let (field, _, _) = invalid("paper-a", "[sensor]\nalpha = 2.0\n");
     assert_eq!(field, "sensor.alpha");
     assert!(builtin_with("paper-a", "[sensor]\nalpha = 1.0\n").is_ok());
-    let (field, line) = invalid_line(
-        builtin_with(
-            "paper-a",
-            "[sensor]\nmodel = \"drift\"\n[[sensor.drift]]\nrobot = 10\nstep = { t = 1.0, h = 0.1 }\n",
-        )
-        .unwrap_err(),
-    );
+    let (field, line, _) = invalid("paper-a", "[sensor]\nmodel = \"drift\"\n[[sensor.drift]]\nrobot = 10\nstep = { t = 1.0, h = 0.1 }\n");
     assert_eq!(field, "sensor.drift[0].robot");
     assert_eq!(line, Some(base_lines + 5));
 }

@@ -4,7 +4,7 @@
 //! configuration worked out by hand.
 
 use trustcov::geometry::{power_diagram, Site};
-use trustcov::simulation::{run, Scenario};
+use trustcov::simulation::{run, RunOutput, Scenario, Setup};
 use trustcov::Vec2;
 
 mod common;
@@ -19,13 +19,17 @@ fn scenario(extra: &str) -> Scenario {
     )
 }
 
+/// The loop scenario with `extra` integration keys, prepared and run.
+fn run_loop(extra: &str) -> (Setup, RunOutput) {
+    let setup = scenario(extra).prepare().unwrap();
+    let out = run(&setup, &mut |_, _| {});
+    (setup, out)
+}
+
 #[test]
 fn records_at_zero_every_interval_and_at_the_shortened_end() {
-    let setup = scenario("t_end = 1.005\nrecord_interval = 0.25")
-        .prepare()
-        .unwrap();
+    let (setup, out) = run_loop("t_end = 1.005\nrecord_interval = 0.25");
     assert_eq!(setup.steps, 101);
-    let out = run(&setup, &mut |_, _| {});
     let times: Vec<f64> = out.metrics.iter().map(|m| m.t).collect();
     let want = [0.0, 0.25, 0.5, 0.75, 1.0, 1.005];
     assert_eq!(times.len(), want.len(), "{times:?}");
@@ -43,10 +47,7 @@ fn records_at_zero_every_interval_and_at_the_shortened_end() {
 /// themselves; `costs_of_two_robots_have_the_closed_forms` does).
 #[test]
 fn metrics_rows_are_the_costs_of_the_recorded_states() {
-    let setup = scenario("t_end = 0.5\nrecord_interval = 0.1")
-        .prepare()
-        .unwrap();
-    let out = run(&setup, &mut |_, _| {});
+    let (setup, out) = run_loop("t_end = 0.5\nrecord_interval = 0.1");
     let density = setup.simulator.density.clone();
     let env = &setup.environment;
     for m in &out.metrics {
@@ -88,10 +89,7 @@ fn metrics_rows_are_the_costs_of_the_recorded_states() {
 
 #[test]
 fn stop_at_convergence_stops_early() {
-    let setup = scenario("t_end = 200.0\ntolerance = 1e-2\nstop_at_convergence = true")
-        .prepare()
-        .unwrap();
-    let out = run(&setup, &mut |_, _| {});
+    let (_, out) = run_loop("t_end = 200.0\ntolerance = 1e-2\nstop_at_convergence = true");
     let m = &out.summary.metrics;
     assert!(m.converged);
     assert!(out.summary.steps < 20_000, "{}", out.summary.steps);

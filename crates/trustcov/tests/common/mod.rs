@@ -42,6 +42,28 @@ pub fn builtin_with(base: &str, extra: &str) -> Result<Scenario, ScenarioError> 
     Scenario::from_toml_str(&text, "test.toml", None)
 }
 
+/// `(field, line, message)` of a validation error (panics on another kind).
+pub fn invalid_parts(e: ScenarioError) -> (String, Option<usize>, String) {
+    match e {
+        ScenarioError::Invalid {
+            field,
+            line,
+            message,
+            ..
+        } => (field, line, message),
+        other => panic!("expected Invalid, got {other}"),
+    }
+}
+
+/// [`invalid_parts`] of the error with which the built-in scenario `base`
+/// with `extra` appended is refused (panics when it is accepted).
+pub fn invalid(base: &str, extra: &str) -> (String, Option<usize>, String) {
+    match builtin_with(base, extra) {
+        Err(e) => invalid_parts(e),
+        Ok(_) => panic!("accepted:\n{extra}"),
+    }
+}
+
 /// The message with which the scenario file `text` is refused (panics when
 /// it is accepted).
 pub fn refusal(text: &str) -> String {
