@@ -197,24 +197,9 @@ mod tests {
 
     /// Every frame of a GIF after compositing, as RGB.
     fn decode(bytes: &[u8], w: usize, h: usize) -> Vec<Vec<u8>> {
-        let mut opts = gif::DecodeOptions::new();
-        opts.set_color_output(gif::ColorOutput::RGBA);
-        let mut dec = opts.read_info(std::io::Cursor::new(bytes)).unwrap();
-        let mut canvas = vec![0u8; w * h * 3];
-        let mut out = Vec::new();
-        while let Some(f) = dec.read_next_frame().unwrap() {
-            for y in 0..f.height as usize {
-                for x in 0..f.width as usize {
-                    let s = (y * f.width as usize + x) * 4;
-                    if f.buffer[s + 3] > 0 {
-                        let d = ((y + f.top as usize) * w + x + f.left as usize) * 3;
-                        canvas[d..d + 3].copy_from_slice(&f.buffer[s..s + 3]);
-                    }
-                }
-            }
-            out.push(canvas.clone());
-        }
-        out
+        let g = crate::testing::composite_gif(bytes, 0).unwrap();
+        assert_eq!((g.width, g.height), (w, h));
+        g.frames
     }
 
     #[test]

@@ -317,3 +317,44 @@ pub fn write_compare_fixture(dir: &Path, spec: &FixtureSpec) -> std::io::Result<
     let json = serde_json::to_string_pretty(&cmp).map_err(std::io::Error::other)?;
     std::fs::write(dir.join("compare.json"), json)
 }
+
+/// A decoded GIF animation: its size and every frame after compositing (as a
+/// viewer shows it), as RGB bytes row by row.
+#[derive(Clone, Debug)]
+pub struct GifFrames {
+    /// Width, pixels.
+    pub width: usize,
+    /// Height, pixels.
+    pub height: usize,
+    /// One `width * height * 3` RGB buffer per frame.
+    pub frames: Vec<Vec<u8>>,
+}
+
+/// Decodes the GIF `bytes`, drawing each frame over the previous ones
+/// (transparent pixels keep what was there; the canvas starts filled with
+/// the grey level `background`).
+pub fn composite_gif(bytes: &[u8], background: u8) -> Result<GifFrames, gif::DecodingError> {
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut dec = opts.read_info(std::io::Cursor::new(bytes))?;
+    let (w, h) = (dec.width() as usize, dec.height() as usize);
+    let mut canvas = vec![background; w * h * 3];
+    let mut frames = Vec::new();
+    while let Some(f) = dec.read_next_frame()? {
+        for y in 0..f.height as usize {
+            for x in 0..f.width as usize {
+                let s = (y * f.width as usize + x) * 4;
+                if f.buffer[s + 3] > 0 {
+                    let d = ((y + f.top as usize) * w + x + f.left as usize) * 3;
+                    canvas[d..d + 3].copy_from_slice(&f.buffer[s..s + 3]);
+                }
+            }
+        }
+        frames.push(canvas.clone());
+    }
+    Ok(GifFrames {
+        width: w,
+        height: h,
+        frames,
+    })
+}

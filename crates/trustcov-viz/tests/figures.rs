@@ -148,15 +148,7 @@ fn report_is_self_contained_and_shows_every_figure() {
 fn configuration_has_one_polygon_per_nonempty_cell_per_panel() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    write_run_fixture(dir, &small_spec(6, 25)).unwrap();
-    plot_run_with(
-        dir,
-        &PlotOptions {
-            animation: false,
-            ..PlotOptions::default()
-        },
-    )
-    .unwrap();
+    plot_still(dir, &small_spec(6, 25));
     let s = summary(dir);
     let expect = owners_by_sampling(&s.initial.p, &s.initial.w, 10.0, 400)
         + owners_by_sampling(&s.final_state.p, &s.final_state.w, 10.0, 400);
@@ -190,15 +182,7 @@ fn weights_and_w_minus_h_have_one_line_per_robot() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let n = 7;
-    write_run_fixture(dir, &small_spec(n, 15)).unwrap();
-    plot_run_with(
-        dir,
-        &PlotOptions {
-            animation: false,
-            ..PlotOptions::default()
-        },
-    )
-    .unwrap();
+    plot_still(dir, &small_spec(n, 15));
     for name in ["weights.svg", "w_minus_h.svg"] {
         let lines: Vec<usize> = polyline_lengths(&svg(dir, name))
             .into_iter()
@@ -260,10 +244,7 @@ fn non_uniform_density_is_drawn_as_contours() {
     let mut g = spec.clone();
     g.density_toml = "[density]\nkind = \"gaussian-mixture\"\nfloor = 0.05\ncomponents = [ { mean = [7.5, 7.5], sigma = 1.5 }, { mean = [2.5, 2.5], sigma = 1.5 } ]\n".into();
     write_run_fixture(&b, &g).unwrap();
-    let o = PlotOptions {
-        animation: false,
-        ..PlotOptions::default()
-    };
+    let o = still_options();
     plot_run_with(&a, &o).unwrap();
     plot_run_with(&b, &o).unwrap();
     let lines = |d: &Path| count(&svg(d, "configuration.svg"), "polyline");
@@ -291,15 +272,7 @@ fn non_uniform_density_is_drawn_as_contours() {
 fn png_text_is_rasterised_from_the_bundled_font() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    write_run_fixture(dir, &small_spec(3, 5)).unwrap();
-    plot_run_with(
-        dir,
-        &PlotOptions {
-            animation: false,
-            ..PlotOptions::default()
-        },
-    )
-    .unwrap();
+    plot_still(dir, &small_spec(3, 5));
     // The title sits in the top strip of the cost plot, where nothing else is
     // drawn: it must leave dark, anti-aliased (grey) pixels there.
     let (w, _, px, ch) = decode_png(&dir.join("cost.png"));
@@ -401,15 +374,7 @@ fn equal_health_highlights_the_odd_initial_weight() {
     let mut spec = small_spec(5, 8);
     spec.h = vec![1.0; 5];
     spec.w0 = vec![1.0, 1.0, 0.2, 1.0, 1.0];
-    write_run_fixture(tmp.path(), &spec).unwrap();
-    plot_run_with(
-        tmp.path(),
-        &PlotOptions {
-            animation: false,
-            ..PlotOptions::default()
-        },
-    )
-    .unwrap();
+    plot_still(tmp.path(), &spec);
     let text = std::fs::read_to_string(tmp.path().join("weights.svg")).unwrap();
     assert!(
         text.contains("robot 3 (w(0) = 0.20)"),
@@ -476,15 +441,7 @@ fn up_to_twelve_robots_get_a_colour_each_and_the_highlight_stands_out() {
     for n in [3usize, 7, 12] {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path();
-        write_run_fixture(dir, &small_spec(n, 10)).unwrap();
-        plot_run_with(
-            dir,
-            &PlotOptions {
-                animation: false,
-                ..PlotOptions::default()
-            },
-        )
-        .unwrap();
+        plot_still(dir, &small_spec(n, 10));
         for name in ["weights.svg", "w_minus_h.svg"] {
             let lines = data_lines(&svg(dir, name));
             assert_eq!(lines.len(), n, "{name}: one line per robot");
@@ -511,15 +468,7 @@ fn many_robots_are_drawn_as_quantile_bands_not_a_line_each() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let n = 150;
-    write_run_fixture(dir, &small_spec(n, 6)).unwrap();
-    plot_run_with(
-        dir,
-        &PlotOptions {
-            animation: false,
-            ..PlotOptions::default()
-        },
-    )
-    .unwrap();
+    plot_still(dir, &small_spec(n, 6));
     for name in ["weights.svg", "w_minus_h.svg"] {
         let el = svg(dir, name);
         let lines = data_lines(&el);
@@ -563,15 +512,7 @@ fn a_report_of_a_thousand_robots_caps_its_robot_table() {
     spec.h = (0..n)
         .map(|i| 0.2 + 0.8 * ((i * 37) % n) as f64 / n as f64)
         .collect();
-    write_run_fixture(dir, &spec).unwrap();
-    plot_run_with(
-        dir,
-        &PlotOptions {
-            animation: false,
-            ..PlotOptions::default()
-        },
-    )
-    .unwrap();
+    plot_still(dir, &spec);
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     let start = html.find("<h2>Robots</h2>").expect("robots table");
     let table = &html[start..start + html[start..].find("</table>").unwrap()];

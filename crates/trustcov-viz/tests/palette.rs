@@ -115,15 +115,7 @@ fn animation_frames_of_a_large_swarm_keep_the_colour_map() {
 fn cells_are_filled_opaque_with_colour_bar_colours_even_with_a_density() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    write_run_fixture(dir, &spec(8, 6, PAPER_C_DENSITY)).unwrap();
-    plot_run_with(
-        dir,
-        &PlotOptions {
-            animation: false,
-            ..PlotOptions::default()
-        },
-    )
-    .unwrap();
+    plot_still(dir, &spec(8, 6, PAPER_C_DENSITY));
     let text = std::fs::read_to_string(dir.join("configuration.svg")).unwrap();
     let elements = xml_elements(&text, "svg");
     let curve = cell_colour_curve(2001);
@@ -147,15 +139,7 @@ fn cells_are_filled_opaque_with_colour_bar_colours_even_with_a_density() {
     // cell edges and trajectories of the uniform case).
     let lines = |d: &Path| count(&svg_elements(d), "polyline");
     let flat = tmp.path().join("flat");
-    write_run_fixture(&flat, &spec(8, 6, "[density]\nkind = \"uniform\"\n")).unwrap();
-    plot_run_with(
-        &flat,
-        &PlotOptions {
-            animation: false,
-            ..PlotOptions::default()
-        },
-    )
-    .unwrap();
+    plot_still(&flat, &spec(8, 6, "[density]\nkind = \"uniform\"\n"));
     assert!(
         lines(dir) >= lines(&flat) + 2 * 2 * 5 * 2,
         "two panels x five levels x two Gaussians x (casing + line)"

@@ -134,29 +134,26 @@ pub fn owners_by_sampling(p: &[[f64; 2]], w: &[f64], side: f64, res: usize) -> u
     owned.iter().filter(|o| **o).count()
 }
 
+/// Plot options without the animation (the slow part), otherwise default.
+pub fn still_options() -> trustcov_viz::PlotOptions {
+    trustcov_viz::PlotOptions {
+        animation: false,
+        ..trustcov_viz::PlotOptions::default()
+    }
+}
+
+/// Writes the run fixture `spec` into `dir` and draws its figures and
+/// report, without the animation.
+pub fn plot_still(dir: &Path, spec: &trustcov_viz::testing::FixtureSpec) {
+    trustcov_viz::testing::write_run_fixture(dir, spec).unwrap();
+    trustcov_viz::plot_run_with(dir, &still_options()).unwrap();
+}
+
 /// Every frame of a GIF file after compositing (as a viewer shows it), as
 /// RGB bytes, with the width and height.
 pub fn gif_frames_rgb(path: &Path) -> (usize, usize, Vec<Vec<u8>>) {
-    let bytes = std::fs::read(path).unwrap();
-    let mut opts = gif::DecodeOptions::new();
-    opts.set_color_output(gif::ColorOutput::RGBA);
-    let mut dec = opts.read_info(std::io::Cursor::new(bytes)).unwrap();
-    let (w, h) = (dec.width() as usize, dec.height() as usize);
-    let mut canvas = vec![255u8; w * h * 3];
-    let mut out = Vec::new();
-    while let Some(f) = dec.read_next_frame().unwrap() {
-        for y in 0..f.height as usize {
-            for x in 0..f.width as usize {
-                let s = (y * f.width as usize + x) * 4;
-                if f.buffer[s + 3] > 0 {
-                    let d = ((y + f.top as usize) * w + x + f.left as usize) * 3;
-                    canvas[d..d + 3].copy_from_slice(&f.buffer[s..s + 3]);
-                }
-            }
-        }
-        out.push(canvas.clone());
-    }
-    (w, h, out)
+    let g = trustcov_viz::testing::composite_gif(&std::fs::read(path).unwrap(), 255).unwrap();
+    (g.width, g.height, g.frames)
 }
 
 /// Viridis at 0, 0.1, ..., 1: the published anchor values of the map
