@@ -183,37 +183,20 @@ fn bad_input_is_a_clear_error_with_exit_code_2() {
     fails_with(&b, "x,y,w\n1,2,3\n4,five,6\n", "`five`");
     fails_with(&b, "x,y,w\n1,2,NaN\n", "not finite");
     fails_with(&b, "x,y,w\n1,2,0\n\n11,5,0\n", "line 4");
-    fails_with(
-        &["diagram", "-", "--box", "0,0,10"],
-        "x,y\n1,1\n",
-        "4 numbers",
-    );
-    fails_with(
-        &["diagram", "-", "--box", "5,0,1,10"],
-        "x,y\n1,1\n",
-        "empty",
-    );
-    fails_with(
-        &["diagram", "-", "--box", "0,0,inf,1"],
-        "x,y\n1,1\n",
-        "not finite",
-    );
-    fails_with(&["diagram", "-"], "x,y\n1,1\n", "--box");
-    fails_with(
-        &["diagram", "-", "--polygon", "0,0;0,4;4,4;4,0"],
-        "x,y\n1,1\n",
-        "clockwise",
-    );
-    fails_with(
-        &["diagram", "-", "--polygon", "0,0;4,0;1,1;0,4"],
-        "x,y\n0.5,0.5\n",
-        "not convex",
-    );
-    fails_with(
-        &["diagram", "-", "--polygon", "0,0;4,0;8,0"],
-        "x,y\n1,0\n",
-        "degenerate",
-    );
+    // (the environment's options, the sites on standard input, the message)
+    let one = "x,y\n1,1\n";
+    let environments: [(&[&str], &str, &str); 7] = [
+        (&["--box", "0,0,10"], one, "4 numbers"),
+        (&["--box", "5,0,1,10"], one, "empty"),
+        (&["--box", "0,0,inf,1"], one, "not finite"),
+        (&[], one, "--box"),
+        (&["--polygon", "0,0;0,4;4,4;4,0"], one, "clockwise"),
+        (&["--polygon", "0,0;4,0;1,1;0,4"], "x,y\n0.5,0.5\n", "not convex"),
+        (&["--polygon", "0,0;4,0;8,0"], "x,y\n1,0\n", "degenerate"),
+    ];
+    for (environment, sites, needle) in environments {
+        fails_with(&[&["diagram", "-"], environment].concat(), sites, needle);
+    }
     fails_with(
         &["diagram", "/nonexistent/sites.csv", "--box", "0,0,1,1"],
         "",

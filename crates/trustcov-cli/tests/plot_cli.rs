@@ -136,6 +136,25 @@ fn tree(dir: &std::path::Path) -> std::collections::BTreeMap<String, Option<Vec<
     out
 }
 
+/// Plots `dir` (the folder `root/NAME`), expecting a failure that leaves
+/// `dir` exactly as it was and nothing beside it; returns stderr.
+fn plot_fails_and_changes_nothing(root: &std::path::Path, dir: &std::path::Path) -> String {
+    let before = tree(dir);
+    let out = trustcov()
+        .args(["plot", "--no-animation"])
+        .arg(dir)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(tree(dir) == before, "the folder changed");
+    let siblings: Vec<_> = std::fs::read_dir(root)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(siblings, vec![dir.to_path_buf()], "only the folder is left");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
 #[test]
 fn a_failure_midway_leaves_the_folder_as_it_was() {
     let root = tempfile::tempdir().unwrap();
@@ -146,26 +165,13 @@ fn a_failure_midway_leaves_the_folder_as_it_was() {
     std::fs::create_dir(dir.join("w_minus_h.png")).unwrap();
     std::fs::write(dir.join("w_minus_h.png/notes.txt"), "mine").unwrap();
     let before = tree(&dir);
-    let out = trustcov()
-        .args(["plot", "--no-animation"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = plot_fails_and_changes_nothing(root.path(), &dir);
     // The message names the user's folder, not the temporary mirror.
     assert!(
         err.contains(&dir.join("w_minus_h.png").display().to_string()) && !err.contains(".tmp-"),
         "{err}"
     );
-    assert_eq!(tree(&dir), before, "the folder changed");
     assert!(!dir.join("configuration.svg").exists());
-    // Nothing is left beside it either.
-    let siblings: Vec<_> = std::fs::read_dir(root.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
-    assert_eq!(siblings, vec![std::ffi::OsString::from("run")]);
 
     // Once the obstacle is gone, every figure arrives, the data files untouched.
     std::fs::remove_dir_all(dir.join("w_minus_h.png")).unwrap();
@@ -197,13 +203,5 @@ fn a_compare_folder_is_updated_all_or_nothing() {
     write_compare_fixture(&dir, &FixtureSpec::paper_a_like(4, 6)).unwrap();
     // The first law's figures are drawn, then the top-level report fails.
     std::fs::create_dir(dir.join("report.html")).unwrap();
-    let before = tree(&dir);
-    let out = trustcov()
-        .args(["plot", "--no-animation"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    assert_eq!(tree(&dir), before, "the folder changed");
-    assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 1);
+    plot_fails_and_changes_nothing(root.path(), &dir);
 }
