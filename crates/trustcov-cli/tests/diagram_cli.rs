@@ -191,7 +191,11 @@ fn bad_input_is_a_clear_error_with_exit_code_2() {
         (&["--box", "0,0,inf,1"], one, "not finite"),
         (&[], one, "--box"),
         (&["--polygon", "0,0;0,4;4,4;4,0"], one, "clockwise"),
-        (&["--polygon", "0,0;4,0;1,1;0,4"], "x,y\n0.5,0.5\n", "not convex"),
+        (
+            &["--polygon", "0,0;4,0;1,1;0,4"],
+            "x,y\n0.5,0.5\n",
+            "not convex",
+        ),
         (&["--polygon", "0,0;4,0;8,0"], "x,y\n1,0\n", "degenerate"),
     ];
     for (environment, sites, needle) in environments {

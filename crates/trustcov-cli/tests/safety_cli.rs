@@ -35,8 +35,16 @@ fn entries(dir: &Path) -> Vec<String> {
 /// `trustcov run SCENARIO --t-end T_END --quiet --no-plots --out OUT`.
 fn run_into(scenario: &str, t_end: &str, out: &Path) -> std::process::Command {
     let mut c = std::process::Command::new(binary());
-    c.args(["run", scenario, "--t-end", t_end, "--quiet", "--no-plots", "--out"])
-        .arg(out);
+    c.args([
+        "run",
+        scenario,
+        "--t-end",
+        t_end,
+        "--quiet",
+        "--no-plots",
+        "--out",
+    ])
+    .arg(out);
     c
 }
 

@@ -26,14 +26,13 @@ fn diagram_error(phi: &dyn Density, env: &ConvexPolygon, sites: &[Site], n: usiz
 
 #[test]
 fn riemann_error_decreases_with_resolution() {
-    let env = ConvexPolygon::new(vec![
-        Vec2::new(0.0, 0.0),
-        Vec2::new(10.0, 0.0),
-        Vec2::new(10.0, 8.0),
-        Vec2::new(4.0, 10.0),
-        Vec2::new(0.0, 7.0),
-    ])
-    .unwrap();
+    let env = common::convex(&[
+        [0.0, 0.0],
+        [10.0, 0.0],
+        [10.0, 8.0],
+        [4.0, 10.0],
+        [0.0, 7.0],
+    ]);
     let sites = [
         Site::new(Vec2::new(2.0, 2.0), 0.0),
         Site::new(Vec2::new(7.5, 1.5), 1.0),

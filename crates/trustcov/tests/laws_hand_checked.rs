@@ -250,8 +250,7 @@ fn euler_step_matches_hand_weights(
 
 #[test]
 fn one_euler_step_of_the_point_law_matches_the_hand_computation() {
-    let (case, e, state) =
-        euler_step_matches_hand_weights(TrustLaw::Point, StripCase::w_dot_point);
+    let (case, e, state) = euler_step_matches_hand_weights(TrustLaw::Point, StripCase::w_dot_point);
     for i in 0..3 {
         let u = e.updates[i];
         let (vx, vy) = case.p_dot(i);

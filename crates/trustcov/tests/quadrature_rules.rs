@@ -8,8 +8,10 @@ use std::sync::Arc;
 use trustcov::density::Uniform;
 use trustcov::model::sensor::gauss_legendre_segment;
 use trustcov::model::{ControlParams, Quadratic, SensorContext, SensorModel, TrustLaw};
-use trustcov::simulation::{Method, Simulator, SwarmState};
+use trustcov::simulation::{Method, Simulator};
 use trustcov::{ConvexPolygon, Vec2};
+
+mod common;
 
 /// A polynomial in t, coefficients from degree 0 up.
 #[derive(Clone, Debug)]
@@ -210,18 +212,11 @@ fn the_boundary_law_uses_the_sensors_edge_integral() {
     // with the same readings integrated by the default rule: equal rates (the
     // rule is exact for the quadratic reading), and different from the point
     // law, so the boundary law is not reading midpoints only.
-    let state = SwarmState {
-        t: 0.0,
-        step: 0,
-        positions: vec![
-            Vec2::new(1.0, 1.2),
-            Vec2::new(4.0, 1.0),
-            Vec2::new(2.5, 3.5),
-            Vec2::new(4.2, 4.4),
-        ],
-        weights: vec![0.3, 0.9, 0.1, 0.5],
-        health: vec![1.0, 0.2, 0.6, 0.4],
-    };
+    let state = common::swarm_at_start(
+        &[[1.0, 1.2], [4.0, 1.0], [2.5, 3.5], [4.2, 4.4]],
+        &[0.3, 0.9, 0.1, 0.5],
+        &[1.0, 0.2, 0.6, 0.4],
+    );
     let sim = |sensor: Arc<dyn SensorModel>, law| Simulator {
         environment: ConvexPolygon::rectangle(0.0, 0.0, 5.0, 5.0).unwrap(),
         density: Arc::new(Uniform { value: 1.0 }),

@@ -80,7 +80,10 @@ fn a_weight_grabber_takes_area_from_the_honest_robots() {
 #[test]
 fn the_adversary_table_is_strict() {
     let base_lines = Scenario::builtin_toml("paper-a").unwrap().lines().count();
-    let (field, line, message) = invalid("paper-a", "[[adversary]]\nrobot = 10\nkind = \"constant\"\nvalue = 1.0\n");
+    let (field, line, message) = invalid(
+        "paper-a",
+        "[[adversary]]\nrobot = 10\nkind = \"constant\"\nvalue = 1.0\n",
+    );
     assert_eq!(field, "adversary[0].robot");
     assert_eq!(line, Some(base_lines + 3));
     assert!(message.contains("10 robots"), "{message}");
@@ -92,9 +95,15 @@ fn the_adversary_table_is_strict() {
     )
     .unwrap_err();
     assert!(matches!(e, ScenarioError::Parse { .. }), "{e}");
-    let (field, _, _) = invalid("paper-a", "[[adversary]]\nrobot = 1\nkind = \"constant\"\nrate = 1.0\n");
+    let (field, _, _) = invalid(
+        "paper-a",
+        "[[adversary]]\nrobot = 1\nkind = \"constant\"\nrate = 1.0\n",
+    );
     assert_eq!(field, "adversary[0].rate");
-    let (field, _, _) = invalid("paper-a", "[[adversary]]\nrobot = 1\nkind = \"weight-grab\"\nrate = 1.0\nstart = -1.0\n");
+    let (field, _, _) = invalid(
+        "paper-a",
+        "[[adversary]]\nrobot = 1\nkind = \"weight-grab\"\nrate = 1.0\nstart = -1.0\n",
+    );
     assert_eq!(field, "adversary[0].start");
 }
 
@@ -108,7 +117,8 @@ fn resilient_f_too_large_is_an_error_naming_the_line() {
         .position(|l| l.starts_with("resilient_f"))
         .unwrap()
         + 1;
-    let (field, at, message) = invalid_parts(Scenario::from_toml_str(&text, "f.toml", None).unwrap_err());
+    let (field, at, message) =
+        invalid_parts(Scenario::from_toml_str(&text, "f.toml", None).unwrap_err());
     assert_eq!(field, "control.resilient_f");
     assert_eq!(at, Some(line));
     assert!(message.contains("2F + 1"), "{message}");

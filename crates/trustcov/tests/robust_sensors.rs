@@ -191,13 +191,19 @@ fn the_sensor_table_is_strict() {
     assert_eq!(line, Some(base_lines + 4));
     let (field, _, _) = invalid("paper-a", "[sensor]\nmodel = \"noisy\"\n");
     assert_eq!(field, "sensor.model");
-    let (field, _, _) = invalid("paper-a", "[sensor]\nmodel = \"quadratic\"\nexponent = 3.0\n");
+    let (field, _, _) = invalid(
+        "paper-a",
+        "[sensor]\nmodel = \"quadratic\"\nexponent = 3.0\n",
+    );
     assert_eq!(field, "sensor.exponent");
     // control.alpha = 1.0 is written in paper-a: a different sensor.alpha is refused
     let (field, _, _) = invalid("paper-a", "[sensor]\nalpha = 2.0\n");
     assert_eq!(field, "sensor.alpha");
     assert!(builtin_with("paper-a", "[sensor]\nalpha = 1.0\n").is_ok());
-    let (field, line, _) = invalid("paper-a", "[sensor]\nmodel = \"drift\"\n[[sensor.drift]]\nrobot = 10\nstep = { t = 1.0, h = 0.1 }\n");
+    let (field, line, _) = invalid(
+        "paper-a",
+        "[sensor]\nmodel = \"drift\"\n[[sensor.drift]]\nrobot = 10\nstep = { t = 1.0, h = 0.1 }\n",
+    );
     assert_eq!(field, "sensor.drift[0].robot");
     assert_eq!(line, Some(base_lines + 5));
 }

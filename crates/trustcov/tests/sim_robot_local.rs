@@ -164,17 +164,11 @@ proptest! {
 
 #[test]
 fn fixed_and_oracle_never_change_weights_and_move_to_centroids() {
-    let state = SwarmState {
-        t: 0.0,
-        step: 0,
-        positions: vec![
-            Vec2::new(1.0, 1.0),
-            Vec2::new(8.0, 2.0),
-            Vec2::new(5.0, 9.0),
-        ],
-        weights: vec![0.3, 1.0, 2.0],
-        health: vec![1.0, 0.0, 0.5],
-    };
+    let state = common::swarm_at_start(
+        &[[1.0, 1.0], [8.0, 2.0], [5.0, 9.0]],
+        &[0.3, 1.0, 2.0],
+        &[1.0, 0.0, 0.5],
+    );
     for law in [TrustLaw::Fixed, TrustLaw::Oracle] {
         let sim = simulator(law, 1.0, 1.0);
         let e = sim.evaluate(&state);

@@ -4,7 +4,7 @@
 use trustcov::simulation::scenario::random_positions;
 use trustcov::simulation::scenario::Values;
 use trustcov::simulation::{Overrides, Positions, Scenario, ScenarioError};
-use trustcov::{ConvexPolygon, Vec2};
+use trustcov::Vec2;
 
 mod common;
 use common::refusal;
@@ -72,12 +72,7 @@ fn to_toml_round_trips() {
 
 #[test]
 fn random_placement_is_seeded_and_inside_q() {
-    let tri = ConvexPolygon::new(vec![
-        Vec2::new(0.0, 0.0),
-        Vec2::new(5.0, 0.0),
-        Vec2::new(0.0, 5.0),
-    ])
-    .unwrap();
+    let tri = common::convex(&[[0.0, 0.0], [5.0, 0.0], [0.0, 5.0]]);
     let a = random_positions(&tri, 200, 42);
     let b = random_positions(&tri, 200, 42);
     let c = random_positions(&tri, 200, 43);

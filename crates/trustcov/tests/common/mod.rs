@@ -3,8 +3,8 @@
 #![allow(dead_code)]
 
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
-use trustcov::simulation::{Scenario, ScenarioError};
-use trustcov::Vec2;
+use trustcov::simulation::{Scenario, ScenarioError, SwarmState};
+use trustcov::{ConvexPolygon, Vec2};
 
 /// `|a - b| / |b|` (with `|b|` at least the smallest positive `f64`).
 pub fn rel(a: f64, b: f64) -> f64 {
@@ -19,6 +19,24 @@ pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Vec2> {
         Vec2::new(x1, y1),
         Vec2::new(x0, y1),
     ]
+}
+
+/// The convex polygon with the vertices `xy`, counter-clockwise (panics when
+/// it is not one).
+pub fn convex(xy: &[[f64; 2]]) -> ConvexPolygon {
+    ConvexPolygon::new(xy.iter().map(|&[x, y]| Vec2::new(x, y)).collect()).unwrap()
+}
+
+/// A swarm at `t = 0` (step 0) with robots at `positions` (pairs `[x, y]`),
+/// weights `weights` and health `health`.
+pub fn swarm_at_start(positions: &[[f64; 2]], weights: &[f64], health: &[f64]) -> SwarmState {
+    SwarmState {
+        t: 0.0,
+        step: 0,
+        positions: positions.iter().map(|&[x, y]| Vec2::new(x, y)).collect(),
+        weights: weights.to_vec(),
+        health: health.to_vec(),
+    }
 }
 
 /// A scenario file on the box `[x0, y0, x1, y1]`: `name`, `seed`, the lines
