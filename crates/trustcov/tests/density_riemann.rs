@@ -7,9 +7,8 @@ use trustcov::density::{
 use trustcov::geometry::{power_diagram, Site};
 use trustcov::{ConvexPolygon, Vec2};
 
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
-}
+mod common;
+use common::rel;
 
 /// Sum over cells of the relative errors of mass, first and second moments.
 fn diagram_error(phi: &dyn Density, env: &ConvexPolygon, sites: &[Site], n: usize) -> f64 {
@@ -27,14 +26,13 @@ fn diagram_error(phi: &dyn Density, env: &ConvexPolygon, sites: &[Site], n: usiz
 
 #[test]
 fn riemann_error_decreases_with_resolution() {
-    let env = ConvexPolygon::new(vec![
-        Vec2::new(0.0, 0.0),
-        Vec2::new(10.0, 0.0),
-        Vec2::new(10.0, 8.0),
-        Vec2::new(4.0, 10.0),
-        Vec2::new(0.0, 7.0),
-    ])
-    .unwrap();
+    let env = common::convex(&[
+        [0.0, 0.0],
+        [10.0, 0.0],
+        [10.0, 8.0],
+        [4.0, 10.0],
+        [0.0, 7.0],
+    ]);
     let sites = [
         Site::new(Vec2::new(2.0, 2.0), 0.0),
         Site::new(Vec2::new(7.5, 1.5), 1.0),

@@ -6,13 +6,11 @@ use trustcov::model::TrustLaw;
 use trustcov::simulation::scenario::{Scenario, ScenarioError};
 use trustcov::simulation::sweep::{run_metrics, RunMetrics};
 
-fn scenario(base: &str, extra: &str) -> Result<Scenario, ScenarioError> {
-    let text = format!("{}\n{}", Scenario::builtin_toml(base).unwrap(), extra);
-    Scenario::from_toml_str(&text, "test.toml", None)
-}
+mod common;
+use common::{builtin_with, invalid, invalid_parts};
 
 fn metrics(base: &str, extra: &str, law: TrustLaw, seed: u64) -> RunMetrics {
-    let mut s = scenario(base, extra).unwrap();
+    let mut s = builtin_with(base, extra).unwrap();
     s.control.law = law;
     s.seed = seed;
     s.integration.t_end = 60.0;
@@ -79,53 +77,32 @@ fn a_weight_grabber_takes_area_from_the_honest_robots() {
     assert!(grabbed.honest_sensing_cost < honest.honest_sensing_cost - 5.0);
 }
 
-fn invalid(e: ScenarioError) -> (String, Option<usize>, String) {
-    match e {
-        ScenarioError::Invalid {
-            field,
-            line,
-            message,
-            ..
-        } => (field, line, message),
-        other => panic!("expected Invalid, got {other}"),
-    }
-}
-
 #[test]
 fn the_adversary_table_is_strict() {
     let base_lines = Scenario::builtin_toml("paper-a").unwrap().lines().count();
     let (field, line, message) = invalid(
-        scenario(
-            "paper-a",
-            "[[adversary]]\nrobot = 10\nkind = \"constant\"\nvalue = 1.0\n",
-        )
-        .unwrap_err(),
+        "paper-a",
+        "[[adversary]]\nrobot = 10\nkind = \"constant\"\nvalue = 1.0\n",
     );
     assert_eq!(field, "adversary[0].robot");
     assert_eq!(line, Some(base_lines + 3));
     assert!(message.contains("10 robots"), "{message}");
-    let e = scenario("paper-a", "[[adversary]]\nrobot = 1\nkind = \"liar\"\n").unwrap_err();
+    let e = builtin_with("paper-a", "[[adversary]]\nrobot = 1\nkind = \"liar\"\n").unwrap_err();
     assert!(matches!(e, ScenarioError::Parse { .. }), "{e}");
-    let e = scenario(
+    let e = builtin_with(
         "paper-a",
         "[[adversary]]\nrobot = 1\nkind = \"constant\"\nvalu = 1\n",
     )
     .unwrap_err();
     assert!(matches!(e, ScenarioError::Parse { .. }), "{e}");
     let (field, _, _) = invalid(
-        scenario(
-            "paper-a",
-            "[[adversary]]\nrobot = 1\nkind = \"constant\"\nrate = 1.0\n",
-        )
-        .unwrap_err(),
+        "paper-a",
+        "[[adversary]]\nrobot = 1\nkind = \"constant\"\nrate = 1.0\n",
     );
     assert_eq!(field, "adversary[0].rate");
     let (field, _, _) = invalid(
-        scenario(
-            "paper-a",
-            "[[adversary]]\nrobot = 1\nkind = \"weight-grab\"\nrate = 1.0\nstart = -1.0\n",
-        )
-        .unwrap_err(),
+        "paper-a",
+        "[[adversary]]\nrobot = 1\nkind = \"weight-grab\"\nrate = 1.0\nstart = -1.0\n",
     );
     assert_eq!(field, "adversary[0].start");
 }
@@ -140,7 +117,8 @@ fn resilient_f_too_large_is_an_error_naming_the_line() {
         .position(|l| l.starts_with("resilient_f"))
         .unwrap()
         + 1;
-    let (field, at, message) = invalid(Scenario::from_toml_str(&text, "f.toml", None).unwrap_err());
+    let (field, at, message) =
+        invalid_parts(Scenario::from_toml_str(&text, "f.toml", None).unwrap_err());
     assert_eq!(field, "control.resilient_f");
     assert_eq!(at, Some(line));
     assert!(message.contains("2F + 1"), "{message}");
@@ -157,6 +135,6 @@ fn resilient_f_too_large_is_an_error_naming_the_line() {
             "h = [1.0, 0.2, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]",
             "h = 1.0",
         );
-    let (field, _, _) = invalid(Scenario::from_toml_str(&small, "f.toml", None).unwrap_err());
+    let (field, _, _) = invalid_parts(Scenario::from_toml_str(&small, "f.toml", None).unwrap_err());
     assert_eq!(field, "control.resilient_f");
 }

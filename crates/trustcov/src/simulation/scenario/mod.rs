@@ -62,7 +62,6 @@
 pub mod builtin;
 mod de;
 pub mod error;
-pub mod limits;
 pub mod lines;
 pub mod output_spec;
 pub mod placement;
@@ -72,6 +71,9 @@ pub mod sensor_spec;
 pub mod validate;
 pub mod values;
 
+/// The accepted ranges of numbers, kept at [`crate::limits`] (the density and
+/// geometry layers use them too); re-exported here for scenario code.
+pub use crate::limits;
 pub use builtin::{default_out_dir, BUILTINS};
 pub use error::ScenarioError;
 pub use output_spec::{OutputSpec, TrajectorySpec};
