@@ -3,8 +3,12 @@
 //!
 //! - in-memory bus, sync mode, all robots in one process: steps per second
 //!   and verified messages per second for 10, 50 and 100 robots;
-//! - Zenoh on loopback, one OS process per robot (the launcher): steps per
-//!   second, per-step latency and messages per second for 10 and 50 robots.
+//! - Zenoh on loopback through the launcher: one OS process per robot at 10
+//!   and 50 robots, and several robots per process (each its own robot on its
+//!   own thread, sharing only the Zenoh session) at 50 and 100: steps per
+//!   second, messages per second and per-step latency of the stepping loop
+//!   (the slowest robot's loop time over the steps; start-up excluded, and
+//!   also given as the whole wall time).
 //!
 //! Every message is signed and verified in both.
 
@@ -55,7 +59,7 @@ fn memory(n: usize, steps: usize) {
     );
 }
 
-fn zenoh(n: usize, steps: usize) {
+fn zenoh(n: usize, per_process: usize, steps: usize) {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("scaled.toml");
     std::fs::write(&file, scaled(n, steps as f64 * 0.01).to_toml()).unwrap();
@@ -68,7 +72,8 @@ fn zenoh(n: usize, steps: usize) {
             "--out",
             out.to_str().unwrap(),
         ])
-        .args(["--timeout", "300"])
+        .args(["--robots-per-process", &per_process.to_string()])
+        .args(["--timeout", "400"])
         .output()
         .unwrap();
     let wall = start.elapsed().as_secs_f64();
@@ -82,11 +87,18 @@ fn zenoh(n: usize, steps: usize) {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let msgs = s["swarm"]["accepted"].as_u64().unwrap();
+    let secs = s["swarm"]["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["seconds"].as_f64().unwrap())
+        .fold(0.0, f64::max);
     println!(
-        "zenoh   n = {n:>3}: {:>8.1} steps/s, {:>9.0} messages/s, {:>7.2} ms/step (wall {wall:.1} s with start-up, {n} processes)",
-        steps as f64 / wall,
-        msgs as f64 / wall,
-        1e3 * wall / steps as f64
+        "zenoh   n = {n:>3}, {per_process:>2} per process: {:>8.1} steps/s, {:>9.0} messages/s, {:>7.2} ms/step (loop {secs:.1} s, wall {wall:.1} s with start-up, {} processes)",
+        steps as f64 / secs,
+        msgs as f64 / secs,
+        1e3 * secs / steps as f64,
+        n.div_ceil(per_process),
     );
 }
 
@@ -94,10 +106,21 @@ fn main() {
     if std::env::args().any(|a| a == "--list") {
         return;
     }
-    for (n, steps) in [(10, 500), (50, 100), (100, 50)] {
-        memory(n, steps);
+    // `cargo bench -p trustcov-swarm --bench swarm -- zenoh` runs only the
+    // Zenoh part (or `memory` the other).
+    let only: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let want = |part: &str| only.is_empty() || only.iter().any(|o| o == part);
+    if want("memory") {
+        for (n, steps) in [(10, 500), (50, 100), (100, 30)] {
+            memory(n, steps);
+        }
     }
-    for (n, steps) in [(10, 500), (50, 100)] {
-        zenoh(n, steps);
+    if want("zenoh") {
+        for (n, per, steps) in [(10, 1, 500), (50, 1, 100), (50, 5, 100), (100, 10, 50)] {
+            zenoh(n, per, steps);
+        }
     }
 }

@@ -1,5 +1,7 @@
 //! The `run` subcommand: a Zenoh router on loopback, one OS process per
-//! robot, injected crashes, the states collected into a run folder.
+//! robot (or per group of `--robots-per-process` robots, each still its own
+//! robot on its own thread), injected crashes, the states collected into a
+//! run folder.
 //!
 //! Children are started with `PR_SET_PDEATHSIG = SIGKILL` (they die with the
 //! launcher, however it dies) and are killed and reaped by a guard on every
@@ -50,6 +52,8 @@ pub struct LaunchOptions {
     /// Attackers to start alongside the robots (`forge`, `replay`), for
     /// the security tests and demos.
     pub attackers: Vec<String>,
+    /// Robots hosted by each robot process (consecutive ids).
+    pub robots_per_process: usize,
     /// Bound on the whole run, seconds.
     pub timeout: f64,
 }
@@ -194,6 +198,15 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         ));
     }
     let n = sc.setup.initial.len();
+    let per = o.robots_per_process;
+    if per == 0 {
+        return Err(input("--robots-per-process 0: must be at least 1"));
+    }
+    if per > 1 && !sc.faults.crash.is_empty() {
+        return Err(input(format!(
+            "--robots-per-process {per} with a crash: killing a process would kill every robot it hosts; crashes need one robot per process"
+        )));
+    }
     let endpoint_host = if o.host.contains(':') {
         format!("[{}]", o.host)
     } else {
@@ -243,32 +256,47 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         })
         .wait()
         .map_err(|e| SwarmError::Runtime(format!("zenoh: {e}")))?;
-    eprintln!("router on {endpoint}; starting {n} robot processes");
+    // Robot ids by process: consecutive groups of `per`.
+    let groups: Vec<Vec<usize>> = (0..n)
+        .collect::<Vec<_>>()
+        .chunks(per)
+        .map(<[usize]>::to_vec)
+        .collect();
+    let processes = groups.len();
+    eprintln!(
+        "router on {endpoint}; starting {processes} robot processes ({n} robots, {per} per process)"
+    );
 
     let mut children = Children::default();
-    for i in 0..n {
+    for group in &groups {
         let mut c = self_command()?;
-        c.arg("robot")
-            .arg("--scenario")
-            .arg(&scenario_file)
-            .arg("--id")
-            .arg(i.to_string())
-            .arg("--key")
-            .arg(key_path(&keys_dir, i))
-            .arg("--team")
+        let (first, last) = (group[0], group[group.len() - 1]);
+        c.arg("robot").arg("--scenario").arg(&scenario_file);
+        if group.len() == 1 {
+            c.arg("--id")
+                .arg(first.to_string())
+                .arg("--key")
+                .arg(key_path(&keys_dir, first));
+        } else {
+            c.arg("--ids")
+                .arg(format!("{first}-{last}"))
+                .arg("--keys")
+                .arg(&keys_dir);
+        }
+        c.arg("--team")
             .arg(team_path(&keys_dir))
             .arg("--endpoint")
             .arg(&endpoint)
             .arg("--report")
-            .arg(tmp.0.join(format!("report-{i}.json")))
+            .arg(tmp.0.join("report-{id}.json"))
             .stdin(Stdio::null());
         if o.allow_remote {
             c.arg("--allow-remote");
         }
-        let child = c
-            .spawn()
-            .map_err(|e| SwarmError::Runtime(format!("cannot start robot {i}: {e}")))?;
-        children.procs.push((i.to_string(), Some(child)));
+        let child = c.spawn().map_err(|e| {
+            SwarmError::Runtime(format!("cannot start robots {first}-{last}: {e}"))
+        })?;
+        children.procs.push((format!("{first}-{last}"), Some(child)));
     }
     for a in &o.attackers {
         let mut c = self_command()?;
@@ -297,7 +325,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
     let mut crashed = vec![false; n];
     let dt = sc.setup.simulator.dt;
     let deadline = Instant::now() + Duration::from_secs_f64(o.timeout);
-    let mut exited = vec![false; n];
+    let mut exited = vec![false; processes];
     let mut failure = None;
     loop {
         // Read for at most 50 ms (attackers may flood), then check the children.
@@ -318,6 +346,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
                     }
                     for c in &sc.faults.crash {
                         let crash_step = (c.t / dt).round() as u64;
+                        // One robot per process here: process i is robot i.
                         if c.robot == i && step >= crash_step && !crashed[i] {
                             children.kill(i);
                             crashed[i] = true;
@@ -335,11 +364,12 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
             if *done {
                 continue;
             }
-            if let Some(c) = children.procs[i].1.as_mut() {
+            let (name, slot) = &mut children.procs[i];
+            if let Some(c) = slot.as_mut() {
                 if let Ok(Some(status)) = c.try_wait() {
                     *done = true;
                     if !status.success() && failure.is_none() {
-                        failure = Some(format!("robot {i} exited with {status}"));
+                        failure = Some(format!("robot process {name} exited with {status}"));
                     }
                 }
             }
@@ -399,6 +429,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         },
         transport: "zenoh".into(),
         team: team.name.clone(),
+        robots_per_process: per,
         ..SwarmReport::default()
     };
     for (i, &crashed) in crashed.iter().enumerate() {
@@ -410,6 +441,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
             counts: r.as_ref().map(|r| r.counts).unwrap_or_default(),
             stats: r.as_ref().map(|r| r.stats).unwrap_or_default(),
             crashed,
+            seconds: r.as_ref().map_or(0.0, |r| r.seconds),
         });
     }
     report.total_up();

@@ -5,6 +5,7 @@
 //! trustcov-swarm keygen --team T --n N --dir D
 //! trustcov-swarm run SCENARIO [--out DIR] [--mode sync|async] [--t-end T] ...
 //! trustcov-swarm robot --scenario S --id I --key FILE --team FILE --endpoint tcp/127.0.0.1:PORT
+//! trustcov-swarm robot --scenario S --ids 0-9 --keys DIR --team FILE --endpoint ...
 //! ```
 //! Exit codes: 0 success, 1 failure at run time, 2 bad input.
 
@@ -66,6 +67,10 @@ enum Cmd {
         /// Also start a non-member attacker: forge or replay (repeatable).
         #[arg(long = "attack")]
         attackers: Vec<String>,
+        /// Robots hosted by each robot process (each on its own thread with
+        /// its own key, messages and cell; they share only the Zenoh session).
+        #[arg(long, default_value_t = 1)]
+        robots_per_process: usize,
         /// Give up (and stop every process) after this many seconds.
         #[arg(long, default_value_t = 600.0)]
         timeout: f64,
@@ -76,11 +81,19 @@ enum Cmd {
         #[arg(long)]
         scenario: String,
         /// This robot's id (0-based).
+        #[arg(long, conflicts_with = "ids", required_unless_present = "ids")]
+        id: Option<usize>,
+        /// Host several robots in this process, each on its own thread with
+        /// its own key and state (sharing only the Zenoh session): `0-9`,
+        /// `0-4,7`.
         #[arg(long)]
-        id: usize,
-        /// This robot's secret key file.
+        ids: Option<String>,
+        /// This robot's secret key file (with --id).
+        #[arg(long, conflicts_with = "keys", required_unless_present = "keys")]
+        key: Option<PathBuf>,
+        /// A keygen folder holding robot-<i>.key for every id (with --ids).
         #[arg(long)]
-        key: PathBuf,
+        keys: Option<PathBuf>,
         /// The team file (public keys).
         #[arg(long)]
         team: PathBuf,
@@ -93,9 +106,10 @@ enum Cmd {
         /// Override [swarm] mode.
         #[arg(long)]
         mode: Option<Mode>,
-        /// Write the robot's counters here (JSON) at the end.
+        /// Write the robot's counters here (JSON) at the end; `{id}` is
+        /// replaced by the robot's id (required with several robots).
         #[arg(long)]
-        report: Option<PathBuf>,
+        report: Option<String>,
         /// Seconds to wait for the whole team at the start.
         #[arg(long, default_value_t = 30.0)]
         startup_timeout: f64,
@@ -153,6 +167,7 @@ fn main() {
             allow_remote,
             keys,
             attackers,
+            robots_per_process,
             timeout,
         } => {
             let out = out.unwrap_or_else(|| default_out(&scenario));
@@ -169,6 +184,7 @@ fn main() {
                 allow_remote,
                 keys,
                 attackers,
+                robots_per_process,
                 timeout,
             })
             .map(|dir| println!("{}", dir.display()))
@@ -176,7 +192,9 @@ fn main() {
         Cmd::Robot {
             scenario,
             id,
+            ids,
             key,
+            keys,
             team,
             endpoint,
             allow_remote,
@@ -184,10 +202,26 @@ fn main() {
             report,
             startup_timeout,
         } => (|| -> Result<(), SwarmError> {
+            let (ids, keys) = match (id, ids, key, keys) {
+                (Some(id), None, Some(key), None) => (vec![id], vec![key]),
+                (None, Some(ids), None, Some(dir)) => {
+                    let ids = node::parse_ids(&ids)?;
+                    let keys = ids
+                        .iter()
+                        .map(|&i| trustcov_swarm::keys::key_path(&dir, i))
+                        .collect();
+                    (ids, keys)
+                }
+                _ => {
+                    return Err(SwarmError::Input(
+                        "give --id I with --key FILE, or --ids A-B with --keys DIR".into(),
+                    ))
+                }
+            };
             let p = node::prepare(NodeOptions {
                 scenario,
-                id,
-                key,
+                ids,
+                keys,
                 team,
                 endpoint,
                 allow_remote,
@@ -195,9 +229,11 @@ fn main() {
                 report: report.clone(),
                 startup_timeout: Duration::from_secs_f64(startup_timeout.max(0.0)),
             })?;
-            let r = node::run(p)?;
-            if let Some(path) = report {
-                node::write_report(&path, &r)?;
+            let reports = node::run(p)?;
+            if let Some(pattern) = report {
+                for r in &reports {
+                    node::write_report(&node::report_path(&pattern, r.robot), r)?;
+                }
             }
             Ok(())
         })(),

@@ -6,7 +6,8 @@
 //! bus delivers; every robot reads its inbox (the end of the round is the
 //! timeout: a state that has not arrived is missing for this step, and the
 //! robot uses the last one it heard). Readings round: every robot builds and
-//! certifies its cell and publishes one reading per heard robot; the bus
+//! certifies its cell and publishes its readings message to its neighbors (and near
+//! neighbors); the bus
 //! delivers; every robot reads, updates (eqs. 8, 14/9) and takes its Euler
 //! step.
 
@@ -79,8 +80,9 @@ impl MemorySwarm {
         self.bus.end_round();
         for (r, ep) in self.robots.iter_mut().zip(&mut self.endpoints) {
             r.drain(ep);
-            for (to, m) in r.build_cell(false) {
-                ep.publish_reading(to, m);
+            let (to, m) = r.build_cell(false);
+            for &j in &to {
+                ep.publish_reading(j, m.clone());
             }
         }
         self.bus.end_round();
@@ -121,6 +123,7 @@ impl MemorySwarm {
                     counts: r.verifier.counts,
                     stats: r.stats,
                     crashed: false,
+                    seconds: 0.0,
                 })
                 .collect(),
             ..SwarmReport::default()

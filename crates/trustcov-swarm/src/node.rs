@@ -1,10 +1,14 @@
-//! The `robot` subcommand: one robot as its own process over Zenoh.
+//! The `robot` subcommand: one robot as its own process over Zenoh, or
+//! several robots in one process (`--ids`), each on its own thread with its
+//! own key, signed messages, inbox, received states and cell: they share only
+//! the Zenoh session (one TCP connection to the router), so every robot still
+//! decides from what it has received.
 //!
 //! Sync mode, one step: publish the state of step k; wait until the state of
 //! step k of every robot that is not gone has arrived (or the round timeout:
 //! the missing ones are used with their last state, and the cell is counted
-//! uncertified); build and certify the cell; publish one reading per heard
-//! robot; wait for the readings of the cell's neighbors (or the timeout: their
+//! uncertified); build and certify the cell; publish its readings message to
+//! its neighbors; wait for the readings of the cell's neighbors (or the timeout: their
 //! edges are dropped for this step); update and take the Euler step.
 //!
 //! Async mode: every `1 / rate` seconds of the robot's own clock, the same
@@ -18,7 +22,8 @@ use crate::keys::{load_key, Team};
 use crate::protocol::{RejectCounts, Sealer, Verifier};
 use crate::robot::{Robot, RobotStats};
 use crate::transport::Transport;
-use crate::zenoh_transport::{check_endpoint, ZenohTransport};
+use crate::zenoh_transport::{check_endpoint, connect_client, ZenohTransport};
+use zenoh::Wait;
 use crate::{input, SwarmError};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -30,10 +35,10 @@ use std::time::{Duration, Instant};
 pub struct NodeOptions {
     /// Scenario name or file.
     pub scenario: String,
-    /// Robot id.
-    pub id: usize,
-    /// Secret key file.
-    pub key: PathBuf,
+    /// The ids of the robots this process hosts (one or more).
+    pub ids: Vec<usize>,
+    /// Their secret key files, by position in `ids`.
+    pub keys: Vec<PathBuf>,
     /// Team file.
     pub team: PathBuf,
     /// The router's endpoint.
@@ -42,8 +47,9 @@ pub struct NodeOptions {
     pub allow_remote: bool,
     /// Overrides `[swarm] mode`.
     pub mode: Option<Mode>,
-    /// Where to write the final report (JSON).
-    pub report: Option<PathBuf>,
+    /// Where to write each robot's final report (JSON); `{id}` in the path
+    /// is replaced by the robot's id (required with several robots).
+    pub report: Option<String>,
     /// How long to wait for the whole team at the start.
     pub startup_timeout: Duration,
 }
@@ -65,28 +71,82 @@ pub struct NodeReport {
     pub seconds: f64,
 }
 
-/// Everything a robot needs, checked before any network activity.
+/// Everything the robots of a process need, checked before any network
+/// activity.
 pub struct Prepared {
     scenario: Arc<SwarmScenario>,
     team: Team,
-    key: ed25519_dalek::SigningKey,
+    keys: Vec<ed25519_dalek::SigningKey>,
     options: NodeOptions,
 }
 
-/// Checks the options: scenario, id, key file, team file (which must list
-/// this robot's public key at its id), endpoint.
+/// Parses robot ids: `3`, `0-9` (inclusive) or a list of both, `0-4,7`.
+pub fn parse_ids(text: &str) -> Result<Vec<usize>, SwarmError> {
+    let bad = |part: &str| {
+        input(format!(
+            "--ids {text}: `{part}` is not an id or a range like 0-9"
+        ))
+    };
+    let mut ids = Vec::new();
+    for part in text.split(',') {
+        let part = part.trim();
+        match part.split_once('-') {
+            Some((a, b)) => {
+                let a: usize = a.trim().parse().map_err(|_| bad(part))?;
+                let b: usize = b.trim().parse().map_err(|_| bad(part))?;
+                if a > b {
+                    return Err(bad(part));
+                }
+                ids.extend(a..=b);
+            }
+            None => ids.push(part.parse().map_err(|_| bad(part))?),
+        }
+    }
+    let mut sorted = ids.clone();
+    sorted.sort_unstable();
+    sorted.dedup();
+    if sorted.len() != ids.len() {
+        return Err(input(format!("--ids {text}: an id is listed twice")));
+    }
+    Ok(ids)
+}
+
+/// The report path of robot `id`: `{id}` in `pattern` replaced.
+pub fn report_path(pattern: &str, id: usize) -> PathBuf {
+    PathBuf::from(pattern.replace("{id}", &id.to_string()))
+}
+
+/// Checks the options: scenario, ids, key files, team file (which must
+/// list each robot's public key at its id), endpoint, report path.
 pub fn prepare(options: NodeOptions) -> Result<Prepared, SwarmError> {
     let scenario = SwarmScenario::load(&options.scenario)?;
     let n = scenario.setup.initial.len();
-    if options.id >= n {
+    if options.ids.is_empty() {
+        return Err(input("no robot id given (--id I or --ids A-B)"));
+    }
+    if options.keys.len() != options.ids.len() {
         return Err(input(format!(
-            "--id {}: out of range (the scenario has {n} robots, ids 0..{})",
-            options.id,
-            n - 1
+            "{} ids but {} key files",
+            options.ids.len(),
+            options.keys.len()
         )));
     }
+    if let Some(r) = &options.report {
+        if options.ids.len() > 1 && !r.contains("{id}") {
+            return Err(input(format!(
+                "--report {r}: with several robots the path must contain {{id}}"
+            )));
+        }
+    }
+    for &id in &options.ids {
+        if id >= n {
+            return Err(input(format!(
+                "--id {id}: out of range (the scenario has {n} robots, ids 0..{})",
+                n - 1
+            )));
+        }
+    }
     let team = Team::load(&options.team)?;
-    let key = load_key(&options.key)?;
     if team.members.len() != n {
         return Err(input(format!(
             "team file {}: lists {} robots, the scenario has {n}",
@@ -94,19 +154,23 @@ pub fn prepare(options: NodeOptions) -> Result<Prepared, SwarmError> {
             team.members.len()
         )));
     }
-    if team.members[options.id] != key.verifying_key() {
-        return Err(input(format!(
-            "team file {} does not list the key {} as robot {}",
-            options.team.display(),
-            options.key.display(),
-            options.id
-        )));
+    let mut keys = Vec::new();
+    for (&id, path) in options.ids.iter().zip(&options.keys) {
+        let key = load_key(path)?;
+        if team.members[id] != key.verifying_key() {
+            return Err(input(format!(
+                "team file {} does not list the key {} as robot {id}",
+                options.team.display(),
+                path.display(),
+            )));
+        }
+        keys.push(key);
     }
     check_endpoint(&options.endpoint, options.allow_remote)?;
     Ok(Prepared {
         scenario: Arc::new(scenario),
         team,
-        key,
+        keys,
         options,
     })
 }
@@ -120,15 +184,52 @@ pub fn first_seq() -> u64 {
         .unwrap_or(0)
 }
 
-/// Runs the robot to the end of the scenario; returns its report.
-pub fn run(p: Prepared) -> Result<NodeReport, SwarmError> {
+/// Runs the robots of the process to the end of the scenario, one thread
+/// each on one shared session; their reports, by position in the ids.
+pub fn run(p: Prepared) -> Result<Vec<NodeReport>, SwarmError> {
     let o = &p.options;
-    let id = o.id;
+    let session = connect_client(&o.endpoint)?;
+    let mut hosted = Vec::new();
+    for (&id, key) in o.ids.iter().zip(&p.keys) {
+        match ZenohTransport::attach(&session, &p.team.name, id as u32, &p.scenario.faults) {
+            Ok(t) => hosted.push((id, key.clone(), t)),
+            Err(e) => {
+                let _ = session.close().wait();
+                return Err(e);
+            }
+        }
+    }
+    let results: Vec<Result<NodeReport, SwarmError>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = hosted
+            .into_iter()
+            .map(|(id, key, transport)| {
+                let p = &p;
+                scope.spawn(move || run_robot(p, id, key, transport))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err(SwarmError::Runtime("a robot thread panicked".into())))
+            })
+            .collect()
+    });
+    let _ = session.close().wait();
+    results.into_iter().collect()
+}
+
+/// Runs robot `id` to the end of the scenario on its transport; its report.
+fn run_robot(
+    p: &Prepared,
+    id: usize,
+    key: ed25519_dalek::SigningKey,
+    mut transport: ZenohTransport,
+) -> Result<NodeReport, SwarmError> {
+    let o = &p.options;
     let n = p.scenario.setup.initial.len();
     let mode = o.mode.unwrap_or(p.scenario.swarm.mode);
-    let mut transport =
-        ZenohTransport::connect(&p.team.name, id as u32, &o.endpoint, &p.scenario.faults)?;
-    let sealer = Sealer::new(&p.team.name, id as u32, p.key.clone(), first_seq());
+    let sealer = Sealer::new(&p.team.name, id as u32, key, first_seq());
     let mut robot = Robot::new(
         id,
         p.scenario.clone(),
@@ -142,16 +243,18 @@ pub fn run(p: Prepared) -> Result<NodeReport, SwarmError> {
     let start_deadline = Instant::now() + o.startup_timeout;
     while !alive.iter().all(|&a| a) {
         if Instant::now() >= start_deadline {
-            transport.close();
+            transport.detach();
             return Err(SwarmError::Runtime(format!(
                 "robot {id}: the team did not assemble within {:?} (missing: {:?})",
                 o.startup_timeout,
                 (0..n).filter(|&j| !alive[j]).collect::<Vec<_>>()
             )));
         }
-        if let Some(m) = transport.receive(Some(Instant::now() + Duration::from_millis(20))) {
-            robot.receive(&m);
-        }
+        receive_some(
+            &mut robot,
+            &mut transport,
+            Some(Instant::now() + Duration::from_millis(20)),
+        );
         for (j, up) in transport.take_alive_events() {
             if (j as usize) < n {
                 alive[j as usize] = up;
@@ -168,9 +271,7 @@ pub fn run(p: Prepared) -> Result<NodeReport, SwarmError> {
                 wait_for(&mut robot, &mut transport, round, |r| {
                     r.missing_states().is_empty()
                 });
-                for (to, m) in robot.build_cell(false) {
-                    transport.publish_reading(to, m);
-                }
+                publish_readings(&mut robot, &mut transport, false);
                 wait_for(&mut robot, &mut transport, round, |r| {
                     r.missing_readings().is_empty()
                 });
@@ -184,9 +285,7 @@ pub fn run(p: Prepared) -> Result<NodeReport, SwarmError> {
                 let m = robot.state_message();
                 transport.publish_state(m);
                 pump(&mut robot, &mut transport, None);
-                for (to, m) in robot.build_cell(true) {
-                    transport.publish_reading(to, m);
-                }
+                publish_readings(&mut robot, &mut transport, true);
                 pump(&mut robot, &mut transport, None);
                 robot.finish_step(false);
                 next += period;
@@ -213,8 +312,32 @@ pub fn run(p: Prepared) -> Result<NodeReport, SwarmError> {
         lost: transport.lost,
         seconds,
     };
-    transport.close();
+    transport.detach();
     Ok(report)
+}
+
+/// Builds the cell and publishes the one signed readings message to each
+/// addressee.
+fn publish_readings(robot: &mut Robot, transport: &mut ZenohTransport, latest: bool) {
+    let (to, m) = robot.build_cell(latest);
+    for &j in &to {
+        transport.publish_reading(j, m.clone());
+    }
+}
+
+/// Receives one message (waiting until `until` at most; `None`: no wait)
+/// and everything else already there, and checks them as one batch; false
+/// when nothing came.
+fn receive_some(robot: &mut Robot, transport: &mut ZenohTransport, until: Option<Instant>) -> bool {
+    let Some(first) = transport.receive(until) else {
+        return false;
+    };
+    let mut batch = vec![first];
+    while let Some(m) = transport.receive(None) {
+        batch.push(m);
+    }
+    robot.receive_batch(&batch);
+    true
 }
 
 /// Applies liveliness changes: a robot whose token went away is gone.
@@ -231,15 +354,8 @@ fn apply_liveliness(robot: &mut Robot, transport: &mut ZenohTransport) {
 fn pump(robot: &mut Robot, transport: &mut ZenohTransport, until: Option<Instant>) {
     loop {
         apply_liveliness(robot, transport);
-        match transport.receive(until) {
-            Some(m) => {
-                robot.receive(&m);
-            }
-            None => {
-                if until.map_or(true, |u| Instant::now() >= u) {
-                    return;
-                }
-            }
+        if !receive_some(robot, transport, until) && until.map_or(true, |u| Instant::now() >= u) {
+            return;
         }
     }
 }
@@ -257,16 +373,9 @@ fn wait_for(
         if done(robot) {
             return;
         }
-        match transport.receive(Some(deadline)) {
-            Some(m) => {
-                robot.receive(&m);
-            }
-            None => {
-                if Instant::now() >= deadline {
-                    apply_liveliness(robot, transport);
-                    return;
-                }
-            }
+        if !receive_some(robot, transport, Some(deadline)) && Instant::now() >= deadline {
+            apply_liveliness(robot, transport);
+            return;
         }
     }
 }

@@ -7,7 +7,7 @@
 //! bytes including the 64-byte signature.
 
 use crate::keys::Team;
-use ed25519_dalek::{Signature, Signer, SigningKey, Verifier as _};
+use ed25519_dalek::{Signature, Signer, SigningKey, Verifier as _, VerifyingKey};
 use serde::{Deserialize, Serialize};
 
 /// What a robot says.
@@ -24,18 +24,19 @@ pub enum Body {
         /// Trust weight w_i.
         weight: f64,
     },
-    /// Robot `id`'s reading for robot `to` at `step`: `gamma_id` at the
-    /// midpoint of their shared edge (point law, eq. 14) or integrated along
-    /// it (boundary law, eq. 9), with the edge `[x0, y0, x1, y1]` as `id`
-    /// computed it; `None` when `id`'s cell has no edge with `to`.
-    Reading {
+    /// Robot `id`'s readings at `step`, one entry per addressee: `gamma_id`
+    /// at the midpoint of their shared edge (point law, eq. 14) or integrated
+    /// along it (boundary law, eq. 9), with the edge `[x0, y0, x1, y1]` as
+    /// `id` computed it; `None` when `id`'s cell has no edge with that robot
+    /// although it nearly has (so the addressee, which may see an edge there,
+    /// drops it at once instead of waiting for the round timeout). Signed
+    /// once, the same bytes are delivered to each addressee, which reads its
+    /// own entry.
+    Readings {
         /// The step index k.
         step: u64,
-        /// The neighbor the reading is for.
-        to: u32,
-        /// The reading and the edge it was taken on, or `None` for no
-        /// shared edge.
-        value: Option<(f64, [f64; 4])>,
+        /// (addressee, reading and edge or `None`), by addressee.
+        entries: Vec<(u32, Option<(f64, [f64; 4])>)>,
     },
 }
 
@@ -108,6 +109,13 @@ impl Sealer {
             signature: signature.to_bytes().to_vec(),
         })
     }
+}
+
+/// The envelope's signature (its length is checked first).
+fn signature_of(e: &Envelope) -> Signature {
+    let mut sig = [0u8; 64];
+    sig.copy_from_slice(&e.signature);
+    Signature::from_bytes(&sig)
 }
 
 /// Encodes an envelope (postcard).
@@ -220,6 +228,66 @@ impl Verifier {
     /// The envelope if it passes every check.
     pub fn check(&mut self, bytes: &[u8]) -> Result<Envelope, Rejection> {
         let r = self.check_inner(bytes);
+        self.count(&r);
+        r
+    }
+
+    /// Checks a batch of messages, with the same result and counters as
+    /// [`Verifier::check`] on each in order. The signatures that pass the
+    /// first checks are verified together (`ed25519_dalek::verify_batch`,
+    /// about twice as fast per signature as one by one); if the batch fails,
+    /// each is verified alone so that exactly the bad ones are dropped.
+    pub fn check_batch(&mut self, batch: &[Vec<u8>]) -> Vec<Result<Envelope, Rejection>> {
+        let mut out: Vec<Result<Envelope, Rejection>> = batch
+            .iter()
+            .map(|bytes| {
+                let e: Envelope = postcard::from_bytes(bytes).map_err(|_| Rejection::Malformed)?;
+                if e.sender as usize >= self.team.members.len() {
+                    return Err(Rejection::UnknownSender);
+                }
+                if e.signature.len() != 64 {
+                    return Err(Rejection::BadSignature);
+                }
+                Ok(e)
+            })
+            .collect();
+        let mut messages = Vec::new();
+        let mut signatures = Vec::new();
+        let mut keys: Vec<VerifyingKey> = Vec::new();
+        let mut at = Vec::new();
+        for (k, r) in out.iter().enumerate() {
+            if let Ok(e) = r {
+                messages.push(signed_bytes(&self.team.name, e.sender, e.seq, &e.body));
+                signatures.push(signature_of(e));
+                keys.push(self.team.members[e.sender as usize]);
+                at.push(k);
+            }
+        }
+        let refs: Vec<&[u8]> = messages.iter().map(Vec::as_slice).collect();
+        let all_good = match at.len() {
+            0 => true,
+            1 => keys[0].verify(refs[0], &signatures[0]).is_ok(),
+            _ => ed25519_dalek::verify_batch(&refs, &signatures, &keys).is_ok(),
+        };
+        if !all_good {
+            for (m, &k) in at.iter().enumerate() {
+                if keys[m].verify(refs[m], &signatures[m]).is_err() {
+                    out[k] = Err(Rejection::BadSignature);
+                }
+            }
+        }
+        for r in &mut out {
+            if let Ok(e) = r {
+                if !self.windows[e.sender as usize].accept(e.seq) {
+                    *r = Err(Rejection::Replay);
+                }
+            }
+            self.count(r);
+        }
+        out
+    }
+
+    fn count(&mut self, r: &Result<Envelope, Rejection>) {
         match r {
             Ok(_) => self.counts.accepted += 1,
             Err(Rejection::Malformed) => self.counts.rejected_malformed += 1,
@@ -227,7 +295,6 @@ impl Verifier {
             Err(Rejection::BadSignature) => self.counts.rejected_bad_signature += 1,
             Err(Rejection::Replay) => self.counts.rejected_replay += 1,
         }
-        r
     }
 
     fn check_inner(&mut self, bytes: &[u8]) -> Result<Envelope, Rejection> {
@@ -297,6 +364,48 @@ mod tests {
         bad[k] ^= 1;
         assert!(v.check(&bad).is_err());
         assert_eq!(v.counts.accepted, 1);
+    }
+
+    /// A batch with good, forged, unknown, malformed and replayed messages
+    /// gives exactly the results and counters of checking one by one.
+    #[test]
+    fn batch_check_equals_one_by_one() {
+        let (team, keys) = generate_team("t", 3, 7);
+        let body = |k: u64| Body::State {
+            step: k,
+            t: 0.0,
+            position: [1.0, 2.0],
+            weight: 1.0,
+        };
+        let mut s0 = Sealer::new("t", 0, keys[0].clone(), 0);
+        let mut s1 = Sealer::new("t", 1, keys[1].clone(), 0);
+        let mut liar = Sealer::new("t", 1, keys[2].clone(), 100);
+        let mut stranger = Sealer::new("t", 9, keys[0].clone(), 0);
+        let first = s0.seal(body(0));
+        let batches: Vec<Vec<Vec<u8>>> = vec![
+            // All good: the batch path.
+            vec![s0.seal(body(1)), s1.seal(body(1)), s1.seal(body(2))],
+            // Mixed: the batch fails and each is checked alone.
+            vec![
+                first.clone(),
+                liar.seal(body(3)),
+                stranger.seal(body(3)),
+                vec![1, 2, 3],
+                first,
+                s1.seal(body(4)),
+            ],
+            vec![],
+        ];
+        let mut one = Verifier::new(team.clone());
+        let mut many = Verifier::new(team);
+        for b in &batches {
+            let want: Vec<_> = b.iter().map(|m| one.check(m)).collect();
+            assert_eq!(many.check_batch(b), want);
+        }
+        assert_eq!(many.counts, one.counts);
+        assert_eq!(one.counts.accepted, 5);
+        assert_eq!(one.counts.rejected_replay, 1);
+        assert_eq!(one.counts.rejected_bad_signature, 1);
     }
 
     #[test]

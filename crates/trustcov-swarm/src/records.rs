@@ -38,6 +38,8 @@ pub struct RobotReport {
     pub stats: RobotStats,
     /// True when the robot's process was killed (and not restarted).
     pub crashed: bool,
+    /// Wall-clock seconds of the robot's stepping loop (0 in memory).
+    pub seconds: f64,
 }
 
 /// The `swarm` object of `summary.json`.
@@ -49,6 +51,9 @@ pub struct SwarmReport {
     pub transport: String,
     /// The team name.
     pub team: String,
+    /// Robots hosted by each robot process (1: one process per robot; 0 in
+    /// memory).
+    pub robots_per_process: usize,
     /// Totals over the robots (and, for forgery tests, only honest receivers
     /// count: every counter is a receiver's).
     #[serde(flatten)]

@@ -6,7 +6,7 @@
 //! decide when a round is over (sync) or when the clock ticks (async).
 
 use crate::config::SwarmScenario;
-use crate::protocol::{Body, Sealer, Verifier};
+use crate::protocol::{Body, Envelope, Sealer, Verifier};
 use crate::transport::Transport;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -71,6 +71,8 @@ pub struct Robot {
     /// Robots declared gone (silent past the timeout, or liveliness lost).
     pub gone: Vec<bool>,
     readings: Vec<Option<(u64, Option<Reading>)>>,
+    /// The last step at which this robot sent robot j a reading (not `None`).
+    last_sent: Vec<Option<u64>>,
     cell: PowerCell,
     /// The counters.
     pub stats: RobotStats,
@@ -80,8 +82,34 @@ pub struct Robot {
     pub last_certified: bool,
 }
 
-/// How many past states of each robot are kept.
+/// How many past states of each robot are kept (and for how many steps a
+/// robot that got a reading still gets a `None` once it is no neighbor).
 const HISTORY: usize = 8;
+
+/// How close (relative to the diameter of Q) a power line must pass to a
+/// cell for its robot to get a `None` reading: far above the clipping
+/// tolerance (1e-12), so that any edge another robot can see numerically is
+/// announced.
+pub const NEAR_EDGE: f64 = 1e-6;
+
+/// True when the power line of `me` and `other` passes within `near` of
+/// `cell` (or the cell is empty, when the line is not tested): `other` may
+/// see an edge with `me` that `me` does not.
+fn nearly_neighbors(cell: &PowerCell, me: Site, other: Site, near: f64) -> bool {
+    if cell.is_empty() {
+        return true;
+    }
+    let d = me.position.distance(other.position);
+    if d == 0.0 {
+        return true;
+    }
+    // Signed distance of a vertex to the power line, positive on `other`'s side.
+    cell.vertices
+        .iter()
+        .map(|&v| (me.power_distance(v) - other.power_distance(v)) / (2.0 * d))
+        .fold(f64::NEG_INFINITY, f64::max)
+        >= -near
+}
 
 /// A neighbor's reading and the shared edge as the neighbor computed it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -155,6 +183,7 @@ impl Robot {
             heard: vec![Vec::new(); n],
             gone: vec![false; n],
             readings: vec![None; n],
+            last_sent: vec![None; n],
             cell: PowerCell::default(),
             stats: RobotStats::default(),
             last_update: RobotUpdate::IDLE,
@@ -181,6 +210,19 @@ impl Robot {
     /// was accepted.
     pub fn receive(&mut self, bytes: &[u8]) -> Option<usize> {
         let e = self.verifier.check(bytes).ok()?;
+        self.accept(e)
+    }
+
+    /// Checks a batch of received messages (signatures verified together,
+    /// see [`Verifier::check_batch`]) and stores the accepted ones in order.
+    pub fn receive_batch(&mut self, batch: &[Vec<u8>]) {
+        for e in self.verifier.check_batch(batch).into_iter().flatten() {
+            self.accept(e);
+        }
+    }
+
+    /// Stores a verified message; returns the sender when it was used.
+    fn accept(&mut self, e: Envelope) -> Option<usize> {
         let j = e.sender as usize;
         if j == self.id {
             return None;
@@ -210,11 +252,10 @@ impl Robot {
                     }
                 }
             }
-            Body::Reading { step, to, value } => {
-                if to as usize != self.id
-                    || value
-                        .is_some_and(|(v, e)| !v.is_finite() || e.iter().any(|x| !x.is_finite()))
-                {
+            Body::Readings { step, entries } => {
+                let me = self.id as u32;
+                let (_, value) = entries.into_iter().find(|(to, _)| *to == me)?;
+                if value.is_some_and(|(v, e)| !v.is_finite() || e.iter().any(|x| !x.is_finite())) {
                     return None;
                 }
                 if self.readings[j].map_or(true, |(s, _)| step >= s) {
@@ -230,12 +271,14 @@ impl Robot {
         Some(j)
     }
 
-    /// Drains the transport (waiting until `deadline` at most for the first
-    /// message).
+    /// Receives everything the transport holds now, checking the
+    /// signatures as one batch.
     pub fn drain(&mut self, transport: &mut dyn Transport) {
+        let mut batch = Vec::new();
         while let Some(m) = transport.receive(None) {
-            self.receive(&m);
+            batch.push(m);
         }
+        self.receive_batch(&batch);
     }
 
     /// The robots (not gone) whose state for the current step has not
@@ -292,9 +335,17 @@ impl Robot {
 
     /// Builds the cell from the heard states within the communication range
     /// (of each robot not gone: its state of this step, or the latest with
-    /// `latest`), certifies it, and returns the signed readings to publish:
-    /// one per heard robot, with the reading on the shared edge or `None`.
-    pub fn build_cell(&mut self, latest: bool) -> Vec<(u32, Vec<u8>)> {
+    /// `latest`), certifies it, and returns the addressees and the one
+    /// signed readings message to deliver to each of them: an entry with the
+    /// reading on the shared edge for every neighbor of the cell, and `None`
+    /// for every heard robot that is not a neighbor but nearly is (its power
+    /// line passes within [`NEAR_EDGE`] times the diameter of Q of the cell;
+    /// every robot whose cell is empty), or that got a reading in the last
+    /// few steps. So a robot whose own view has an edge with this one that
+    /// this one does not see learns it at once and drops the edge (the global
+    /// diagram's rule for one-sided edges) instead of waiting for the round
+    /// timeout, and robots far from each other exchange no readings at all.
+    pub fn build_cell(&mut self, latest: bool) -> (Vec<u32>, Vec<u8>) {
         let range = self.scenario.comm_range();
         let mut stale = 0u64;
         let mut heard: Vec<(usize, Site)> = Vec::new();
@@ -329,24 +380,30 @@ impl Robot {
         let sensor = self.scenario.setup.simulator.sensor.clone();
         let law = self.scenario.setup.simulator.control.law;
         let step = self.step;
-        heard
-            .iter()
-            .map(|&(j, _)| {
-                let value = self.cell.neighbors.iter().find(|e| e.site == j).map(|e| {
-                    let v = match law {
-                        TrustLaw::Boundary => sensor.edge_integral(&ctx, e.start, e.end),
-                        _ => sensor.reading(&ctx, e.midpoint()),
-                    };
-                    (v, [e.start.x, e.start.y, e.end.x, e.end.y])
-                });
-                let msg = self.sealer.seal(Body::Reading {
-                    step,
-                    to: j as u32,
-                    value,
-                });
-                (j as u32, msg)
-            })
-            .collect()
+        let me = Site::new(self.position, self.weight);
+        let near = NEAR_EDGE * self.scenario.setup.environment.diameter();
+        let mut entries = Vec::new();
+        for &(j, other) in &heard {
+            let value = self.cell.neighbors.iter().find(|e| e.site == j).map(|e| {
+                let v = match law {
+                    TrustLaw::Boundary => sensor.edge_integral(&ctx, e.start, e.end),
+                    _ => sensor.reading(&ctx, e.midpoint()),
+                };
+                (v, [e.start.x, e.start.y, e.end.x, e.end.y])
+            });
+            let recent = self.last_sent[j].is_some_and(|s| s + HISTORY as u64 >= step);
+            if value.is_some() {
+                self.last_sent[j] = Some(step);
+            } else if !(recent || nearly_neighbors(&self.cell, me, other, near)) {
+                continue;
+            }
+            entries.push((j as u32, value));
+        }
+        let to: Vec<u32> = entries.iter().map(|e| e.0).collect();
+        if to.is_empty() {
+            return (to, Vec::new());
+        }
+        (to, self.sealer.seal(Body::Readings { step, entries }))
     }
 
     /// The update (eq. 8 and eq. 9/14) on the current cell, keeping the

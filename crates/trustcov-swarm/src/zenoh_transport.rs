@@ -89,6 +89,11 @@ pub fn open(config: zenoh::Config) -> Result<zenoh::Session, SwarmError> {
         .map_err(|e| SwarmError::Runtime(format!("cannot open the Zenoh session: {e}")))
 }
 
+/// A client session connected to the router at `endpoint`.
+pub fn connect_client(endpoint: &str) -> Result<zenoh::Session, SwarmError> {
+    open(config("client", &[], &[endpoint.to_string()])?)
+}
+
 /// What a robot's subscriptions deliver.
 #[derive(Debug)]
 enum Incoming {
@@ -128,16 +133,30 @@ impl std::fmt::Debug for ZenohTransport {
 }
 
 impl ZenohTransport {
-    /// Connects robot `id` of `team` to `endpoint`, subscribes to the team's
-    /// states, its own readings and the team's liveliness, and declares its
-    /// liveliness token. `faults` injects loss and delay on sending.
+    /// Connects robot `id` of `team` to `endpoint` with a session of its
+    /// own (see [`ZenohTransport::attach`]).
     pub fn connect(
         team: &str,
         id: u32,
         endpoint: &str,
         faults: &FaultsSpec,
     ) -> Result<ZenohTransport, SwarmError> {
-        let session = open(config("client", &[], &[endpoint.to_string()])?)?;
+        let session = connect_client(endpoint)?;
+        Self::attach(&session, team, id, faults)
+    }
+
+    /// Robot `id` of `team` on `session` (which several robots of one
+    /// process may share: each has its own subscriptions, inbox and
+    /// liveliness token): subscribes to the team's states, its own readings
+    /// and the team's liveliness, and declares its liveliness token.
+    /// `faults` injects loss and delay on sending.
+    pub fn attach(
+        session: &zenoh::Session,
+        team: &str,
+        id: u32,
+        faults: &FaultsSpec,
+    ) -> Result<ZenohTransport, SwarmError> {
+        let session = session.clone();
         let prefix = format!("trustcov/{team}");
         let (tx, rx) = channel();
         let mut subs = Vec::new();
@@ -251,9 +270,24 @@ impl ZenohTransport {
         }
     }
 
-    /// Closes the session (the liveliness token goes with it).
+    /// Closes the session (the liveliness token goes with it; with a shared
+    /// session, the other robots' too).
     pub fn close(self) {
         let _ = self.session.close().wait();
+    }
+
+    /// Withdraws this robot's subscriptions and liveliness token, leaving a
+    /// shared session open.
+    pub fn detach(self) {
+        let ZenohTransport {
+            _subscribers,
+            _token,
+            ..
+        } = self;
+        for s in _subscribers {
+            let _ = s.undeclare().wait();
+        }
+        let _ = _token.undeclare().wait();
     }
 }
 

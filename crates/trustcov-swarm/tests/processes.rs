@@ -154,6 +154,48 @@ fn ten_processes_in_sync_equal_the_simulator() {
     assert_eq!(siblings.len(), 1);
 }
 
+/// 10 robots in 2 processes (5 robots each, on their own threads with their
+/// own keys and states, sharing a Zenoh session), sync, 200 steps: every
+/// recorded step equals `trustcov::simulation::run` with t_end = 2 to 1e-9,
+/// and every robot checked its own messages.
+#[test]
+fn ten_robots_in_two_processes_equal_the_simulator() {
+    let (_d, out) = out_dir("grouped");
+    let o = run_bin(
+        &[
+            "run",
+            "paper-a",
+            "--t-end",
+            "2",
+            "--robots-per-process",
+            "5",
+            "--out",
+            out.to_str().unwrap(),
+            "--timeout",
+            "50",
+        ],
+        Duration::from_secs(60),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("starting 2 robot processes"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_equal_to_truth(&out, 2.0);
+    let s = summary(&out);
+    assert_eq!(s["steps"], 200);
+    let sw = &s["swarm"];
+    assert_eq!(sw["robots_per_process"], 5);
+    assert_eq!(sw["uncertified_cells"], 0);
+    assert_eq!(sw["missing_readings"], 0);
+    for r in sw["robots"].as_array().unwrap() {
+        // Its own verifier accepted at least the other 9 robots' 200 states.
+        assert!(r["accepted"].as_u64().unwrap() >= 9 * 200, "{r}");
+        assert_eq!(r["steps"], 200, "{r}");
+    }
+}
+
 /// One of 10 robots is SIGKILLed at t = 20 s (step 200 at dt = 0.1): the
 /// other 9 notice (liveliness), drop it and re-partition Q: their own cells'
 /// areas sum to |Q| = 100 at the end.
@@ -400,6 +442,35 @@ fn bad_input_exits_2_and_leaves_nothing_running() {
         limit,
     );
     assert_eq!(o.status.code(), Some(2));
+    let o = run_bin(
+        &[
+            "run",
+            "paper-a",
+            "--t-end",
+            "0.1",
+            "--robots-per-process",
+            "5",
+            "--crash",
+            "3@0.05",
+            "--out",
+            out_s,
+        ],
+        limit,
+    );
+    assert_bad_input(&o, "one robot per process");
+    // Several robots in one process: a bad range, a report path without {id}.
+    let keys_s = keys.to_str().unwrap();
+    let several = |ids: &'static str, report: &'static str| {
+        let mut a = vec!["robot", "--scenario", "paper-a", "--ids", ids, "--keys"];
+        a.extend([keys_s, "--team", team_s, "--endpoint", ep, "--report", report]);
+        a
+    };
+    let o = run_bin(&several("5-2", "r-{id}.json"), limit);
+    assert_bad_input(&o, "--ids 5-2");
+    let o = run_bin(&several("0-4", "r.json"), limit);
+    assert_bad_input(&o, "{id}");
+    let o = run_bin(&several("8-10", "r-{id}.json"), limit);
+    assert_bad_input(&o, "out of range");
     assert!(!out.exists(), "a run folder was written after bad input");
     drop(busy);
 }
