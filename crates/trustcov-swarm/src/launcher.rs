@@ -293,10 +293,12 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         if o.allow_remote {
             c.arg("--allow-remote");
         }
-        let child = c.spawn().map_err(|e| {
-            SwarmError::Runtime(format!("cannot start robots {first}-{last}: {e}"))
-        })?;
-        children.procs.push((format!("{first}-{last}"), Some(child)));
+        let child = c
+            .spawn()
+            .map_err(|e| SwarmError::Runtime(format!("cannot start robots {first}-{last}: {e}")))?;
+        children
+            .procs
+            .push((format!("{first}-{last}"), Some(child)));
     }
     for a in &o.attackers {
         let mut c = self_command()?;

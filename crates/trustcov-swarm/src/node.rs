@@ -23,12 +23,12 @@ use crate::protocol::{RejectCounts, Sealer, Verifier};
 use crate::robot::{Robot, RobotStats};
 use crate::transport::Transport;
 use crate::zenoh_transport::{check_endpoint, connect_client, ZenohTransport};
-use zenoh::Wait;
 use crate::{input, SwarmError};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
+use zenoh::Wait;
 
 /// The options of one robot process.
 #[derive(Clone, Debug)]

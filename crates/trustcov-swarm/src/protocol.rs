@@ -10,6 +10,10 @@ use crate::keys::Team;
 use ed25519_dalek::{Signature, Signer, SigningKey, Verifier as _, VerifyingKey};
 use serde::{Deserialize, Serialize};
 
+/// One reading with the edge it was taken on, `(value, [x0, y0, x1, y1])`,
+/// or `None` for no shared edge.
+pub type EdgeReading = Option<(f64, [f64; 4])>;
+
 /// What a robot says.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Body {
@@ -36,7 +40,7 @@ pub enum Body {
         /// The step index k.
         step: u64,
         /// (addressee, reading and edge or `None`), by addressee.
-        entries: Vec<(u32, Option<(f64, [f64; 4])>)>,
+        entries: Vec<(u32, EdgeReading)>,
     },
 }
 

@@ -462,7 +462,15 @@ fn bad_input_exits_2_and_leaves_nothing_running() {
     let keys_s = keys.to_str().unwrap();
     let several = |ids: &'static str, report: &'static str| {
         let mut a = vec!["robot", "--scenario", "paper-a", "--ids", ids, "--keys"];
-        a.extend([keys_s, "--team", team_s, "--endpoint", ep, "--report", report]);
+        a.extend([
+            keys_s,
+            "--team",
+            team_s,
+            "--endpoint",
+            ep,
+            "--report",
+            report,
+        ]);
         a
     };
     let o = run_bin(&several("5-2", "r-{id}.json"), limit);
