@@ -237,19 +237,9 @@ pub fn power_diagram_with_stats(
     sites: &[Site],
     environment: &ConvexPolygon,
 ) -> (PowerDiagram, DiagramStats) {
-    let positions: Vec<Vec2> = sites.iter().map(|s| s.position).collect();
-    let grid = SiteGrid::new(&positions);
-    let (w_min, w_max) = sites
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-            (lo.min(s.weight), hi.max(s.weight))
-        });
-    let even = grid.max_occupancy() <= GRID_MAX_OCCUPANCY
-        && w_max - w_min <= GRID_MAX_WEIGHT_SPAN * grid.bucket_size().powi(2);
-    let computed = if even || sites.len() <= LEAF_ONLY {
-        compute_cells(&GridSearch::new(grid, sites), environment)
-    } else {
-        compute_cells(&TreeSearch::new(SiteTree::new(sites)), environment)
+    let computed = match SiteIndex::choose(sites) {
+        SiteIndex::Grid(search) => compute_cells(&search, environment, true),
+        SiteIndex::Tree(search) => compute_cells(&search, environment, true),
     };
     let mut cells = vec![PowerCell::default(); sites.len()];
     let mut stats = DiagramStats::default();
@@ -265,6 +255,62 @@ pub fn power_diagram_with_stats(
     (PowerDiagram { cells }, stats)
 }
 
+/// `f(i, vertices of cell i)` for every cell of the [`power_diagram`] of
+/// `sites`, in index order, without keeping the diagram: each cell is
+/// computed, handed to `f` (in parallel, on the thread that computed it)
+/// and dropped, and no neighbor edge is built. The vertices are exactly
+/// (bit for bit) those of `power_diagram(sites, environment).cells[i]`:
+/// the same search and clips, only the neighbor edges and the passes that
+/// adjust them are skipped. For a quantity of every cell that needs only its
+/// polygon, such as the cost H of the Voronoi cells.
+pub fn power_cell_values<T: Send>(
+    sites: &[Site],
+    environment: &ConvexPolygon,
+    f: impl Fn(usize, &[Vec2]) -> T + Sync,
+) -> Vec<T> {
+    let computed = match SiteIndex::choose(sites) {
+        SiteIndex::Grid(search) => map_cells(&search, environment, &f),
+        SiteIndex::Tree(search) => map_cells(&search, environment, &f),
+    };
+    let mut values: Vec<Option<T>> = (0..sites.len()).map(|_| None).collect();
+    for (i, value) in computed {
+        values[i] = Some(value);
+    }
+    values
+        .into_iter()
+        .map(|v| v.expect("every site has a cell"))
+        .collect()
+}
+
+/// The candidate search [`power_diagram`] uses for a set of sites.
+enum SiteIndex<'s> {
+    Grid(GridSearch<'s>),
+    Tree(TreeSearch),
+}
+
+impl<'s> SiteIndex<'s> {
+    /// The bucket grid when no bucket holds more than
+    /// [`GRID_MAX_OCCUPANCY`] sites and the weights span at most
+    /// [`GRID_MAX_WEIGHT_SPAN`] squared bucket sizes (or there are very few
+    /// sites), the k-d tree otherwise.
+    fn choose(sites: &'s [Site]) -> Self {
+        let positions: Vec<Vec2> = sites.iter().map(|s| s.position).collect();
+        let grid = SiteGrid::new(&positions);
+        let (w_min, w_max) = sites
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                (lo.min(s.weight), hi.max(s.weight))
+            });
+        let even = grid.max_occupancy() <= GRID_MAX_OCCUPANCY
+            && w_max - w_min <= GRID_MAX_WEIGHT_SPAN * grid.bucket_size().powi(2);
+        if even || sites.len() <= LEAF_ONLY {
+            SiteIndex::Grid(GridSearch::new(grid, sites))
+        } else {
+            SiteIndex::Tree(TreeSearch::new(SiteTree::new(sites)))
+        }
+    }
+}
+
 /// The grid is used only when no bucket holds more sites than this...
 const GRID_MAX_OCCUPANCY: usize = 12;
 
@@ -275,12 +321,12 @@ const GRID_MAX_WEIGHT_SPAN: f64 = 4.0;
 const LEAF_ONLY: usize = 16;
 
 /// Every cell of `search`, in slot order (neighbors sit together in
-/// memory), with the work it took (`max_candidates_per_cell` unused).
-/// Below a few dozen sites, handing cells to other threads costs more than
-/// computing them; the cells are the same either way.
+/// memory), with the work it took (`max_candidates_per_cell` unused);
+/// without neighbor edges unless `neighbor_edges`.
 fn compute_cells(
     search: &impl CellSearch,
     environment: &ConvexPolygon,
+    neighbor_edges: bool,
 ) -> Vec<(PowerCell, DiagramStats)> {
     let one = |scratch: &mut SearchScratch<'_>, slot: usize| {
         let cell = search.cell(slot, scratch);
@@ -291,16 +337,42 @@ fn compute_cells(
         };
         (cell, work)
     };
-    if search.len() >= PARALLEL_MIN_SITES {
-        (0..search.len())
-            .into_par_iter()
-            .map_init(|| SearchScratch::new(environment), one)
-            .collect()
+    for_each_slot(search.len(), environment, neighbor_edges, one)
+}
+
+/// `(i, f(i, vertices))` for the cell of every slot of `search`, in slot
+/// order.
+fn map_cells<T: Send>(
+    search: &impl CellSearch,
+    environment: &ConvexPolygon,
+    f: &(impl Fn(usize, &[Vec2]) -> T + Sync),
+) -> Vec<(usize, T)> {
+    for_each_slot(search.len(), environment, false, |scratch, slot| {
+        let cell = search.cell(slot, scratch);
+        (cell.site, f(cell.site, &cell.vertices))
+    })
+}
+
+/// `one(scratch, slot)` for every slot `0..len`, in slot order, each
+/// thread with its own scratch. Below a few dozen sites, handing cells to
+/// other threads costs more than computing them; the cells are the same
+/// either way.
+fn for_each_slot<T: Send>(
+    len: usize,
+    environment: &ConvexPolygon,
+    neighbor_edges: bool,
+    one: impl Fn(&mut SearchScratch<'_>, usize) -> T + Sync + Send,
+) -> Vec<T> {
+    let scratch = || {
+        let mut s = SearchScratch::new(environment);
+        s.clipper.set_neighbor_edges(neighbor_edges);
+        s
+    };
+    if len >= PARALLEL_MIN_SITES {
+        (0..len).into_par_iter().map_init(scratch, one).collect()
     } else {
-        let mut scratch = SearchScratch::new(environment);
-        (0..search.len())
-            .map(|slot| one(&mut scratch, slot))
-            .collect()
+        let mut s = scratch();
+        (0..len).map(|slot| one(&mut s, slot)).collect()
     }
 }
 
@@ -413,8 +485,13 @@ mod tests {
             let grid = by_site(compute_cells(
                 &GridSearch::new(SiteGrid::new(&positions), &sites),
                 &q,
+                true,
             ));
-            let tree = by_site(compute_cells(&TreeSearch::new(SiteTree::new(&sites)), &q));
+            let tree = by_site(compute_cells(
+                &TreeSearch::new(SiteTree::new(&sites)),
+                &q,
+                true,
+            ));
             assert!(same_cells(&grid, &tree), "n = {n}, spread = {spread}");
         }
     }

@@ -126,6 +126,9 @@ pub(crate) struct CellClipper<'a> {
     polygon: Vec<(Vec2, EdgeLabel)>,
     scratch: Vec<(Vec2, EdgeLabel)>,
     radius: f64,
+    /// Whether [`finish`](Self::finish) builds the neighbor edges (off when
+    /// only the vertices are wanted).
+    neighbor_edges: bool,
 }
 
 impl<'a> CellClipper<'a> {
@@ -139,7 +142,14 @@ impl<'a> CellClipper<'a> {
             polygon: Vec::with_capacity(16),
             scratch: Vec::with_capacity(16),
             radius: 0.0,
+            neighbor_edges: true,
         }
+    }
+
+    /// Whether finished cells carry their neighbor edges (the default) or
+    /// only their vertices, which are the same either way.
+    pub(crate) fn set_neighbor_edges(&mut self, on: bool) {
+        self.neighbor_edges = on;
     }
 
     /// Starts the cell of site `index`: the whole of Q.
@@ -255,6 +265,9 @@ impl<'a> CellClipper<'a> {
         cell.vertices = self.polygon.iter().map(|&(v, _)| origin + v).collect();
         if cell.area() <= 0.0 {
             cell.vertices.clear();
+            return cell;
+        }
+        if !self.neighbor_edges {
             return cell;
         }
         let m = self.polygon.len();

@@ -7,7 +7,7 @@
 //! computed in parallel.
 
 use crate::density::{Density, Moments};
-use crate::geometry::{power_diagram, ConvexPolygon, Site, Vec2};
+use crate::geometry::{power_cell_values, ConvexPolygon, Site, Vec2};
 
 /// Cost W (eq. 4): `sum_i int_{W_i} 1/2 (|q - p_i|^2 - w_i) phi dq
 /// = sum_i 1/2 (second_i - w_i M_i)`, from each power cell's moments about p_i.
@@ -29,13 +29,16 @@ pub fn sensing_cost(moments: &[Moments], health: &[f64]) -> f64 {
 
 /// Cost H (eq. 2): `sum_i int_{V_i} 1/2 |q - p_i|^2 phi dq` on the ordinary
 /// Voronoi cells `V_i` (the power diagram with all weights equal).
+///
+/// Each cell's term is computed where the cell is (in parallel, the cell then
+/// dropped, no neighbor edges built: [`power_cell_values`]) and the terms are
+/// summed in index order, so the value is the same, bit for bit, as summing
+/// over the cells of `power_diagram` of the unweighted sites.
 pub fn cost_h(positions: &[Vec2], environment: &ConvexPolygon, density: &dyn Density) -> f64 {
     let sites: Vec<Site> = positions.iter().map(|&p| Site::new(p, 0.0)).collect();
-    let diagram = power_diagram(&sites, environment);
-    diagram
-        .cells
-        .iter()
-        .zip(positions)
-        .map(|(cell, &p)| 0.5 * density.moments(&cell.vertices, p).second)
-        .sum()
+    power_cell_values(&sites, environment, |i, vertices| {
+        0.5 * density.moments(vertices, positions[i]).second
+    })
+    .into_iter()
+    .sum()
 }

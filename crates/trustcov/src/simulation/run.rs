@@ -68,7 +68,7 @@ fn is_converged(setup: &Setup, state: &SwarmState, e: &Evaluation) -> bool {
 /// integrator, repeat. Times are `k dt` (the last step is shortened to end
 /// exactly at `t_end`). States are recorded at t = 0, every `record_stride`
 /// steps and at the end. W is computed at every step (for
-/// `cost_W_max_increase`), H only at recorded steps. `empty_cell_steps`
+/// `cost_W_max_increase`), H only at recorded steps (the final state is always recorded, and the summary reuses its H). `empty_cell_steps`
 /// counts the evaluated states (t = 0 included) with at least one empty cell.
 /// Trajectory rows are written for the robots `[output] trajectory` selects
 /// ([`OutputSpec::trajectory_robots`](super::scenario::OutputSpec::trajectory_robots)).
@@ -106,7 +106,9 @@ pub fn run_into(
     let mut empty_steps = u64::from(eval.massless_cell_count() > 0);
     // The robots of trajectory.csv (`[output] trajectory`).
     let recorded = setup.scenario.output.trajectory_robots(state.len());
-    let mut record = |state: &SwarmState, e: &Evaluation, w: f64| -> std::io::Result<()> {
+    // Records a state; returns its cost H, which the summary reuses (the
+    // final state is always recorded, and H costs a whole Voronoi diagram).
+    let mut record = |state: &SwarmState, e: &Evaluation, w: f64| -> std::io::Result<f64> {
         let t = round_time(state.t);
         for &i in &recorded {
             let p = state.positions[i];
@@ -124,18 +126,20 @@ pub fn run_into(
                 cy: u.centroid.map(|c| c.y),
             })?;
         }
+        let h = cost_h(&state.positions, &sim.environment, sim.density.as_ref());
         sink.metrics(&MetricsRow {
             t,
             step: state.step,
             cost_W: w,
-            cost_H: cost_h(&state.positions, &sim.environment, sim.density.as_ref()),
+            cost_H: h,
             sensing_cost: e.sensing_cost(&state.health),
             w_minus_h_spread: state.w_minus_h_spread(),
             max_centroid_distance: e.max_centroid_distance(&state.positions),
             empty_cells: e.massless_cell_count(),
-        })
+        })?;
+        Ok(h)
     };
-    record(&state, &eval, cost_w_initial)?;
+    let mut h_last = record(&state, &eval, cost_w_initial)?;
     let stop_early = setup.scenario.integration.stop_at_convergence;
     let mut converged = is_converged(setup, &state, &eval);
     let mut w_now = cost_w_initial;
@@ -159,7 +163,7 @@ pub fn run_into(
             converged = is_converged(setup, &state, &eval);
             let last = k + 1 == total || (stop_early && converged);
             if last || (k + 1) % setup.record_stride == 0 {
-                record(&state, &eval, w_now)?;
+                h_last = record(&state, &eval, w_now)?;
             }
             progress(k + 1, total);
             if last {
@@ -181,7 +185,8 @@ pub fn run_into(
             cost_W_initial: cost_w_initial,
             cost_W_final: w_now,
             cost_W_max_increase: max_increase,
-            cost_H_final: cost_h(&state.positions, &sim.environment, sim.density.as_ref()),
+            // The last record is of the final state.
+            cost_H_final: h_last,
             sensing_cost_final: eval.sensing_cost(&state.health),
             w_minus_h_spread_final: state.w_minus_h_spread(),
             max_centroid_distance_final: eval.max_centroid_distance(&state.positions),
