@@ -1,13 +1,19 @@
-//! Where one simulator step's time goes: the power diagram, the robots'
-//! updates (moments, trust law, control), W, the integrator and the metrics of
-//! a recorded step (H is a second, unweighted diagram), measured in process
-//! CPU seconds (all threads summed, from `/proc/self/stat`, 10 ms ticks), so
-//! that the figures mean something on a shared machine.
+//! Where one simulator step's time goes: the power diagram (cold, and
+//! warm-started from the previous step's, as `trustcov run` does from
+//! `WARM_START_MIN_ROBOTS` robots on), the robots' updates (moments, trust
+//! law, control), W, the integrator and the metrics of a recorded step (H
+//! is a second, unweighted diagram: cold, and warm-started from the power
+//! diagram), measured in process CPU seconds (all threads summed, from
+//! `/proc/self/stat`, 10 ms ticks), so that the figures mean something on a
+//! shared machine. Each step is first taken (not timed), then its state is
+//! evaluated both ways; the warm and cold cells are checked equal.
 //!
 //! ```text
 //! cargo run --release -p trustcov --example step_profile -- scenarios/swarm-1e5.toml [STEPS]
 //! ```
 
+use trustcov::geometry::{power_diagram, power_diagram_warm};
+use trustcov::model::cost::cost_h_warm;
 use trustcov::model::cost_h;
 
 // The allocator of the `trustcov` binary, so that the figures are the CLI's.
@@ -50,31 +56,53 @@ fn main() {
     let mut state = setup.initial.clone();
     let names = [
         "sites",
-        "diagram",
+        "diagram, cold",
+        "diagram, warm-started",
         "updates (moments, trust, control)",
         "cost W",
         "integrator (Euler apply)",
-        "metrics: cost H (2nd diagram)",
+        "metrics: cost H, cold",
+        "metrics: cost H, warm-started",
         "metrics: the others",
     ];
-    let mut cpu = [0.0f64; 7];
-    let mut wall = [0.0f64; 7];
+    // The phases of one step as `trustcov run` takes it (warm-started).
+    let in_step = [0, 2, 3, 4, 5, 7, 8];
+    let mut cpu = [0.0f64; 9];
+    let mut wall = [0.0f64; 9];
     let mut add = |k: usize, c: f64, w: f64| {
         cpu[k] += c;
         wall[k] += w;
     };
+    let mut eval = sim.evaluate(&state);
+    let (env, density) = (&sim.environment, sim.density.as_ref());
     for _ in 0..steps {
+        let (_, c, w) = timed(|| sim.advance(&mut state, &eval, sim.dt));
+        add(5, c, w);
         let (sites, c, w) = timed(|| state.sites());
         add(0, c, w);
-        let (diagram, c, w) = timed(|| trustcov::geometry::power_diagram(&sites, &sim.environment));
+        // The cold diagram's shape only, so that the warm one is built with
+        // the same memory in use as in `trustcov run`.
+        let shape = |d: &trustcov::geometry::PowerDiagram| -> Vec<(usize, usize)> {
+            d.cells
+                .iter()
+                .map(|c| (c.vertices.len(), c.neighbors.len()))
+                .collect()
+        };
+        let (cold, c, w) = timed(|| shape(&power_diagram(&sites, env)));
         add(1, c, w);
-        let (updates, c, w) = timed(|| sim.updates(&state, &diagram));
+        let (diagram, c, w) = timed(|| power_diagram_warm(&sites, env, &eval.diagram));
         add(2, c, w);
-        let eval = trustcov::simulation::Evaluation { diagram, updates };
-        let (_, c, w) = timed(|| eval.cost_w(&state.weights));
+        assert!(cold == shape(&diagram), "warm and cold cells differ");
+        let (updates, c, w) = timed(|| sim.updates(&state, &diagram));
         add(3, c, w);
-        let (_, c, w) = timed(|| cost_h(&state.positions, &sim.environment, sim.density.as_ref()));
-        add(5, c, w);
+        eval = trustcov::simulation::Evaluation { diagram, updates };
+        let (_, c, w) = timed(|| eval.cost_w(&state.weights));
+        add(4, c, w);
+        let (h_cold, c, w) = timed(|| cost_h(&state.positions, env, density));
+        add(6, c, w);
+        let (h_warm, c, w) = timed(|| cost_h_warm(&state.positions, env, density, &eval.diagram));
+        add(7, c, w);
+        assert!((h_cold - h_warm).abs() <= 1e-12 * h_cold.abs());
         let (_, c, w) = timed(|| {
             (
                 eval.sensing_cost(&state.health),
@@ -83,9 +111,7 @@ fn main() {
                 eval.massless_cell_count(),
             )
         });
-        add(6, c, w);
-        let (_, c, w) = timed(|| sim.advance(&mut state, &eval, sim.dt));
-        add(4, c, w);
+        add(8, c, w);
     }
     println!(
         "{path}: n = {}, {steps} steps, {} rayon threads; per step:",
@@ -93,7 +119,7 @@ fn main() {
         rayon::current_num_threads()
     );
     println!("| phase | CPU s | wall s |\n|---|---|---|");
-    for k in 0..7 {
+    for k in 0..names.len() {
         println!(
             "| {} | {:.3} | {:.3} |",
             names[k],
@@ -101,10 +127,13 @@ fn main() {
             wall[k] / steps as f64
         );
     }
-    let (c, w): (f64, f64) = (cpu.iter().sum(), wall.iter().sum());
-    println!(
-        "| total | {:.3} | {:.3} |",
-        c / steps as f64,
-        w / steps as f64
-    );
+    let total = |phases: &[usize], v: &[f64; 9]| phases.iter().map(|&k| v[k]).sum::<f64>();
+    let cold_step = [0, 1, 3, 4, 5, 6, 8];
+    for (what, phases) in [("cold", &cold_step), ("warm-started", &in_step)] {
+        println!(
+            "| recorded step, {what} | {:.3} | {:.3} |",
+            total(phases, &cpu) / steps as f64,
+            total(phases, &wall) / steps as f64
+        );
+    }
 }

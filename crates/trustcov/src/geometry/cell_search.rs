@@ -14,6 +14,19 @@ pub(crate) trait CellSearch: Sync {
 
     /// The cell of the site in `slot`, computed in `scratch`.
     fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) -> PowerCell;
+
+    /// The same cell, warm-started: first clipped by the sites that were its
+    /// neighbors in `previous` (`previous[i]` for site i; indices at or past
+    /// `sites.len()` are ignored), nearest first, then completed and
+    /// certified by the search's stopping rule, so that it is the cell of
+    /// [`cell`](Self::cell) up to round-off whatever `previous` holds.
+    fn warm_cell(
+        &self,
+        slot: usize,
+        sites: &[Site],
+        previous: &[PowerCell],
+        scratch: &mut SearchScratch<'_>,
+    ) -> PowerCell;
 }
 
 /// Per-thread buffers of a search, reused from cell to cell.
@@ -63,6 +76,31 @@ impl<'a> SearchScratch<'a> {
         });
         self.candidates = candidates;
         alive
+    }
+
+    /// Starts the cell of site `i` and clips it by the sites that were its
+    /// neighbors in `previous`, nearest first. Returns `None` when `previous`
+    /// names no other site (the cell is then to be searched cold), else
+    /// whether the cell is still non-empty.
+    pub(crate) fn start_warm(
+        &mut self,
+        i: usize,
+        site: Site,
+        sites: &[Site],
+        previous: &[PowerCell],
+    ) -> Option<bool> {
+        let hint = previous.get(i).map_or(&[][..], |c| &c.neighbors[..]);
+        self.start(i, site);
+        self.candidates.clear();
+        self.candidates.extend(
+            hint.iter()
+                .filter(|e| e.site != i && e.site < sites.len())
+                .map(|e| ((sites[e.site].position - site.position).norm_squared(), e.site)),
+        );
+        if self.candidates.is_empty() {
+            return None;
+        }
+        Some(self.offer_nearest_first(|j| (j, sites[j])))
     }
 
     /// Offers candidate `j` (at squared distance `d2` from the cell's site)

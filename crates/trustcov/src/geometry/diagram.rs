@@ -241,6 +241,16 @@ pub fn power_diagram_with_stats(
         SiteIndex::Grid(search) => compute_cells(&search, environment, true),
         SiteIndex::Tree(search) => compute_cells(&search, environment, true),
     };
+    assemble(computed, sites, environment)
+}
+
+/// The diagram from its cells in slot order: each cell put at its site's
+/// index, then the passes that make the neighbor relation consistent.
+fn assemble(
+    computed: Vec<(PowerCell, DiagramStats)>,
+    sites: &[Site],
+    environment: &ConvexPolygon,
+) -> (PowerDiagram, DiagramStats) {
     let mut cells = vec![PowerCell::default(); sites.len()];
     let mut stats = DiagramStats::default();
     for (cell, work) in computed {
@@ -253,6 +263,100 @@ pub fn power_diagram_with_stats(
     relabel_coincident(&mut cells, sites);
     symmetrize_neighbors(&mut cells, 1e-12 * environment.diameter());
     (PowerDiagram { cells }, stats)
+}
+
+/// The work counts of the cell just computed in `scratch`.
+fn work_of(scratch: &SearchScratch<'_>) -> DiagramStats {
+    DiagramStats {
+        candidates_examined: scratch.examined,
+        max_candidates_per_cell: 0,
+        regions_examined: scratch.regions,
+    }
+}
+
+/// The [`power_diagram`] of `sites`, warm-started from `previous` (typically
+/// the diagram of the same robots one step earlier): each cell is first
+/// clipped by the sites that were its neighbors in `previous` (by index;
+/// `previous` may have fewer or more cells than there are sites, and
+/// indices at or past `sites.len()` are ignored), nearest first, then
+/// completed and certified by the stopping rule of the index (the grid: one
+/// block of buckets covering, about every vertex v, the disc that holds
+/// every site nearer to v in power distance; the tree: the search from the
+/// root), so the cells are those of the cold diagram whatever `previous`
+/// holds, a poor hint only costing time (a grid cell whose block is wider
+/// than 7 buckets, or without a hint, is searched cold).
+///
+/// The neighbor sets are those of [`power_diagram`]; the vertices agree to
+/// round-off, not bit for bit: a clip computes its new vertices from the
+/// polygon it cuts, so clipping by the same sites in another order moves
+/// a vertex by a few units in its last place (`1e-15` of Q's diameter).
+/// In degenerate layouts (an edge within the clipping tolerance of zero
+/// length, four cells meeting at a point) the two can differ as two cold
+/// searches in different orders do.
+pub fn power_diagram_warm(
+    sites: &[Site],
+    environment: &ConvexPolygon,
+    previous: &PowerDiagram,
+) -> PowerDiagram {
+    power_diagram_warm_with_stats(sites, environment, previous).0
+}
+
+/// [`power_diagram_warm`] with the work counts of its candidate search (a
+/// good hint shows as fewer candidates than [`power_diagram_with_stats`]).
+pub fn power_diagram_warm_with_stats(
+    sites: &[Site],
+    environment: &ConvexPolygon,
+    previous: &PowerDiagram,
+) -> (PowerDiagram, DiagramStats) {
+    let warm = |search: &dyn CellSearch, scratch: &mut SearchScratch<'_>, slot: usize| {
+        let cell = search.warm_cell(slot, sites, &previous.cells, scratch);
+        (cell, work_of(scratch))
+    };
+    let computed = match SiteIndex::choose(sites) {
+        SiteIndex::Grid(search) => {
+            for_each_slot(search.len(), environment, true, |sc, slot| warm(&search, sc, slot))
+        }
+        SiteIndex::Tree(search) => {
+            for_each_slot(search.len(), environment, true, |sc, slot| warm(&search, sc, slot))
+        }
+    };
+    assemble(computed, sites, environment)
+}
+
+/// [`power_cell_values`] with every cell warm-started from `previous` as in
+/// [`power_diagram_warm`] (the vertices then agree with the cold ones to
+/// round-off, not bit for bit).
+pub fn power_cell_values_warm<T: Send>(
+    sites: &[Site],
+    environment: &ConvexPolygon,
+    previous: &PowerDiagram,
+    f: impl Fn(usize, &[Vec2]) -> T + Sync,
+) -> Vec<T> {
+    let one = |search: &dyn CellSearch, scratch: &mut SearchScratch<'_>, slot: usize| {
+        let cell = search.warm_cell(slot, sites, &previous.cells, scratch);
+        (cell.site, f(cell.site, &cell.vertices))
+    };
+    let computed = match SiteIndex::choose(sites) {
+        SiteIndex::Grid(search) => {
+            for_each_slot(search.len(), environment, false, |sc, slot| one(&search, sc, slot))
+        }
+        SiteIndex::Tree(search) => {
+            for_each_slot(search.len(), environment, false, |sc, slot| one(&search, sc, slot))
+        }
+    };
+    in_index_order(sites.len(), computed)
+}
+
+/// The values `(i, value)` placed at their index `i`.
+fn in_index_order<T>(n: usize, computed: Vec<(usize, T)>) -> Vec<T> {
+    let mut values: Vec<Option<T>> = (0..n).map(|_| None).collect();
+    for (i, value) in computed {
+        values[i] = Some(value);
+    }
+    values
+        .into_iter()
+        .map(|v| v.expect("every site has a cell"))
+        .collect()
 }
 
 /// `f(i, vertices of cell i)` for every cell of the [`power_diagram`] of
@@ -272,14 +376,7 @@ pub fn power_cell_values<T: Send>(
         SiteIndex::Grid(search) => map_cells(&search, environment, &f),
         SiteIndex::Tree(search) => map_cells(&search, environment, &f),
     };
-    let mut values: Vec<Option<T>> = (0..sites.len()).map(|_| None).collect();
-    for (i, value) in computed {
-        values[i] = Some(value);
-    }
-    values
-        .into_iter()
-        .map(|v| v.expect("every site has a cell"))
-        .collect()
+    in_index_order(sites.len(), computed)
 }
 
 /// The candidate search [`power_diagram`] uses for a set of sites.
@@ -330,12 +427,7 @@ fn compute_cells(
 ) -> Vec<(PowerCell, DiagramStats)> {
     let one = |scratch: &mut SearchScratch<'_>, slot: usize| {
         let cell = search.cell(slot, scratch);
-        let work = DiagramStats {
-            candidates_examined: scratch.examined,
-            max_candidates_per_cell: 0,
-            regions_examined: scratch.regions,
-        };
-        (cell, work)
+        (cell, work_of(scratch))
     };
     for_each_slot(search.len(), environment, neighbor_edges, one)
 }

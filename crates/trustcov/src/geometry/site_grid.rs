@@ -171,6 +171,13 @@ impl SiteGrid {
         }
     }
 
+    /// The slots of the buckets `x0..=x1` of row `y` (contiguous: buckets
+    /// are stored row by row).
+    pub(crate) fn row_slots(&self, y: usize, x0: usize, x1: usize) -> std::ops::Range<usize> {
+        let b = y * self.columns;
+        self.starts[b + x0] as usize..self.starts[b + x1 + 1] as usize
+    }
+
     /// The square covered by rings `0..=ring` around `bucket`, as the
     /// coordinates of its sides `[left, right, bottom, top]`; a side with no
     /// bucket beyond it (the grid ends there) is `None`. Every site outside
@@ -220,6 +227,11 @@ impl SiteGrid {
 /// in a row) or meets many others at a point (sites on a circle), and the
 /// tree's per-node bounds keep its search local.
 const TREE_AFTER_RING: usize = 3;
+
+/// The most buckets across (either way) of the block on which a
+/// warm-started cell is certified; a cell whose block is wider (its hint
+/// was poor) is searched cold instead.
+const WARM_MAX_SPAN: usize = 2 * TREE_AFTER_RING + 1;
 
 /// The candidate search of [`power_diagram`](super::power_diagram) on a
 /// [`SiteGrid`]: rings of buckets around the cell's own site.
@@ -280,6 +292,48 @@ impl<'s> GridSearch<'s> {
             reach * reach >= v.norm_squared() + slack
         })
     }
+
+
+    /// The buckets `(x0, x1, y0, y1)` (inclusive) that hold every site
+    /// able to cut the current cell, by the stopping rule: site j cuts only
+    /// if some vertex v is nearer to it in power distance, `|v - p_j|^2 <
+    /// |v - p_i|^2 - w_i + w_j <= |v - p_i|^2 + w_max - w_i`, so j lies in the
+    /// disc of that radius about v; the block covers every vertex's disc.
+    /// (Discs about points of the cell are covered by those about its
+    /// vertices: `|x - v|^2 <= |v|^2 + s` is `|x|^2 - s <= 2 x . v`, linear in
+    /// v; so the block stays valid as further clips shrink the cell.) `None`
+    /// when the block is wider than [`WARM_MAX_SPAN`] buckets.
+    fn disc_block(
+        &self,
+        scratch: &SearchScratch<'_>,
+        site: Site,
+    ) -> Option<(usize, usize, usize, usize)> {
+        let slack = self.max_weight - site.weight;
+        let tol = scratch.clipper.tolerance();
+        let (mut lo, mut hi) = (
+            Vec2::new(f64::INFINITY, f64::INFINITY),
+            Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+        );
+        for v in scratch.clipper.vertices() {
+            let r2 = v.norm_squared() + slack;
+            if r2 < 0.0 {
+                continue;
+            }
+            let c = site.position + v;
+            // Room for the round-off of r and of the coordinates.
+            let r = r2.sqrt() * (1.0 + 1e-9) + tol + 1e-15 * c.x.abs().max(c.y.abs());
+            lo = Vec2::new(lo.x.min(c.x - r), lo.y.min(c.y - r));
+            hi = Vec2::new(hi.x.max(c.x + r), hi.y.max(c.y + r));
+        }
+        if !(lo.x <= hi.x && lo.y <= hi.y) {
+            // No vertex any site can reach: the cell is final.
+            return Some((1, 0, 1, 0));
+        }
+        let (x0, y0) = self.grid.bucket_of(lo);
+        let (x1, y1) = self.grid.bucket_of(hi);
+        (x1.saturating_sub(x0) < WARM_MAX_SPAN && y1.saturating_sub(y0) < WARM_MAX_SPAN)
+            .then_some((x0, x1, y0, y1))
+    }
 }
 
 impl CellSearch for GridSearch<'_> {
@@ -333,6 +387,43 @@ impl CellSearch for GridSearch<'_> {
             });
             if !alive {
                 break;
+            }
+        }
+        scratch.clipper.finish()
+    }
+
+    /// Clipped by the previous neighbors first, nearest first, then by every
+    /// other site of the buckets of [`disc_block`](GridSearch::disc_block),
+    /// which the stopping rule proves to hold every site that can still
+    /// cut; a cell without a hint, or whose block is too wide, is searched
+    /// cold.
+    fn warm_cell(
+        &self,
+        slot: usize,
+        sites: &[Site],
+        previous: &[PowerCell],
+        scratch: &mut SearchScratch<'_>,
+    ) -> PowerCell {
+        let (i, site) = self.ordered[slot];
+        match scratch.start_warm(i, site, sites, previous) {
+            None => return self.cell(slot, scratch),
+            Some(false) => return scratch.clipper.finish(),
+            Some(true) => {}
+        }
+        let Some((x0, x1, y0, y1)) = self.disc_block(scratch, site) else {
+            return self.cell(slot, scratch);
+        };
+        scratch.regions += 1;
+        for y in y0..=y1 {
+            if x0 > x1 {
+                break;
+            }
+            for s in self.grid.row_slots(y, x0, x1) {
+                let (j, other) = self.ordered[s];
+                if j != i && !scratch.offer((other.position - site.position).norm_squared(), j, other)
+                {
+                    return scratch.clipper.finish();
+                }
             }
         }
         scratch.clipper.finish()

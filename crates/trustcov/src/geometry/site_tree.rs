@@ -328,6 +328,24 @@ impl CellSearch for TreeSearch {
         }
         self.complete(site, seen, scratch)
     }
+
+    /// Clipped by the previous neighbors first, then
+    /// [`complete`](TreeSearch::complete)d from the root (the hint sites
+    /// come again there and cut nothing more).
+    fn warm_cell(
+        &self,
+        slot: usize,
+        sites: &[Site],
+        previous: &[PowerCell],
+        scratch: &mut SearchScratch<'_>,
+    ) -> PowerCell {
+        let (i, site) = self.tree.slots[slot];
+        match scratch.start_warm(i, site, sites, previous) {
+            None => self.cell(slot, scratch),
+            Some(false) => scratch.clipper.finish(),
+            Some(true) => self.complete(site, 0..0, scratch),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -7,7 +7,9 @@
 //! computed in parallel.
 
 use crate::density::{Density, Moments};
-use crate::geometry::{power_cell_values, ConvexPolygon, Site, Vec2};
+use crate::geometry::{
+    power_cell_values, power_cell_values_warm, ConvexPolygon, PowerDiagram, Site, Vec2,
+};
 
 /// Cost W (eq. 4): `sum_i int_{W_i} 1/2 (|q - p_i|^2 - w_i) phi dq
 /// = sum_i 1/2 (second_i - w_i M_i)`, from each power cell's moments about p_i.
@@ -37,6 +39,25 @@ pub fn sensing_cost(moments: &[Moments], health: &[f64]) -> f64 {
 pub fn cost_h(positions: &[Vec2], environment: &ConvexPolygon, density: &dyn Density) -> f64 {
     let sites: Vec<Site> = positions.iter().map(|&p| Site::new(p, 0.0)).collect();
     power_cell_values(&sites, environment, |i, vertices| {
+        0.5 * density.moments(vertices, positions[i]).second
+    })
+    .into_iter()
+    .sum()
+}
+
+/// [`cost_h`] with each Voronoi cell warm-started from the cell of the same
+/// robot in `hint` (any diagram of the same robots; the power diagram of the
+/// same positions is an excellent one, its cells differing from the Voronoi
+/// cells only by the weights): the same cells, their vertices and so H to
+/// round-off ([`power_cell_values_warm`]).
+pub fn cost_h_warm(
+    positions: &[Vec2],
+    environment: &ConvexPolygon,
+    density: &dyn Density,
+    hint: &PowerDiagram,
+) -> f64 {
+    let sites: Vec<Site> = positions.iter().map(|&p| Site::new(p, 0.0)).collect();
+    power_cell_values_warm(&sites, environment, hint, |i, vertices| {
         0.5 * density.moments(vertices, positions[i]).second
     })
     .into_iter()

@@ -3,7 +3,9 @@
 
 use super::adversary::Adversaries;
 use crate::density::{Density, Moments};
-use crate::geometry::{power_diagram, project_into, ConvexPolygon, PowerDiagram, Site, Vec2};
+use crate::geometry::{
+    power_diagram, power_diagram_warm, project_into, ConvexPolygon, PowerDiagram, Site, Vec2,
+};
 use crate::model::{
     robot_update, ControlParams, Neighborhood, RobotUpdate, SensorContext, SensorModel,
 };
@@ -14,6 +16,14 @@ use std::sync::Arc;
 /// Below this many robots the per-robot updates run sequentially (the rayon
 /// overhead would dominate); the results are identical either way.
 const PARALLEL_THRESHOLD: usize = 64;
+
+/// From this many robots on, a step's diagrams are warm-started from the
+/// previous evaluation's ([`Simulator::evaluate_warm`]). The cells are the
+/// same as cold ones, their vertices to round-off rather than bit for bit,
+/// so below it (where the diagram is a small part of a step anyway) runs
+/// keep exactly the numbers of the cold search: the paper's scenarios and
+/// every run of up to a few thousand robots are unchanged to the last bit.
+pub const WARM_START_MIN_ROBOTS: usize = 10_000;
 
 /// The time integrator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -207,6 +217,21 @@ impl Simulator {
         Evaluation { diagram, updates }
     }
 
+    /// [`evaluate`](Self::evaluate) with the power diagram warm-started from
+    /// `previous` (an evaluation of the same robots, typically one step
+    /// earlier: [`power_diagram_warm`]) when there are at least
+    /// [`WARM_START_MIN_ROBOTS`] robots; below that, exactly `evaluate`.
+    /// The cells are the cold ones (vertices to round-off).
+    pub fn evaluate_warm(&self, state: &SwarmState, previous: &Evaluation) -> Evaluation {
+        if state.len() < WARM_START_MIN_ROBOTS {
+            return self.evaluate(state);
+        }
+        let sites = state.sites();
+        let diagram = power_diagram_warm(&sites, &self.environment, &previous.diagram);
+        let updates = self.updates(state, &diagram);
+        Evaluation { diagram, updates }
+    }
+
     /// Every robot's update on a given diagram of the state's sites.
     pub fn updates(&self, state: &SwarmState, diagram: &PowerDiagram) -> Vec<RobotUpdate> {
         let hood = SwarmNeighborhood {
@@ -254,7 +279,7 @@ impl Simulator {
                 let mut s2 = state.clone();
                 apply(&mut s2, &k1, dt, &self.environment);
                 s2.t = state.t + dt;
-                let k2 = rates(&self.evaluate(&s2));
+                let k2 = rates(&self.evaluate_warm(&s2, base));
                 let k = combine(&[(&k1, 0.5), (&k2, 0.5)]);
                 apply(state, &k, dt, &self.environment);
             }
@@ -264,7 +289,7 @@ impl Simulator {
                     let mut s = state.clone();
                     apply(&mut s, k, c * dt, &self.environment);
                     s.t = state.t + c * dt;
-                    rates(&self.evaluate(&s))
+                    rates(&self.evaluate_warm(&s, base))
                 };
                 let k2 = stage(&k1, 0.5);
                 let k3 = stage(&k2, 0.5);

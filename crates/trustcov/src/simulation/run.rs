@@ -1,13 +1,14 @@
 //! A whole run: the time loop, the metrics and the records; and `compare`,
 //! the same scenario under several laws from the same initial state.
 
-use super::engine::{Evaluation, SwarmState};
+use super::engine::{Evaluation, Simulator, SwarmState, WARM_START_MIN_ROBOTS};
 use super::records::TRUSTCOV_VERSION;
 use super::records::{
     CompareEntry, CompareSummary, MetricsRow, Snapshot, Summary, SummaryMetrics, TrajectoryRow,
 };
 use super::scenario::{Overrides, Scenario, ScenarioError, Setup};
 use crate::io::round_time;
+use crate::model::cost::cost_h_warm;
 use crate::model::{cost_h, TrustLaw};
 use std::collections::BTreeMap;
 
@@ -60,11 +61,26 @@ fn is_converged(setup: &Setup, state: &SwarmState, e: &Evaluation) -> bool {
         && (!law.is_adaptive() || state.w_minus_h_spread() <= tol)
 }
 
+/// Cost H (eq. 2) of a state whose power diagram is in `e`: from
+/// [`WARM_START_MIN_ROBOTS`] robots on, each Voronoi cell is warm-started
+/// from the robot's power cell ([`cost_h_warm`], equal to [`cost_h`] to
+/// round-off), below that exactly [`cost_h`].
+fn voronoi_cost(sim: &Simulator, state: &SwarmState, e: &Evaluation) -> f64 {
+    let (env, density) = (&sim.environment, sim.density.as_ref());
+    if state.len() >= WARM_START_MIN_ROBOTS {
+        cost_h_warm(&state.positions, env, density, &e.diagram)
+    } else {
+        cost_h(&state.positions, env, density)
+    }
+}
+
 /// Runs a prepared scenario. `progress(step, total)` is called after every
 /// step.
 ///
 /// The loop: evaluate the controller at the current state (power diagram,
-/// every robot's update, W), record when due, take one step of the
+/// warm-started from the previous step's from [`WARM_START_MIN_ROBOTS`]
+/// robots on, see [`Simulator::evaluate_warm`]; every robot's update; W),
+/// record when due, take one step of the
 /// integrator, repeat. Times are `k dt` (the last step is shortened to end
 /// exactly at `t_end`). States are recorded at t = 0, every `record_stride`
 /// steps and at the end. W is computed at every step (for
@@ -126,7 +142,7 @@ pub fn run_into(
                 cy: u.centroid.map(|c| c.y),
             })?;
         }
-        let h = cost_h(&state.positions, &sim.environment, sim.density.as_ref());
+        let h = voronoi_cost(sim, state, e);
         sink.metrics(&MetricsRow {
             t,
             step: state.step,
@@ -153,7 +169,7 @@ pub fn run_into(
             let dt = t_next - state.t;
             sim.advance(&mut state, &eval, dt);
             state.t = t_next;
-            eval = sim.evaluate(&state);
+            eval = sim.evaluate_warm(&state, &eval);
             w_now = eval.cost_w(&state.weights);
             max_increase = max_increase.max(w_now - w_prev);
             w_prev = w_now;
