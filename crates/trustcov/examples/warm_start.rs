@@ -6,7 +6,7 @@
 //! so that the figures mean something on a shared machine.
 //!
 //! ```text
-//! cargo run --release -p trustcov --example warm_start -- N [REPEATS] [uniform|clustered]
+//! cargo run --release -p trustcov --example warm_start -- N [REPEATS] [uniform|clustered] [unweighted]
 //! ```
 //!
 //! Sites as in the `pipeline` bench and the `random_diagram` example (unit
@@ -58,6 +58,7 @@ fn main() {
     let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(100_000);
     let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5);
     let clustered = args.next().as_deref() == Some("clustered");
+    let weighted = args.next().as_deref() != Some("unweighted");
     let q = ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).expect("unit square");
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let before: Vec<Site> = (0..n)
@@ -73,7 +74,8 @@ fn main() {
             } else {
                 Vec2::new(rng.gen(), rng.gen())
             };
-            Site::new(position, rng.gen::<f64>() * 0.5 / n as f64)
+            let w = rng.gen::<f64>() * 0.5 / n as f64;
+            Site::new(position, if weighted { w } else { 0.0 })
         })
         .collect();
     let step = 1e-3 / (n as f64).sqrt();
@@ -81,7 +83,8 @@ fn main() {
         .iter()
         .map(|s| {
             let p = s.position + Vec2::new(rng.gen_range(-step..=step), rng.gen_range(-step..=step));
-            let w = s.weight + rng.gen_range(-1.0..=1.0) * 1e-3 / n as f64;
+            let dw = rng.gen_range(-1.0..=1.0) * 1e-3 / n as f64;
+            let w = if weighted { s.weight + dw } else { 0.0 };
             Site::new(Vec2::new(p.x.clamp(0.0, 1.0), p.y.clamp(0.0, 1.0)), w)
         })
         .collect();
@@ -108,7 +111,12 @@ fn main() {
         "n = {n} {}: CPU s per diagram cold {t_cold:.4}, warm {t_warm:.4} ({:.2}x); \
          candidates per cell cold {:.1}, warm {:.1}; same neighbor sets: {same}; \
          {bitwise} of {n} cells bit for bit",
-        if clustered { "clustered" } else { "uniform" },
+        match (clustered, weighted) {
+            (false, true) => "uniform",
+            (true, true) => "clustered",
+            (false, false) => "uniform, unweighted",
+            (true, false) => "clustered, unweighted",
+        },
         t_cold / t_warm,
         cold_work.candidates_examined as f64 / n as f64,
         warm_work.candidates_examined as f64 / n as f64,
