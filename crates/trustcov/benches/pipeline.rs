@@ -1,9 +1,11 @@
 //! The per-step geometric pipeline: power diagram of n random sites with
 //! random weights (all cells and neighbor edges), then mass, centroid and
 //! second moment of every cell under the uniform density, on all cores; and
-//! the cost of the moments alone under each kind of density.
+//! the cost of the moments alone under each kind of density; the diagram
+//! warm-started from the previous step's against the cold one.
 //!
-//! `cargo bench -p trustcov --bench pipeline`
+//! `cargo bench -p trustcov --bench pipeline` (`-- warm` for the warm start
+//! alone; `TRUSTCOV_BENCH_1E6=1` adds n = 1e6 to it)
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 
@@ -15,7 +17,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use trustcov::density::{Density, GaussianComponent, GaussianMixture, Raster, Uniform};
-use trustcov::geometry::{power_diagram, PowerDiagram, Site};
+use trustcov::geometry::{power_diagram, power_diagram_warm, PowerDiagram, Site};
+use trustcov::model::cost::cost_h_warm;
+use trustcov::model::cost_h;
 use trustcov::{ConvexPolygon, Vec2};
 
 /// n sites uniform in the unit square, with weights uniform in
@@ -190,5 +194,66 @@ fn degenerate_layouts(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, pipeline, moments_by_density, degenerate_layouts);
+/// The sites of [`random_sites`] after one simulator step: every site moved
+/// by up to 1e-3 of the mean spacing in each coordinate, its weight by up to
+/// 1e-3 of the mean cell area.
+fn stepped(sites: &[Site], seed: u64) -> Vec<Site> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let n = sites.len() as f64;
+    let step = 1e-3 / n.sqrt();
+    sites
+        .iter()
+        .map(|s| {
+            let p = s.position
+                + Vec2::new(rng.gen_range(-step..=step), rng.gen_range(-step..=step));
+            Site::new(
+                Vec2::new(p.x.clamp(0.0, 1.0), p.y.clamp(0.0, 1.0)),
+                s.weight + rng.gen_range(-1.0..=1.0) * 1e-3 / n,
+            )
+        })
+        .collect()
+}
+
+/// One simulator step's two diagrams, cold and warm-started: the power
+/// diagram of the moved sites (warm: from the diagram before the step) and
+/// H's Voronoi cells (warm: from the power diagram of the same positions).
+fn warm_start(c: &mut Criterion) {
+    let q = ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).unwrap();
+    let density = Uniform::default();
+    let mut group = c.benchmark_group("warm");
+    let mut sizes = vec![10_000usize, 100_000];
+    if std::env::var_os("TRUSTCOV_BENCH_1E6").is_some() {
+        sizes.push(1_000_000);
+    }
+    for n in sizes {
+        let before = random_sites(n, 7);
+        let after = stepped(&before, 8);
+        let previous = power_diagram(&before, &q);
+        let now = power_diagram(&after, &q);
+        let positions: Vec<Vec2> = after.iter().map(|s| s.position).collect();
+        group.throughput(Throughput::Elements(n as u64));
+        group.sample_size(if n >= 100_000 { 10 } else { 20 });
+        group.bench_function(BenchmarkId::new("diagram cold", n), |b| {
+            b.iter(|| power_diagram(&after, &q))
+        });
+        group.bench_function(BenchmarkId::new("diagram warm", n), |b| {
+            b.iter(|| power_diagram_warm(&after, &q, &previous))
+        });
+        group.bench_function(BenchmarkId::new("H cold", n), |b| {
+            b.iter(|| cost_h(&positions, &q, &density))
+        });
+        group.bench_function(BenchmarkId::new("H warm", n), |b| {
+            b.iter(|| cost_h_warm(&positions, &q, &density, &now))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    pipeline,
+    moments_by_density,
+    degenerate_layouts,
+    warm_start
+);
 criterion_main!(benches);

@@ -7,7 +7,7 @@
 //! a row, on a circle).
 
 use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
-use super::{bounding_box, PowerCell, Site, Vec2};
+use super::{PowerCell, Site, Vec2};
 
 /// The most sites a leaf holds.
 const LEAF_SIZE: usize = 8;
@@ -127,58 +127,38 @@ pub(crate) struct SiteTree {
 }
 
 impl SiteTree {
-    /// Builds the tree in O(n log n).
+    /// Builds the tree in O(n log n), subtrees of more than
+    /// [`PARALLEL_BUILD`] sites on two threads (rayon); the tree (its nodes,
+    /// their order and the order of the slots) does not depend on the
+    /// number of threads.
     pub(crate) fn new(sites: &[Site]) -> Self {
-        let mut tree = SiteTree {
-            nodes: Vec::with_capacity(2 * sites.len() / LEAF_SIZE + 1),
-            slots: sites.iter().copied().enumerate().collect(),
+        let mut slots: Vec<(usize, Site)> = sites.iter().copied().enumerate().collect();
+        let mut counts = std::collections::HashMap::new();
+        let total = node_count(sites.len(), &mut counts);
+        let placeholder = Node {
+            lo: Vec2::ZERO,
+            hi: Vec2::ZERO,
+            max_weight: 0.0,
+            lift: Lift {
+                origin: Vec2::ZERO,
+                slope: Vec2::ZERO,
+                offset: 0.0,
+                scale: 0.0,
+            },
+            start: 0,
+            end: 0,
+            children: None,
         };
+        let mut nodes = vec![placeholder; if sites.is_empty() { 0 } else { total }];
         if !sites.is_empty() {
-            tree.build(0, sites.len());
+            build(&mut slots, &mut nodes, 0, 0, &counts);
         }
-        tree
+        SiteTree { nodes, slots }
     }
 
     /// The number of sites.
     pub(crate) fn len(&self) -> usize {
         self.slots.len()
-    }
-
-    /// Builds the node of slots `start..end`; returns its index.
-    fn build(&mut self, start: usize, end: usize) -> usize {
-        let positions: Vec<Vec2> = self.slots[start..end]
-            .iter()
-            .map(|s| s.1.position)
-            .collect();
-        let (lo, hi) = bounding_box(&positions);
-        let max_weight = self.slots[start..end]
-            .iter()
-            .map(|s| s.1.weight)
-            .fold(f64::NEG_INFINITY, f64::max);
-        let lift = Lift::fit(&self.slots[start..end], lo.lerp(hi, 0.5));
-        let index = self.nodes.len();
-        self.nodes.push(Node {
-            lo,
-            hi,
-            max_weight,
-            lift,
-            start,
-            end,
-            children: None,
-        });
-        if end - start > LEAF_SIZE {
-            let mid = start + (end - start) / 2;
-            let by_x = hi.x - lo.x >= hi.y - lo.y;
-            let key = |s: &(usize, Site)| if by_x { s.1.position.x } else { s.1.position.y };
-            // Ties broken by site index, so the tree depends on nothing else.
-            self.slots[start..end].select_nth_unstable_by(mid - start, |a, b| {
-                key(a).total_cmp(&key(b)).then(a.0.cmp(&b.0))
-            });
-            let left = self.build(start, mid);
-            let right = self.build(mid, end);
-            self.nodes[index].children = Some((left, right));
-        }
-        index
     }
 
     /// The smallest node holding `slot` that has at least `size` sites (or
@@ -197,6 +177,84 @@ impl SiteTree {
             at = next;
         }
         at
+    }
+}
+
+/// Subtrees of at least this many sites are built on two threads.
+const PARALLEL_BUILD: usize = 4096;
+
+/// The number of nodes of the tree of `m` sites (a leaf up to
+/// [`LEAF_SIZE`] sites, else the node and the trees of its `m / 2` and
+/// `m - m / 2` sites), remembered in `counts` (a few sizes per level).
+fn node_count(m: usize, counts: &mut std::collections::HashMap<usize, usize>) -> usize {
+    if m <= LEAF_SIZE {
+        return 1;
+    }
+    if let Some(&c) = counts.get(&m) {
+        return c;
+    }
+    let c = 1 + node_count(m / 2, counts) + node_count(m - m / 2, counts);
+    counts.insert(m, c);
+    c
+}
+
+/// Builds the node of `slots` (the tree's slots `start..start + len`;
+/// `counts` from [`node_count`] of the whole tree) into
+/// `nodes[0]` (node `index`), its subtrees into the rest of `nodes` in
+/// preorder: the left child is node `index + 1`, the right one follows the
+/// left subtree's [`node_count`] nodes.
+fn build(
+    slots: &mut [(usize, Site)],
+    nodes: &mut [Node],
+    start: usize,
+    index: usize,
+    counts: &std::collections::HashMap<usize, usize>,
+) {
+    let m = slots.len();
+    let (mut lo, mut hi) = (
+        Vec2::new(f64::INFINITY, f64::INFINITY),
+        Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    let mut max_weight = f64::NEG_INFINITY;
+    for (_, s) in slots.iter() {
+        lo.x = lo.x.min(s.position.x);
+        lo.y = lo.y.min(s.position.y);
+        hi.x = hi.x.max(s.position.x);
+        hi.y = hi.y.max(s.position.y);
+        max_weight = max_weight.max(s.weight);
+    }
+    let lift = Lift::fit(slots, lo.lerp(hi, 0.5));
+    let (this, rest) = nodes.split_at_mut(1);
+    this[0] = Node {
+        lo,
+        hi,
+        max_weight,
+        lift,
+        start,
+        end: start + m,
+        children: None,
+    };
+    if m <= LEAF_SIZE {
+        return;
+    }
+    let half = m / 2;
+    let by_x = hi.x - lo.x >= hi.y - lo.y;
+    let key = |s: &(usize, Site)| if by_x { s.1.position.x } else { s.1.position.y };
+    // Ties broken by site index, so the tree depends on nothing else.
+    slots.select_nth_unstable_by(half, |a, b| key(a).total_cmp(&key(b)).then(a.0.cmp(&b.0)));
+    let left_count = if half <= LEAF_SIZE { 1 } else { counts[&half] };
+    let (left, right) = (index + 1, index + 1 + left_count);
+    this[0].children = Some((left, right));
+    let (left_slots, right_slots) = slots.split_at_mut(half);
+    let (left_nodes, right_nodes) = rest.split_at_mut(left_count);
+    if m >= PARALLEL_BUILD {
+        rayon::join(
+            || build(left_slots, left_nodes, start, left, counts),
+            || build(right_slots, right_nodes, start + half, right, counts),
+        );
+    } else {
+        build(left_slots, left_nodes, start, left, counts);
+        build(right_slots, right_nodes, start + half, right, counts);
     }
 }
 
