@@ -204,8 +204,8 @@ fn stepped(sites: &[Site], seed: u64) -> Vec<Site> {
     sites
         .iter()
         .map(|s| {
-            let p = s.position
-                + Vec2::new(rng.gen_range(-step..=step), rng.gen_range(-step..=step));
+            let p =
+                s.position + Vec2::new(rng.gen_range(-step..=step), rng.gen_range(-step..=step));
             Site::new(
                 Vec2::new(p.x.clamp(0.0, 1.0), p.y.clamp(0.0, 1.0)),
                 s.weight + rng.gen_range(-1.0..=1.0) * 1e-3 / n,

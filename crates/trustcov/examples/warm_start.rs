@@ -82,7 +82,8 @@ fn main() {
     let after: Vec<Site> = before
         .iter()
         .map(|s| {
-            let p = s.position + Vec2::new(rng.gen_range(-step..=step), rng.gen_range(-step..=step));
+            let p =
+                s.position + Vec2::new(rng.gen_range(-step..=step), rng.gen_range(-step..=step));
             let dw = rng.gen_range(-1.0..=1.0) * 1e-3 / n as f64;
             let w = if weighted { s.weight + dw } else { 0.0 };
             Site::new(Vec2::new(p.x.clamp(0.0, 1.0), p.y.clamp(0.0, 1.0)), w)
@@ -90,11 +91,15 @@ fn main() {
         .collect();
     let previous = power_diagram(&before, &q);
     let ((cold, cold_work), t_cold) = per_call(repeats, || power_diagram_with_stats(&after, &q));
-    let ((warm, warm_work), t_warm) =
-        per_call(repeats, || power_diagram_warm_with_stats(&after, &q, &previous));
+    let ((warm, warm_work), t_warm) = per_call(repeats, || {
+        power_diagram_warm_with_stats(&after, &q, &previous)
+    });
     let same = cold.cells.iter().zip(&warm.cells).all(|(a, b)| {
         a.vertices.len() == b.vertices.len()
-            && a.neighbors.iter().map(|e| e.site).collect::<std::collections::BTreeSet<_>>()
+            && a.neighbors
+                .iter()
+                .map(|e| e.site)
+                .collect::<std::collections::BTreeSet<_>>()
                 == b.neighbors.iter().map(|e| e.site).collect()
     });
     let bitwise = cold

@@ -135,8 +135,11 @@ fn a_moved_diagram_warm_started_from_the_old_one_is_the_cold_diagram() {
             let spacing = (100.0 / n as f64).sqrt();
             // dt-sized moves, moves of half a spacing, and moves of three
             // spacings (most neighbors change).
-            for (step, dw) in [(1e-4 * spacing, 0.0), (0.5 * spacing, 1e-3), (3.0 * spacing, 0.0)]
-            {
+            for (step, dw) in [
+                (1e-4 * spacing, 0.0),
+                (0.5 * spacing, 1e-3),
+                (3.0 * spacing, 0.0),
+            ] {
                 let after = moved(&before, step, dw * spacing * spacing, 12);
                 let cold = power_diagram(&after, &q);
                 let warm = power_diagram_warm(&after, &q, &previous);
@@ -267,7 +270,8 @@ fn warm_voronoi_cell_values_give_cost_h_to_round_off() {
         assert_eq!(u.len(), v.len());
         assert!(
             u.is_empty()
-                || (0..v.len()).any(|s| (0..u.len()).all(|k| u[k].distance(v[(k + s) % v.len()]) <= tol))
+                || (0..v.len())
+                    .any(|s| (0..u.len()).all(|k| u[k].distance(v[(k + s) % v.len()]) <= tol))
         );
     }
 }

@@ -95,7 +95,12 @@ impl<'a> SearchScratch<'a> {
         self.candidates.extend(
             hint.iter()
                 .filter(|e| e.site != i && e.site < sites.len())
-                .map(|e| ((sites[e.site].position - site.position).norm_squared(), e.site)),
+                .map(|e| {
+                    (
+                        (sites[e.site].position - site.position).norm_squared(),
+                        e.site,
+                    )
+                }),
         );
         if self.candidates.is_empty() {
             return None;

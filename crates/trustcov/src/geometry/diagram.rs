@@ -313,12 +313,12 @@ pub fn power_diagram_warm_with_stats(
         (cell, work_of(scratch))
     };
     let computed = match SiteIndex::choose(sites) {
-        SiteIndex::Grid(search) => {
-            for_each_slot(search.len(), environment, true, |sc, slot| warm(&search, sc, slot))
-        }
-        SiteIndex::Tree(search) => {
-            for_each_slot(search.len(), environment, true, |sc, slot| warm(&search, sc, slot))
-        }
+        SiteIndex::Grid(search) => for_each_slot(search.len(), environment, true, |sc, slot| {
+            warm(&search, sc, slot)
+        }),
+        SiteIndex::Tree(search) => for_each_slot(search.len(), environment, true, |sc, slot| {
+            warm(&search, sc, slot)
+        }),
     };
     assemble(computed, sites, environment)
 }
@@ -337,12 +337,12 @@ pub fn power_cell_values_warm<T: Send>(
         (cell.site, f(cell.site, &cell.vertices))
     };
     let computed = match SiteIndex::choose(sites) {
-        SiteIndex::Grid(search) => {
-            for_each_slot(search.len(), environment, false, |sc, slot| one(&search, sc, slot))
-        }
-        SiteIndex::Tree(search) => {
-            for_each_slot(search.len(), environment, false, |sc, slot| one(&search, sc, slot))
-        }
+        SiteIndex::Grid(search) => for_each_slot(search.len(), environment, false, |sc, slot| {
+            one(&search, sc, slot)
+        }),
+        SiteIndex::Tree(search) => for_each_slot(search.len(), environment, false, |sc, slot| {
+            one(&search, sc, slot)
+        }),
     };
     in_index_order(sites.len(), computed)
 }

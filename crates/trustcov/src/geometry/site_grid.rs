@@ -293,7 +293,6 @@ impl<'s> GridSearch<'s> {
         })
     }
 
-
     /// The buckets `(x0, x1, y0, y1)` (inclusive) that hold every site
     /// able to cut the current cell, by the stopping rule: site j cuts only
     /// if some vertex v is nearer to it in power distance, `|v - p_j|^2 <
@@ -420,7 +419,8 @@ impl CellSearch for GridSearch<'_> {
             }
             for s in self.grid.row_slots(y, x0, x1) {
                 let (j, other) = self.ordered[s];
-                if j != i && !scratch.offer((other.position - site.position).norm_squared(), j, other)
+                if j != i
+                    && !scratch.offer((other.position - site.position).norm_squared(), j, other)
                 {
                     return scratch.clipper.finish();
                 }
