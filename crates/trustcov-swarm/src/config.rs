@@ -223,6 +223,38 @@ impl SwarmScenario {
             if !(c.t >= 0.0 && c.t.is_finite()) {
                 return Err(input(format!("[faults] crash t = {}: must be >= 0", c.t)));
             }
+            if let Some(r) = c.restart_after {
+                if !(r > 0.0 && r.is_finite()) {
+                    return Err(input(format!(
+                        "[faults] crash restart_after = {r}: must be positive"
+                    )));
+                }
+            }
+        }
+        // A robot crashes again only once it is back.
+        for a in &faults.crash {
+            for b in &faults.crash {
+                if a.robot == b.robot
+                    && a.t < b.t
+                    && a.restart_after.map_or(true, |r| a.t + r >= b.t)
+                {
+                    return Err(input(format!(
+                        "[faults] crash robot = {}: a crash at t = {} while it is still down from the crash at t = {}",
+                        a.robot, b.t, a.t
+                    )));
+                }
+            }
+            let same = faults
+                .crash
+                .iter()
+                .filter(|b| b.robot == a.robot && b.t == a.t)
+                .count();
+            if same > 1 {
+                return Err(input(format!(
+                    "[faults] crash robot = {}: two crashes at t = {}",
+                    a.robot, a.t
+                )));
+            }
         }
         if scenario.integration.method != Method::Euler {
             return Err(input(format!(

@@ -10,7 +10,7 @@
 
 use crate::config::{Mode, SwarmScenario};
 use crate::keys::{key_path, keygen, team_path, Team};
-use crate::node::NodeReport;
+use crate::node::{NodeReport, ResumeState};
 use crate::protocol::{Body, Verifier};
 use crate::records::{run_output, write_run_folder, Collected, RobotReport, SwarmReport};
 use crate::zenoh_transport::{check_endpoint, config, open};
@@ -192,11 +192,6 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         }
         sc = SwarmScenario::new(s, swarm, faults)?;
     }
-    if o.faults_restart(&sc) {
-        return Err(input(
-            "[faults] crash restart_after: restarting a crashed robot is not supported yet",
-        ));
-    }
     let n = sc.setup.initial.len();
     let per = o.robots_per_process;
     if per == 0 {
@@ -267,8 +262,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         "router on {endpoint}; starting {processes} robot processes ({n} robots, {per} per process)"
     );
 
-    let mut children = Children::default();
-    for group in &groups {
+    let spawn = |group: &[usize], resume: Option<&Path>| -> Result<Child, SwarmError> {
         let mut c = self_command()?;
         let (first, last) = (group[0], group[group.len() - 1]);
         c.arg("robot").arg("--scenario").arg(&scenario_file);
@@ -290,15 +284,22 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
             .arg("--report")
             .arg(tmp.0.join("report-{id}.json"))
             .stdin(Stdio::null());
+        if let Some(r) = resume {
+            c.arg("--resume-state").arg(r);
+        }
         if o.allow_remote {
             c.arg("--allow-remote");
         }
-        let child = c
-            .spawn()
-            .map_err(|e| SwarmError::Runtime(format!("cannot start robots {first}-{last}: {e}")))?;
-        children
-            .procs
-            .push((format!("{first}-{last}"), Some(child)));
+        c.spawn()
+            .map_err(|e| SwarmError::Runtime(format!("cannot start robots {first}-{last}: {e}")))
+    };
+    let mut children = Children::default();
+    for group in &groups {
+        let child = spawn(group, None)?;
+        children.procs.push((
+            format!("{}-{}", group[0], group[group.len() - 1]),
+            Some(child),
+        ));
     }
     for a in &o.attackers {
         let mut c = self_command()?;
@@ -324,7 +325,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
     let total = sc.setup.steps as usize;
     let mut verifier = Verifier::new(team.clone());
     let mut states: Vec<Vec<Option<Published>>> = vec![vec![None; total + 1]; n];
-    let mut crashed = vec![false; n];
+    let mut faults = Faults::new(&sc);
     let dt = sc.setup.simulator.dt;
     let deadline = Instant::now() + Duration::from_secs_f64(o.timeout);
     let mut exited = vec![false; processes];
@@ -346,21 +347,39 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
                         states[i][step as usize] =
                             Some((t, Vec2::new(position[0], position[1]), weight));
                     }
-                    for c in &sc.faults.crash {
-                        let crash_step = (c.t / dt).round() as u64;
-                        // One robot per process here: process i is robot i.
-                        if c.robot == i && step >= crash_step && !crashed[i] {
-                            children.kill(i);
-                            crashed[i] = true;
-                            exited[i] = true;
-                            eprintln!("robot {i} killed (SIGKILL) at step {step} (t = {t:.3} s)");
-                        }
+                    // One robot per process whenever there are crashes:
+                    // process i is robot i.
+                    if faults.published(i, e.seq, step) {
+                        children.kill(i);
+                        exited[i] = true;
+                        eprintln!("robot {i} killed (SIGKILL) at step {step} (t = {t:.3} s)");
                     }
                 }
             }
             if Instant::now() >= slice {
                 break;
             }
+        }
+        for i in faults.due_restarts() {
+            let Some(k) = states[i].iter().rposition(|x| x.is_some()) else {
+                continue;
+            };
+            let (_, p, w) = states[i][k].expect("a published state");
+            let resume = ResumeState {
+                position: p.to_array(),
+                weight: w,
+                step: faults.team_step,
+                seq_floor: faults.restarted(i),
+            };
+            let file = tmp.0.join(format!("resume-{i}.json"));
+            resume.write(&file)?;
+            children.procs[i].1 = Some(spawn(&groups[i], Some(&file))?);
+            exited[i] = false;
+            eprintln!(
+                "robot {i} restarted while the team is at step {} (t = {:.3} s), from its last published step {k}",
+                faults.team_step,
+                faults.team_step as f64 * dt
+            );
         }
         for (i, done) in exited.iter_mut().enumerate() {
             if *done {
@@ -414,6 +433,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
                     states[e.sender as usize][step as usize] =
                         Some((t, Vec2::new(position[0], position[1]), weight));
                 }
+                faults.seen(e.sender as usize, e.seq, step);
             }
         }
     }
@@ -423,7 +443,8 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         return Err(SwarmError::Runtime(f));
     }
 
-    let collected = assemble(&sc, &states);
+    let absent = faults.absences(total as u64 + 1);
+    let collected = assemble(&sc, &states, &absent);
     let mut report = SwarmReport {
         mode: match sc.swarm.mode {
             Mode::Sync => "sync".into(),
@@ -434,7 +455,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         robots_per_process: per,
         ..SwarmReport::default()
     };
-    for (i, &crashed) in crashed.iter().enumerate() {
+    for i in 0..n {
         let r: Option<NodeReport> = std::fs::read_to_string(tmp.0.join(format!("report-{i}.json")))
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok());
@@ -442,7 +463,9 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
             robot: i,
             counts: r.as_ref().map(|r| r.counts).unwrap_or_default(),
             stats: r.as_ref().map(|r| r.stats).unwrap_or_default(),
-            crashed,
+            crashed: faults.down_since[i].is_some(),
+            restarts: faults.restarts[i],
+            absent: absent[i].clone(),
             seconds: r.as_ref().map_or(0.0, |r| r.seconds),
         });
     }
@@ -452,9 +475,159 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
     Ok(o.out.clone())
 }
 
-impl LaunchOptions {
-    fn faults_restart(&self, sc: &SwarmScenario) -> bool {
-        sc.faults.crash.iter().any(|c| c.restart_after.is_some())
+/// Where one injected crash stands.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum CrashPhase {
+    /// Not yet reached.
+    Pending,
+    /// Killed; restarted once the team publishes this step (never when
+    /// `None`, or beyond the last step).
+    Down(Option<u64>),
+    /// Killed and restarted, or killed for good.
+    Done,
+}
+
+/// The launcher's bookkeeping of crashes and restarts, from the states the
+/// robots publish (one robot per process).
+#[derive(Debug)]
+struct Faults {
+    /// The crashes with their step: (robot, kill step, restart delay in steps).
+    crashes: Vec<(usize, u64, Option<u64>)>,
+    phase: Vec<CrashPhase>,
+    /// The newest step any robot has published.
+    team_step: u64,
+    /// The newest step and sequence number seen from each robot's current
+    /// process.
+    newest: Vec<Option<(u64, u64)>>,
+    /// Sequence numbers of each robot's current process start here.
+    seq_floor: Vec<u64>,
+    /// Each robot's absences so far, `[from, to)` in steps.
+    absent: Vec<Vec<[u64; 2]>>,
+    /// The first step of the current absence of a robot that is down.
+    pub down_since: Vec<Option<u64>>,
+    /// Restarts per robot.
+    pub restarts: Vec<usize>,
+}
+
+/// The margin above the newest sequence number seen from a killed robot
+/// (its readings messages, which the launcher does not receive, follow its
+/// last state): far more than it can send in a few steps.
+const SEQ_MARGIN: u64 = 1 << 20;
+
+impl Faults {
+    fn new(sc: &SwarmScenario) -> Faults {
+        let dt = sc.setup.simulator.dt;
+        let n = sc.setup.initial.len();
+        let mut crashes: Vec<(usize, u64, Option<u64>)> = sc
+            .faults
+            .crash
+            .iter()
+            .map(|c| {
+                (
+                    c.robot,
+                    (c.t / dt).round() as u64,
+                    c.restart_after.map(|r| ((c.t + r) / dt).round() as u64),
+                )
+            })
+            .collect();
+        crashes.sort_by_key(|c| (c.0, c.1));
+        Faults {
+            phase: vec![CrashPhase::Pending; crashes.len()],
+            crashes,
+            team_step: 0,
+            newest: vec![None; n],
+            seq_floor: vec![0; n],
+            absent: vec![Vec::new(); n],
+            down_since: vec![None; n],
+            restarts: vec![0; n],
+        }
+    }
+
+    /// Notes a state of robot `i`; ends its absence when it is its restarted
+    /// process's first.
+    fn seen(&mut self, i: usize, seq: u64, step: u64) {
+        self.team_step = self.team_step.max(step);
+        if seq < self.seq_floor[i] {
+            return; // an older process's, still in flight
+        }
+        if let (Some(from), Some(_)) = (self.down_since[i], self.phase_of(i)) {
+            // The killed process's last states, still in flight: it was
+            // there until it published them.
+            self.down_since[i] = Some(from.max(step + 1));
+            return;
+        }
+        if let Some(from) = self.down_since[i] {
+            if self.restarts[i] > 0 && self.phase_of(i).is_none() {
+                self.absent[i].push([from, step.max(from)]);
+                self.down_since[i] = None;
+            }
+        }
+        if self.down_since[i].is_none() {
+            let n = self.newest[i].map_or((step, seq), |(s, q)| (s.max(step), q.max(seq)));
+            self.newest[i] = Some(n);
+        }
+    }
+
+    /// The crash of robot `i` that is down (not yet restarted), if any.
+    fn phase_of(&self, i: usize) -> Option<usize> {
+        (0..self.crashes.len())
+            .find(|&k| self.crashes[k].0 == i && matches!(self.phase[k], CrashPhase::Down(_)))
+    }
+
+    /// Notes a state of robot `i`; true when its process must be killed now.
+    fn published(&mut self, i: usize, seq: u64, step: u64) -> bool {
+        self.seen(i, seq, step);
+        if self.down_since[i].is_some() || seq < self.seq_floor[i] {
+            return false;
+        }
+        let Some(k) = (0..self.crashes.len())
+            .find(|&k| self.crashes[k].0 == i && self.phase[k] == CrashPhase::Pending)
+        else {
+            return false;
+        };
+        if step < self.crashes[k].1 {
+            return false;
+        }
+        self.phase[k] = CrashPhase::Down(self.crashes[k].2);
+        let last = self.newest[i].map_or(step, |(s, _)| s);
+        self.down_since[i] = Some(last + 1);
+        true
+    }
+
+    /// The robots whose restart is due (the team has published the step).
+    fn due_restarts(&mut self) -> Vec<usize> {
+        let mut due = Vec::new();
+        for k in 0..self.crashes.len() {
+            if let CrashPhase::Down(Some(r)) = self.phase[k] {
+                if self.team_step >= r {
+                    due.push(self.crashes[k].0);
+                }
+            }
+        }
+        due
+    }
+
+    /// Marks robot `i` restarted; the sequence floor of its new process.
+    fn restarted(&mut self, i: usize) -> u64 {
+        if let Some(k) = self.phase_of(i) {
+            self.phase[k] = CrashPhase::Done;
+        }
+        let floor = self.newest[i].map_or(0, |(_, q)| q) + SEQ_MARGIN;
+        self.seq_floor[i] = floor;
+        self.newest[i] = None;
+        self.restarts[i] += 1;
+        floor
+    }
+
+    /// Every robot's absences, the open ones closed at step `end`.
+    fn absences(&self, end: u64) -> Vec<Vec<[u64; 2]>> {
+        let mut a = self.absent.clone();
+        for (i, d) in self.down_since.iter().enumerate() {
+            if let Some(from) = d {
+                a[i].push([(*from).min(end), end]);
+            }
+        }
+        a
     }
 }
 
@@ -463,8 +636,14 @@ pub type Published = (f64, Vec2, f64);
 
 /// The collected state of every step: a robot that has not published step
 /// k keeps its last state and counts as alive only if it published a later
-/// one (so a crashed robot is dead from its last published step on).
-pub fn assemble(sc: &SwarmScenario, states: &[Vec<Option<Published>>]) -> Vec<Collected> {
+/// one (so a crashed robot is dead from its last published step on) and
+/// step k is in none of its absences (`absent[i]`: half-open step ranges
+/// during which it was killed and not yet back).
+pub fn assemble(
+    sc: &SwarmScenario,
+    states: &[Vec<Option<Published>>],
+    absent: &[Vec<[u64; 2]>],
+) -> Vec<Collected> {
     let n = states.len();
     let total = sc.setup.steps as usize;
     let init = &sc.setup.initial;
@@ -493,7 +672,10 @@ pub fn assemble(sc: &SwarmScenario, states: &[Vec<Option<Published>>]) -> Vec<Co
                 health: init.health.clone(),
             },
             alive: (0..n)
-                .map(|i| last_published[i].is_some_and(|l| l >= k))
+                .map(|i| {
+                    last_published[i].is_some_and(|l| l >= k)
+                        && !absent[i].iter().any(|r| (r[0]..r[1]).contains(&(k as u64)))
+                })
                 .collect(),
         });
     }

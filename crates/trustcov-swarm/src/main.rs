@@ -113,6 +113,10 @@ enum Cmd {
         /// Seconds to wait for the whole team at the start.
         #[arg(long, default_value_t = 30.0)]
         startup_timeout: f64,
+        /// Restart a crashed robot from this state (JSON: position, weight,
+        /// step, seq_floor; written by `run`) and join the running team.
+        #[arg(long, conflicts_with = "ids")]
+        resume_state: Option<PathBuf>,
     },
     /// Write N key files and a team file of public keys.
     Keygen {
@@ -201,6 +205,7 @@ fn main() {
             mode,
             report,
             startup_timeout,
+            resume_state,
         } => (|| -> Result<(), SwarmError> {
             let (ids, keys) = match (id, ids, key, keys) {
                 (Some(id), None, Some(key), None) => (vec![id], vec![key]),
@@ -228,6 +233,7 @@ fn main() {
                 mode,
                 report: report.clone(),
                 startup_timeout: Duration::from_secs_f64(startup_timeout.max(0.0)),
+                resume: resume_state,
             })?;
             let reports = node::run(p)?;
             if let Some(pattern) = report {

@@ -123,6 +123,8 @@ impl MemorySwarm {
                     counts: r.verifier.counts,
                     stats: r.stats,
                     crashed: false,
+                    restarts: 0,
+                    absent: Vec::new(),
                     seconds: 0.0,
                 })
                 .collect(),

@@ -16,6 +16,18 @@
 //!
 //! A robot whose liveliness token disappears (its process died) is gone: it
 //! is no longer waited for nor used, so its area goes to the others.
+//!
+//! Rejoining (a crashed robot restarted with `--resume-state`): the robot
+//! starts from its last published position and weight, with sequence
+//! numbers above any its previous process used, and does not wait for the
+//! whole team: it listens (at most one round timeout) for the team's states,
+//! then joins at the step after the newest one it heard (sync: the next
+//! round boundary) or at that step (async). Its teammates see its
+//! liveliness token reappear, forget its previous life, re-publish their
+//! current state (so the newcomer hears the round it must follow) and take
+//! it as a candidate from the first step it publishes; in sync mode it
+//! enters no cell of a step before the one it joined at, so nobody waits
+//! for readings it will never send.
 
 use crate::config::{Mode, SwarmScenario};
 use crate::keys::{load_key, Team};
@@ -52,6 +64,51 @@ pub struct NodeOptions {
     pub report: Option<String>,
     /// How long to wait for the whole team at the start.
     pub startup_timeout: Duration,
+    /// A restarted robot's last state (one robot per process only).
+    pub resume: Option<PathBuf>,
+}
+
+/// The state a restarted robot resumes from (`--resume-state FILE`, JSON),
+/// written by the launcher from the last state the robot published.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResumeState {
+    /// Where the robot physically stopped.
+    pub position: [f64; 2],
+    /// Its last published weight.
+    pub weight: f64,
+    /// The team's step when the robot was restarted (it joins at this step
+    /// or, having heard the team, at the next round boundary).
+    pub step: u64,
+    /// Every sequence number of its previous processes is below this.
+    pub seq_floor: u64,
+}
+
+impl ResumeState {
+    /// Reads and checks a resume file.
+    pub fn load(path: &std::path::Path) -> Result<ResumeState, SwarmError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| input(format!("--resume-state {}: {e}", path.display())))?;
+        let r: ResumeState = serde_json::from_str(&text)
+            .map_err(|e| input(format!("--resume-state {}: {e}", path.display())))?;
+        if !(r.position.iter().all(|x| x.is_finite()) && r.weight.is_finite()) {
+            return Err(input(format!(
+                "--resume-state {}: position and weight must be finite",
+                path.display()
+            )));
+        }
+        Ok(r)
+    }
+
+    /// Writes the file atomically.
+    pub fn write(&self, path: &std::path::Path) -> Result<(), SwarmError> {
+        let tmp = path.with_extension("tmp");
+        let text =
+            serde_json::to_string_pretty(self).map_err(|e| SwarmError::Runtime(e.to_string()))?;
+        std::fs::write(&tmp, text)
+            .and_then(|()| std::fs::rename(&tmp, path))
+            .map_err(|e| SwarmError::Runtime(format!("{}: {e}", path.display())))
+    }
 }
 
 /// What a robot process reports at the end.
@@ -77,6 +134,7 @@ pub struct Prepared {
     scenario: Arc<SwarmScenario>,
     team: Team,
     keys: Vec<ed25519_dalek::SigningKey>,
+    resume: Option<ResumeState>,
     options: NodeOptions,
 }
 
@@ -167,10 +225,34 @@ pub fn prepare(options: NodeOptions) -> Result<Prepared, SwarmError> {
         keys.push(key);
     }
     check_endpoint(&options.endpoint, options.allow_remote)?;
+    let resume = match &options.resume {
+        Some(path) => {
+            if options.ids.len() > 1 {
+                return Err(input(
+                    "--resume-state: one robot per process only (give --id I, not --ids)",
+                ));
+            }
+            let r = ResumeState::load(path)?;
+            if !scenario
+                .setup
+                .environment
+                .contains(trustcov::Vec2::new(r.position[0], r.position[1]))
+            {
+                return Err(input(format!(
+                    "--resume-state {}: position {:?} is outside Q",
+                    path.display(),
+                    r.position
+                )));
+            }
+            Some(r)
+        }
+        None => None,
+    };
     Ok(Prepared {
         scenario: Arc::new(scenario),
         team,
         keys,
+        resume,
         options,
     })
 }
@@ -227,41 +309,25 @@ fn run_robot(
     mut transport: ZenohTransport,
 ) -> Result<NodeReport, SwarmError> {
     let o = &p.options;
-    let n = p.scenario.setup.initial.len();
     let mode = o.mode.unwrap_or(p.scenario.swarm.mode);
-    let sealer = Sealer::new(&p.team.name, id as u32, key, first_seq());
+    let seq = first_seq().max(p.resume.as_ref().map_or(0, |r| r.seq_floor));
+    let sealer = Sealer::new(&p.team.name, id as u32, key, seq);
     let mut robot = Robot::new(
         id,
         p.scenario.clone(),
         sealer,
         Verifier::new(p.team.clone()),
     );
-
-    // Wait for the whole team's liveliness tokens.
-    let mut alive = vec![false; n];
-    alive[id] = true;
-    let start_deadline = Instant::now() + o.startup_timeout;
-    while !alive.iter().all(|&a| a) {
-        if Instant::now() >= start_deadline {
-            transport.detach();
-            return Err(SwarmError::Runtime(format!(
-                "robot {id}: the team did not assemble within {:?} (missing: {:?})",
-                o.startup_timeout,
-                (0..n).filter(|&j| !alive[j]).collect::<Vec<_>>()
-            )));
-        }
-        receive_some(
-            &mut robot,
-            &mut transport,
-            Some(Instant::now() + Duration::from_millis(20)),
-        );
-        for (j, up) in transport.take_alive_events() {
-            if (j as usize) < n {
-                alive[j as usize] = up;
+    let round = Duration::from_millis(p.scenario.swarm.round_timeout_ms);
+    match &p.resume {
+        Some(r) => rejoin_team(&mut robot, &mut transport, r, mode, round),
+        None => {
+            if let Err(e) = assemble_team(&mut robot, &mut transport, o.startup_timeout) {
+                transport.detach();
+                return Err(e);
             }
         }
     }
-    let round = Duration::from_millis(p.scenario.swarm.round_timeout_ms);
     let t0 = Instant::now();
     match mode {
         Mode::Sync => {
@@ -316,6 +382,108 @@ fn run_robot(
     Ok(report)
 }
 
+/// Waits for the whole team's liveliness tokens (the start of a run).
+fn assemble_team(
+    robot: &mut Robot,
+    transport: &mut ZenohTransport,
+    timeout: Duration,
+) -> Result<(), SwarmError> {
+    let (id, n) = (robot.id, robot.gone.len());
+    let mut alive = vec![false; n];
+    alive[id] = true;
+    let start_deadline = Instant::now() + timeout;
+    while !alive.iter().all(|&a| a) {
+        if Instant::now() >= start_deadline {
+            return Err(SwarmError::Runtime(format!(
+                "robot {id}: the team did not assemble within {timeout:?} (missing: {:?})",
+                (0..n).filter(|&j| !alive[j]).collect::<Vec<_>>()
+            )));
+        }
+        receive_some(
+            robot,
+            transport,
+            Some(Instant::now() + Duration::from_millis(20)),
+        );
+        for (j, up) in transport.take_alive_events() {
+            if (j as usize) < n {
+                alive[j as usize] = up;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A restarted robot joins a running team: it takes its last state, counts
+/// as present only the robots whose liveliness token it sees, listens until
+/// it hears a state (at most `round`; every robot heard from is present),
+/// and joins at the step after the
+/// newest heard (sync: its teammates are past building that step's cells,
+/// or will skip it there) or at the newest heard (async), never before the
+/// launcher's step.
+fn rejoin_team(
+    robot: &mut Robot,
+    transport: &mut ZenohTransport,
+    r: &ResumeState,
+    mode: Mode,
+    round: Duration,
+) {
+    let id = robot.id;
+    for (j, g) in robot.gone.iter_mut().enumerate() {
+        *g = j != id;
+    }
+    let deadline = Instant::now() + round;
+    loop {
+        for (j, up) in transport.take_alive_events() {
+            let j = j as usize;
+            if j < robot.gone.len() && j != id {
+                robot.gone[j] = !up;
+            }
+        }
+        if robot.newest_heard_step().is_some() || Instant::now() >= deadline {
+            break;
+        }
+        receive_some(robot, transport, Some(deadline));
+    }
+    // A robot heard from is present, whether or not its liveliness token
+    // has been reported yet (the token's history may come after a state).
+    for j in 0..robot.gone.len() {
+        if j != id && !robot.heard[j].is_empty() {
+            robot.gone[j] = false;
+        }
+    }
+    // Whatever else arrives with it (the tokens, the other states), briefly.
+    let settle = (Instant::now() + Duration::from_millis(100)).min(deadline.max(Instant::now()));
+    while Instant::now() < settle {
+        for (j, up) in transport.take_alive_events() {
+            let j = j as usize;
+            if j < robot.gone.len() && j != id {
+                robot.gone[j] = !up;
+            }
+        }
+        receive_some(robot, transport, Some(settle));
+    }
+    for (j, up) in transport.take_alive_events() {
+        let j = j as usize;
+        if j < robot.gone.len() && j != id {
+            robot.gone[j] = !up;
+        }
+    }
+    let heard = robot.newest_heard_step().map(|s| match mode {
+        Mode::Sync => s + 1,
+        Mode::Async => s,
+    });
+    let step = heard.unwrap_or(r.step).max(r.step);
+    robot.resume(
+        trustcov::Vec2::new(r.position[0], r.position[1]),
+        r.weight,
+        step,
+    );
+    eprintln!(
+        "robot {id}: rejoined at step {} (t = {:.3} s) at ({:.4}, {:.4}), weight {:.6}",
+        robot.step, robot.t, robot.position.x, robot.position.y, robot.weight
+    );
+}
+
 /// Builds the cell and publishes the one signed readings message to each
 /// addressee.
 fn publish_readings(robot: &mut Robot, transport: &mut ZenohTransport, latest: bool) {
@@ -340,11 +508,22 @@ fn receive_some(robot: &mut Robot, transport: &mut ZenohTransport, until: Option
     true
 }
 
-/// Applies liveliness changes: a robot whose token went away is gone.
+/// Applies liveliness changes: a robot whose token went away is gone; one
+/// whose token reappears rejoins, and this robot re-publishes its current
+/// state so that the newcomer hears the round it must follow.
 fn apply_liveliness(robot: &mut Robot, transport: &mut ZenohTransport) {
     for (j, up) in transport.take_alive_events() {
         let j = j as usize;
-        if j < robot.gone.len() && j != robot.id {
+        if j >= robot.gone.len() || j == robot.id {
+            continue;
+        }
+        if up && robot.gone[j] {
+            robot.rejoin(j);
+            if !robot.finished() {
+                let m = robot.state_message();
+                transport.publish_state(m);
+            }
+        } else {
             robot.gone[j] = !up;
         }
     }

@@ -36,8 +36,16 @@ pub struct RobotReport {
     /// Its cell and message statistics.
     #[serde(flatten)]
     pub stats: RobotStats,
-    /// True when the robot's process was killed (and not restarted).
+    /// True when the robot's process was killed and not running at the end
+    /// (never restarted, or killed again after its last restart).
     pub crashed: bool,
+    /// How many times the robot's process was started again after a crash
+    /// (its counters are those of its last process).
+    pub restarts: usize,
+    /// The steps at which it was absent (killed, not yet back), as
+    /// half-open ranges `[from, to)`; its rows there are marked as a
+    /// crashed robot's (empty cell, no centroid).
+    pub absent: Vec<[u64; 2]>,
     /// Wall-clock seconds of the robot's stepping loop (0 in memory).
     pub seconds: f64,
 }

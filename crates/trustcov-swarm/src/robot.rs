@@ -70,6 +70,11 @@ pub struct Robot {
     pub heard: Vec<Vec<HeardState>>,
     /// Robots declared gone (silent past the timeout, or liveliness lost).
     pub gone: Vec<bool>,
+    /// Robots that came back after being gone and whose state of a step at
+    /// or before this robot's has not been heard yet: in sync mode they are
+    /// not used (nor waited for readings) until then, so a robot rejoining
+    /// at step k+1 does not enter the cells of step k.
+    joining: Vec<bool>,
     readings: Vec<Option<(u64, Option<Reading>)>>,
     /// The last step at which this robot sent robot j a reading (not `None`).
     last_sent: Vec<Option<u64>>,
@@ -182,6 +187,7 @@ impl Robot {
             verifier,
             heard: vec![Vec::new(); n],
             gone: vec![false; n],
+            joining: vec![false; n],
             readings: vec![None; n],
             last_sent: vec![None; n],
             cell: PowerCell::default(),
@@ -189,6 +195,47 @@ impl Robot {
             last_update: RobotUpdate::IDLE,
             last_certified: false,
         }
+    }
+
+    /// Resumes a restarted robot from its last published state: `position`
+    /// and `weight` (where it physically stopped), at `step` (the team's
+    /// current step; the time follows from it).
+    pub fn resume(&mut self, position: Vec2, weight: f64, step: u64) {
+        let total = self.scenario.setup.steps;
+        let step = step.min(total);
+        self.position = position;
+        self.weight = weight;
+        self.step = step;
+        self.t = self.step_time(step);
+    }
+
+    /// The time of step k (`t_end` at the last step, as [`Robot::finish_step`]).
+    fn step_time(&self, k: u64) -> f64 {
+        let t_end = self.scenario.setup.scenario.integration.t_end;
+        if k >= self.scenario.setup.steps {
+            t_end
+        } else {
+            (k as f64 * self.scenario.setup.simulator.dt).min(t_end)
+        }
+    }
+
+    /// Robot `j` is back (its liveliness token reappeared after it was gone):
+    /// forget what was heard from its previous life and take it as a
+    /// candidate again once it publishes.
+    pub fn rejoin(&mut self, j: usize) {
+        self.gone[j] = false;
+        self.joining[j] = true;
+        self.heard[j].clear();
+        self.readings[j] = None;
+        self.last_sent[j] = None;
+    }
+
+    /// The newest step heard from any other robot.
+    pub fn newest_heard_step(&self) -> Option<u64> {
+        self.heard
+            .iter()
+            .filter_map(|h| h.last().map(|s| s.step))
+            .max()
     }
 
     /// True once every step of the scenario is taken.
@@ -353,6 +400,13 @@ impl Robot {
             let Some(h) = self.state_for_step(j, latest) else {
                 continue;
             };
+            if self.joining[j] {
+                if !latest && h.step > self.step {
+                    // It rejoins at a later step: not in this step's cells.
+                    continue;
+                }
+                self.joining[j] = false;
+            }
             if h.position.distance(self.position) <= range {
                 if h.step != self.step && !latest {
                     stale += 1;

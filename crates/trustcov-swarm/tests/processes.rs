@@ -482,3 +482,193 @@ fn bad_input_exits_2_and_leaves_nothing_running() {
     assert!(!out.exists(), "a run folder was written after bad input");
     drop(busy);
 }
+
+/// paper-a with `[faults]`: robot 3 SIGKILLed at t = 10 s, restarted 5 s
+/// later (simulated), in a file under `dir`.
+fn restart_scenario(dir: &Path, restart_after: &str) -> PathBuf {
+    let text = format!(
+        "{}\n[faults]\n[[faults.crash]]\nrobot = 3\nt = 10.0\nrestart_after = {restart_after}\n",
+        Scenario::builtin_toml("paper-a").unwrap()
+    );
+    let path = dir.join("restart.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// trajectory.csv rows of one robot: (step, x, y, mass, centroid).
+fn robot_rows(dir: &Path, robot: usize) -> Vec<(u64, f64, f64, f64, Option<(f64, f64)>)> {
+    let text = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (cs, cr, cx, cy, cm, ccx, ccy) = (
+        col("step"),
+        col("robot"),
+        col("x"),
+        col("y"),
+        col("mass"),
+        col("cx"),
+        col("cy"),
+    );
+    lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|f| f[cr].parse::<usize>().unwrap() == robot)
+        .map(|f| {
+            let c =
+                (!f[ccx].is_empty()).then(|| (f[ccx].parse().unwrap(), f[ccy].parse().unwrap()));
+            (
+                f[cs].parse().unwrap(),
+                f[cx].parse().unwrap(),
+                f[cy].parse().unwrap(),
+                f[cm].parse().unwrap(),
+                c,
+            )
+        })
+        .collect()
+}
+
+/// One of 10 robots is SIGKILLed at t = 10 s (step 100 at dt = 0.1) and
+/// restarted 5 s later from its last published state: at the end all 10
+/// run, their cells cover |Q| = 100, the restarted robot's cell is not
+/// empty and it has moved to near its centroid; no message was rejected as
+/// a replay (its new sequence numbers are above its old ones); its rows
+/// while it was down are marked like a crashed robot's and it resumed
+/// exactly where it had stopped.
+fn a_crashed_robot_restarts_and_rejoins(mode: &str) {
+    let d = tempfile::tempdir().unwrap();
+    let scenario = restart_scenario(d.path(), "5.0");
+    let out = d.path().join("out");
+    let o = run_bin(
+        &[
+            "run",
+            scenario.to_str().unwrap(),
+            "--mode",
+            mode,
+            "--dt",
+            "0.1",
+            "--t-end",
+            "30",
+            "--out",
+            out.to_str().unwrap(),
+            "--timeout",
+            "50",
+        ],
+        Duration::from_secs(60),
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("robot 3 restarted"), "{err}");
+    let s = summary(&out);
+    assert_eq!(s["steps"], 300);
+    let sw = &s["swarm"];
+    assert_eq!(sw["rejected_replay"], 0, "{sw}");
+    let robots = sw["robots"].as_array().unwrap();
+    for r in robots {
+        assert_eq!(r["crashed"], false, "{r}");
+    }
+    let r3 = &robots[3];
+    assert_eq!(r3["restarts"], 1, "{r3}");
+    // In sync mode their own last cells (as each robot certified it, from
+    // the states of the same step) cover Q; in async mode each robot's last
+    // cell is built from the latest states it had, at its own moment.
+    let cells: Vec<f64> = robots
+        .iter()
+        .map(|r| r["cell_area"].as_f64().unwrap())
+        .collect();
+    let area: f64 = cells.iter().sum();
+    if mode == "sync" {
+        assert!(
+            (area - 100.0).abs() < 1e-9,
+            "the 10 robots' cells cover {area}: {cells:?}\n{err}\n{}",
+            robots[3]
+        );
+    }
+    let final_area: Vec<f64> = s["final"]["area"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a.as_f64().unwrap())
+        .collect();
+    assert!((final_area.iter().sum::<f64>() - 100.0).abs() < 1e-9);
+    assert!(
+        final_area[3] > 1.0,
+        "robot 3's final cell {}",
+        final_area[3]
+    );
+    assert!(r3["cell_area"].as_f64().unwrap() > 1.0, "{r3}");
+    // Down from the step after its last published state until it is back
+    // (not before the restart at step 150).
+    let absent = r3["absent"].as_array().unwrap();
+    assert_eq!(absent.len(), 1, "{r3}");
+    let (from, to) = (
+        absent[0][0].as_u64().unwrap(),
+        absent[0][1].as_u64().unwrap(),
+    );
+    // Killed once it published step 100 (async: a step or two more may
+    // have been in flight).
+    assert!((101..=105).contains(&from), "{r3}");
+    assert!((150..300).contains(&to), "{r3}");
+    assert_eq!(r3["steps"].as_u64().unwrap(), 300 - to, "{r3}");
+    let rows = robot_rows(&out, 3);
+    let stopped = rows.iter().find(|r| r.0 == from - 1).unwrap();
+    for r in rows.iter().filter(|r| (from..to).contains(&r.0)) {
+        assert_eq!((r.3, r.4), (0.0, None), "row of step {} while down", r.0);
+        assert_eq!((r.1, r.2), (stopped.1, stopped.2));
+    }
+    // It resumed where it stopped, far from its new cell's centroid, and
+    // the controller brought it near it.
+    let back = rows.iter().find(|r| r.0 == to).unwrap();
+    assert_eq!((back.1, back.2), (stopped.1, stopped.2));
+    let dist = |r: &(u64, f64, f64, f64, Option<(f64, f64)>)| {
+        let c = r.4.expect("a non-empty cell");
+        ((r.1 - c.0).powi(2) + (r.2 - c.1).powi(2)).sqrt()
+    };
+    let last = rows.last().unwrap();
+    assert_eq!(last.0, 300);
+    assert!(
+        dist(last) < 0.1 && dist(last) < 0.25 * dist(back),
+        "robot 3: {} from its centroid on rejoining, {} at the end",
+        dist(back),
+        dist(last)
+    );
+}
+
+#[test]
+fn a_crashed_robot_restarts_and_rejoins_in_sync() {
+    a_crashed_robot_restarts_and_rejoins("sync");
+}
+
+#[test]
+fn a_crashed_robot_restarts_and_rejoins_in_async() {
+    a_crashed_robot_restarts_and_rejoins("async");
+}
+
+/// A restart delay that is not positive is bad input; so is a restart with
+/// several robots per process (a crash there is refused).
+#[test]
+fn bad_restarts_exit_2() {
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("out");
+    for (delay, extra) in [("0.0", None), ("-1.0", None), ("5.0", Some("5"))] {
+        let scenario = restart_scenario(d.path(), delay);
+        let mut args = vec![
+            "run",
+            scenario.to_str().unwrap(),
+            "--t-end",
+            "0.1",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        if let Some(k) = extra {
+            args.extend(["--robots-per-process", k]);
+        }
+        let o = run_bin(&args, Duration::from_secs(20));
+        let needle = if extra.is_some() {
+            "robots-per-process"
+        } else {
+            "restart_after"
+        };
+        assert_bad_input(&o, needle);
+        assert!(!out.exists());
+    }
+}
