@@ -455,7 +455,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         robots_per_process: per,
         ..SwarmReport::default()
     };
-    for i in 0..n {
+    for (i, absent) in absent.iter().enumerate() {
         let r: Option<NodeReport> = std::fs::read_to_string(tmp.0.join(format!("report-{i}.json")))
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok());
@@ -465,7 +465,7 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
             stats: r.as_ref().map(|r| r.stats).unwrap_or_default(),
             crashed: faults.down_since[i].is_some(),
             restarts: faults.restarts[i],
-            absent: absent[i].clone(),
+            absent: absent.clone(),
             seconds: r.as_ref().map_or(0.0, |r| r.seconds),
         });
     }

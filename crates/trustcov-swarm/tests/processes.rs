@@ -495,8 +495,11 @@ fn restart_scenario(dir: &Path, restart_after: &str) -> PathBuf {
     path
 }
 
-/// trajectory.csv rows of one robot: (step, x, y, mass, centroid).
-fn robot_rows(dir: &Path, robot: usize) -> Vec<(u64, f64, f64, f64, Option<(f64, f64)>)> {
+/// One trajectory.csv row of a robot: (step, x, y, mass, centroid).
+type Row = (u64, f64, f64, f64, Option<(f64, f64)>);
+
+/// trajectory.csv rows of one robot.
+fn robot_rows(dir: &Path, robot: usize) -> Vec<Row> {
     let text = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
     let mut lines = text.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -619,7 +622,7 @@ fn a_crashed_robot_restarts_and_rejoins(mode: &str) {
     // the controller brought it near it.
     let back = rows.iter().find(|r| r.0 == to).unwrap();
     assert_eq!((back.1, back.2), (stopped.1, stopped.2));
-    let dist = |r: &(u64, f64, f64, f64, Option<(f64, f64)>)| {
+    let dist = |r: &Row| {
         let c = r.4.expect("a non-empty cell");
         ((r.1 - c.0).powi(2) + (r.2 - c.1).powi(2)).sqrt()
     };
