@@ -74,14 +74,55 @@ pub struct NodeOptions {
 #[serde(deny_unknown_fields)]
 pub struct ResumeState {
     /// Where the robot physically stopped.
+    #[serde(with = "exact_f64::pair")]
     pub position: [f64; 2],
     /// Its last published weight.
+    #[serde(with = "exact_f64")]
     pub weight: f64,
     /// The team's step when the robot was restarted (it joins at this step
     /// or, having heard the team, at the next round boundary).
     pub step: u64,
     /// Every sequence number of its previous processes is below this.
     pub seq_floor: u64,
+}
+
+/// Floats of the resume file written as their shortest round-trip decimal
+/// strings and read back with `str::parse`, which is exact: serde_json's
+/// default number parser may miss the nearest double by one ulp, and a
+/// restarted robot must resume from exactly the state it published.
+mod exact_f64 {
+    use serde::{de::Error, Deserialize, Deserializer, Serializer};
+
+    fn parse<E: Error>(text: &str) -> Result<f64, E> {
+        text.parse()
+            .map_err(|_| E::custom(format!("`{text}` is not a number")))
+    }
+
+    /// Writes `x` as a string.
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&format!("{x:?}"))
+    }
+
+    /// Reads a float written by [`serialize`].
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        parse(&String::deserialize(d)?)
+    }
+
+    /// The same for a pair of floats.
+    pub mod pair {
+        use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+        /// Writes `[x, y]` as two strings.
+        pub fn serialize<S: Serializer>(p: &[f64; 2], s: S) -> Result<S::Ok, S::Error> {
+            [format!("{:?}", p[0]), format!("{:?}", p[1])].serialize(s)
+        }
+
+        /// Reads a pair written by [`serialize`].
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+            let [x, y] = <[String; 2]>::deserialize(d)?;
+            Ok([super::parse(&x)?, super::parse(&y)?])
+        }
+    }
 }
 
 impl ResumeState {
