@@ -5,7 +5,9 @@
 //! default build of `trustcov` does not compile Zenoh. This command finds the
 //! `trustcov-swarm` executable next to the running `trustcov` (both land in
 //! `target/release/`), or else on `PATH`, and runs it with the same
-//! arguments, so `trustcov swarm run paper-a` is `trustcov-swarm run paper-a`.
+//! arguments, so `trustcov swarm run paper-a` is `trustcov-swarm run paper-a`;
+//! `trustcov swarm paper-a ...` (a scenario instead of a command) is short for
+//! `trustcov swarm run paper-a ...`.
 
 use crate::error::CliError;
 use std::ffi::OsString;
@@ -22,6 +24,23 @@ pub struct SwarmArgs {
 
 /// The program's name.
 const PROGRAM: &str = "trustcov-swarm";
+
+/// The commands of `trustcov-swarm` (and clap's `help`).
+const COMMANDS: [&str; 5] = ["run", "robot", "keygen", "attack", "help"];
+
+/// The arguments to hand over: unchanged when they start with a command or
+/// an option, else `run` is put in front (`trustcov swarm SCENARIO ...`).
+fn forwarded(args: Vec<OsString>) -> Vec<OsString> {
+    let names_scenario = args.first().is_some_and(|first| {
+        let first = first.to_string_lossy();
+        !first.starts_with('-') && !COMMANDS.contains(&first.as_ref())
+    });
+    if names_scenario {
+        std::iter::once(OsString::from("run")).chain(args).collect()
+    } else {
+        args
+    }
+}
 
 /// Where `trustcov-swarm` is: beside this executable, or on `PATH`.
 fn locate() -> Option<PathBuf> {
@@ -49,7 +68,7 @@ pub fn execute(args: SwarmArgs) -> Result<(), CliError> {
         ))
     })?;
     let status = std::process::Command::new(&program)
-        .args(&args.args)
+        .args(forwarded(args.args))
         .status()
         .map_err(|e| CliError::Internal(format!("cannot start {}: {e}", program.display())))?;
     // A child stopped by a signal has no code: report it as 128 + signal, as shells do.
@@ -63,4 +82,35 @@ pub fn execute(args: SwarmArgs) -> Result<(), CliError> {
     #[cfg(not(unix))]
     let code = status.code().unwrap_or(1);
     std::process::exit(code);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn strings(args: &[&str]) -> Vec<OsString> {
+        args.iter().map(OsString::from).collect()
+    }
+
+    #[test]
+    fn a_scenario_first_means_run_and_commands_pass_unchanged() {
+        assert_eq!(
+            forwarded(strings(&["paper-a", "--mode", "async"])),
+            strings(&["run", "paper-a", "--mode", "async"])
+        );
+        assert_eq!(
+            forwarded(strings(&["my.toml"])),
+            strings(&["run", "my.toml"])
+        );
+        for unchanged in [
+            &["run", "paper-a"][..],
+            &["keygen", "--team", "T"],
+            &["robot", "--id", "3"],
+            &["--help"],
+            &["help"],
+            &[],
+        ] {
+            assert_eq!(forwarded(strings(unchanged)), strings(unchanged));
+        }
+    }
 }
