@@ -607,9 +607,12 @@ fn a_crashed_robot_restarts_and_rejoins(mode: &str) {
         absent[0][0].as_u64().unwrap(),
         absent[0][1].as_u64().unwrap(),
     );
-    // Killed once it published step 100 (async: a step or two more may
-    // have been in flight).
-    assert!((101..=105).contains(&from), "{r3}");
+    // Killed once the launcher saw it publish step 100. In sync mode the
+    // team waits for it, so a step or two more at most; in async mode it
+    // runs on its own clock until the kill lands, which on a loaded machine
+    // can be several steps later (109 measured at load 10).
+    let latest_kill = if mode == "sync" { 105 } else { 140 };
+    assert!((101..=latest_kill).contains(&from), "{r3}");
     assert!((150..300).contains(&to), "{r3}");
     assert_eq!(r3["steps"].as_u64().unwrap(), 300 - to, "{r3}");
     let rows = robot_rows(&out, 3);
