@@ -5,12 +5,14 @@
 //! (a third argument `clustered` puts 90% of the sites in a small Gaussian
 //! blob; a fourth, `unweighted`, makes every weight 0).
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
 use trustcov::density::{Density, Uniform};
-use trustcov::geometry::{power_diagram, Site};
-use trustcov::{ConvexPolygon, Vec2};
+use trustcov::geometry::power_diagram;
+use trustcov::ConvexPolygon;
+
+mod common;
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -20,24 +22,7 @@ fn main() {
     let unweighted = args.next().as_deref() == Some("unweighted");
     let q = ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).expect("unit square");
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let sites: Vec<Site> = (0..n)
-        .map(|k| {
-            let position = if clustered && k % 10 != 0 {
-                // Box-Muller around (0.3, 0.6), sigma 0.02, clamped into Q.
-                let (u, v): (f64, f64) = (rng.gen::<f64>().max(1e-300), rng.gen());
-                let r = 0.02 * (-2.0 * u.ln()).sqrt();
-                let a = std::f64::consts::TAU * v;
-                Vec2::new(
-                    (0.3 + r * a.cos()).clamp(0.0, 1.0),
-                    (0.6 + r * a.sin()).clamp(0.0, 1.0),
-                )
-            } else {
-                Vec2::new(rng.gen(), rng.gen())
-            };
-            let weight = rng.gen::<f64>() * 0.5 / n as f64;
-            Site::new(position, if unweighted { 0.0 } else { weight })
-        })
-        .collect();
+    let sites = common::random_sites(n, clustered, !unweighted, &mut rng);
     let density = Uniform::default();
     let start = Instant::now();
     let mut diagram = power_diagram(&sites, &q);

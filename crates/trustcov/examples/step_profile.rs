@@ -17,25 +17,12 @@ use trustcov::model::cost::cost_h_warm;
 use trustcov::model::cost_h;
 
 // The allocator of the `trustcov` binary, so that the figures are the CLI's.
+mod common;
+use common::cpu_seconds;
+
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use trustcov::simulation::Scenario;
-
-/// User + system CPU seconds of this process so far (Linux).
-fn cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    // Fields after the parenthesized command name; utime and stime are the
-    // 14th and 15th fields of the line (the 12th and 13th after it).
-    let rest = stat.rsplit_once(')').map(|(_, r)| r).unwrap_or("");
-    let fields: Vec<&str> = rest.split_whitespace().collect();
-    let ticks = |k: usize| {
-        fields
-            .get(k)
-            .and_then(|f| f.parse::<f64>().ok())
-            .unwrap_or(0.0)
-    };
-    (ticks(11) + ticks(12)) / 100.0
-}
 
 /// Times `f` in CPU and wall seconds.
 fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, f64) {

@@ -26,24 +26,14 @@ use trustcov::model::cost_h;
 use trustcov::{ConvexPolygon, Vec2};
 
 // The allocator of the `trustcov` binary, so that the figures are the CLI's.
+mod common;
+
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
-/// User + system CPU seconds of this process so far (Linux).
-fn cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let rest = stat.rsplit_once(')').map(|(_, r)| r).unwrap_or("");
-    let fields: Vec<&str> = rest.split_whitespace().collect();
-    let ticks = |k: usize| {
-        fields
-            .get(k)
-            .and_then(|f| f.parse::<f64>().ok())
-            .unwrap_or(0.0)
-    };
-    (ticks(11) + ticks(12)) / 100.0
-}
-
 /// CPU seconds per call of `f`, over `repeats` calls.
+use common::cpu_seconds;
+
 fn per_call<T>(repeats: usize, mut f: impl FnMut() -> T) -> (T, f64) {
     let c0 = cpu_seconds();
     let mut out = f();
@@ -61,23 +51,7 @@ fn main() {
     let weighted = args.next().as_deref() != Some("unweighted");
     let q = ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).expect("unit square");
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let before: Vec<Site> = (0..n)
-        .map(|k| {
-            let position = if clustered && k % 10 != 0 {
-                let (u, v): (f64, f64) = (rng.gen::<f64>().max(1e-300), rng.gen());
-                let r = 0.02 * (-2.0 * u.ln()).sqrt();
-                let a = std::f64::consts::TAU * v;
-                Vec2::new(
-                    (0.3 + r * a.cos()).clamp(0.0, 1.0),
-                    (0.6 + r * a.sin()).clamp(0.0, 1.0),
-                )
-            } else {
-                Vec2::new(rng.gen(), rng.gen())
-            };
-            let w = rng.gen::<f64>() * 0.5 / n as f64;
-            Site::new(position, if weighted { w } else { 0.0 })
-        })
-        .collect();
+    let before = common::random_sites(n, clustered, weighted, &mut rng);
     let step = 1e-3 / (n as f64).sqrt();
     let after: Vec<Site> = before
         .iter()
