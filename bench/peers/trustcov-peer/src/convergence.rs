@@ -69,8 +69,8 @@ pub fn run(
     scenario.name = format!("convergence-{n}");
     scenario.environment.bbox = Some([0.0, 0.0, l, l]);
     scenario.robots.n = n;
-    scenario.robots.w0 = vec![1.0; n];
-    scenario.robots.h = (0..n).map(|_| 0.2 + 0.8 * rng.gen::<f64>()).collect();
+    scenario.robots.w0 = vec![1.0; n].into();
+    scenario.robots.h = (0..n).map(|_| 0.2 + 0.8 * rng.gen::<f64>()).collect::<Vec<f64>>().into();
     scenario.integration.t_end = sim_cap_s;
     let setup = scenario.prepare().expect("valid scenario");
     let sim = &setup.simulator;
@@ -119,6 +119,6 @@ pub fn run(
         "wall_per_step_s": wall / (state.step.max(1)) as f64,
         "hop_diameter_initial": diameter_initial,
         "hop_diameter_final": hop_diameter(&last_eval.diagram),
-        "empty_cells_final": last_eval.empty_cells(),
+        "empty_cells_final": last_eval.massless_cell_count(),
     })
 }
