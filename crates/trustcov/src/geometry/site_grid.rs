@@ -222,16 +222,20 @@ impl SiteGrid {
 }
 
 /// The ring past which a cell's search is handed over to the k-d tree:
-/// rings `0..=3` hold about 49 sites, more than any cell of evenly spread
-/// sites needs; a cell that is not complete by then is long and thin (sites
-/// in a row) or meets many others at a point (sites on a circle), and the
-/// tree's per-node bounds keep its search local.
-const TREE_AFTER_RING: usize = 3;
+/// rings `0..=5` hold about 120 buckets (a few hundred sites), more than
+/// any cell of evenly spread sites needs, even one along Q's boundary or
+/// with a vertex far from its site (about 0.5% of the cells of a million
+/// uniform sites need ring 4, which is why the bound is not 3: building
+/// the tree for them cost more than all of their rings); a cell that is not
+/// complete by then is long and thin (sites in a row) or meets many others
+/// at a point (sites on a circle), and the tree's per-node bounds keep its
+/// search local.
+const TREE_AFTER_RING: usize = 5;
 
 /// The most buckets across (either way) of the block on which a
 /// warm-started cell is certified; a cell whose block is wider (its hint
 /// was poor) is searched cold instead.
-const WARM_MAX_SPAN: usize = 2 * TREE_AFTER_RING + 1;
+const WARM_MAX_SPAN: usize = 7;
 
 /// The candidate search of [`power_diagram`](super::power_diagram) on a
 /// [`SiteGrid`]: rings of buckets around the cell's own site.
