@@ -110,12 +110,20 @@ impl<'a> SearchScratch<'a> {
 
     /// Offers candidate `j` (at squared distance `d2` from the cell's site)
     /// to the clipper, which clips by it unless it provably cannot cut (see
-    /// [`CellClipper::may_cut`]); false once the cell is empty.
+    /// [`CellClipper::out_of_reach`], then [`CellClipper::may_cut`]); false
+    /// once the cell is empty.
     #[inline]
     pub(crate) fn offer(&mut self, d2: f64, j: usize, other: Site) -> bool {
         self.examined += 1;
-        if d2 > 0.0 && !self.clipper.may_cut(d2.sqrt(), other.weight) {
-            return true;
+        if d2 > 0.0 {
+            if self.clipper.out_of_reach(d2, other.weight) {
+                return true;
+            }
+            let distance = d2.sqrt();
+            if !self.clipper.may_cut(distance, other.weight) {
+                return true;
+            }
+            return self.clipper.clip_at(j, other, distance);
         }
         self.clipper.clip(j, other)
     }

@@ -251,18 +251,96 @@ fn assemble(
     sites: &[Site],
     environment: &ConvexPolygon,
 ) -> (PowerDiagram, DiagramStats) {
-    let mut cells = vec![PowerCell::default(); sites.len()];
-    let mut stats = DiagramStats::default();
-    for (cell, work) in computed {
-        stats.candidates_examined += work.candidates_examined;
-        stats.max_candidates_per_cell = stats.max_candidates_per_cell.max(work.candidates_examined);
-        stats.regions_examined += work.regions_examined;
-        let i = cell.site;
-        cells[i] = cell;
-    }
-    relabel_coincident(&mut cells, sites);
+    let total = |a: DiagramStats, b: DiagramStats| DiagramStats {
+        candidates_examined: a.candidates_examined + b.candidates_examined,
+        max_candidates_per_cell: a.max_candidates_per_cell.max(b.max_candidates_per_cell),
+        regions_examined: a.regions_examined + b.regions_examined,
+    };
+    let of_cell = |(_, work): &(PowerCell, DiagramStats)| DiagramStats {
+        max_candidates_per_cell: work.candidates_examined,
+        ..*work
+    };
+    let stats = if computed.len() >= PARALLEL_MIN_SITES {
+        computed
+            .par_iter()
+            .map(of_cell)
+            .reduce(DiagramStats::default, total)
+    } else {
+        computed
+            .iter()
+            .map(of_cell)
+            .fold(DiagramStats::default(), total)
+    };
+    let mut cells = into_index_order(computed, |(cell, _)| cell.site, |(cell, _)| cell);
+    let empty: Vec<bool> = if cells.len() >= PARALLEL_MIN_SITES {
+        cells.par_iter().map(PowerCell::is_empty).collect()
+    } else {
+        cells.iter().map(PowerCell::is_empty).collect()
+    };
+    relabel_coincident(&mut cells, &empty, sites);
     symmetrize_neighbors(&mut cells, 1e-12 * environment.diameter());
     (PowerDiagram { cells }, stats)
+}
+
+/// `values`, which hold one entry for each index `0..n` (`index_of`) in
+/// any order, rearranged into index order and mapped by `into`; in
+/// parallel from [`PARALLEL_MIN_SITES`] entries on (the cells come in the
+/// search's bucket order, and moving a million of them into robot order
+/// one by one was a serial tenth of the diagram's time).
+///
+/// # Panics
+///
+/// When the indices are not a permutation of `0..n` (a bug of the search),
+/// before anything is moved.
+fn into_index_order<T: Send, U: Send>(
+    values: Vec<T>,
+    index_of: impl Fn(&T) -> usize + Sync,
+    into: impl Fn(T) -> U + Sync + Send,
+) -> Vec<U> {
+    let n = values.len();
+    let mut position_of = vec![usize::MAX; n];
+    for (k, value) in values.iter().enumerate() {
+        let i = index_of(value);
+        assert!(
+            i < n && position_of[i] == usize::MAX,
+            "index {i} missing or twice"
+        );
+        position_of[i] = k;
+    }
+    if n < PARALLEL_MIN_SITES {
+        let mut slots: Vec<Option<T>> = values.into_iter().map(Some).collect();
+        return position_of
+            .iter()
+            .map(|&k| into(slots[k].take().expect("a permutation")))
+            .collect();
+    }
+    /// The values' buffer, read from several threads at distinct positions.
+    struct Source<T>(*const T);
+    // SAFETY: each thread reads (moves out) distinct entries, see below.
+    unsafe impl<T: Send> Sync for Source<T> {}
+    impl<T> Source<T> {
+        /// # Safety
+        /// `k` in bounds, and each `k` read at most once.
+        unsafe fn take(&self, k: usize) -> T {
+            unsafe { std::ptr::read(self.0.add(k)) }
+        }
+    }
+    let mut values = std::mem::ManuallyDrop::new(values);
+    let source = Source(values.as_ptr());
+    // SAFETY: `position_of` is a permutation of `0..n` (checked above), so
+    // every entry of the buffer is moved out exactly once; the buffer is
+    // then freed without dropping its (moved) entries. Should anything
+    // panic in between, the entries not yet moved leak, none is dropped
+    // twice.
+    let ordered: Vec<U> = position_of
+        .par_iter()
+        .map(|&k| into(unsafe { source.take(k) }))
+        .collect();
+    unsafe {
+        values.set_len(0);
+        std::mem::ManuallyDrop::drop(&mut values);
+    }
+    ordered
 }
 
 /// The work counts of the cell just computed in `scratch`.
@@ -344,19 +422,12 @@ pub fn power_cell_values_warm<T: Send>(
             one(&search, sc, slot)
         }),
     };
-    in_index_order(sites.len(), computed)
+    in_index_order(computed)
 }
 
 /// The values `(i, value)` placed at their index `i`.
-fn in_index_order<T>(n: usize, computed: Vec<(usize, T)>) -> Vec<T> {
-    let mut values: Vec<Option<T>> = (0..n).map(|_| None).collect();
-    for (i, value) in computed {
-        values[i] = Some(value);
-    }
-    values
-        .into_iter()
-        .map(|v| v.expect("every site has a cell"))
-        .collect()
+fn in_index_order<T: Send>(computed: Vec<(usize, T)>) -> Vec<T> {
+    into_index_order(computed, |(i, _)| *i, |(_, value)| value)
 }
 
 /// `f(i, vertices of cell i)` for every cell of the [`power_diagram`] of
@@ -376,7 +447,7 @@ pub fn power_cell_values<T: Send>(
         SiteIndex::Grid(search) => map_cells(&search, environment, &f),
         SiteIndex::Tree(search) => map_cells(&search, environment, &f),
     };
-    in_index_order(sites.len(), computed)
+    in_index_order(computed)
 }
 
 /// The candidate search [`power_diagram`] uses for a set of sites.
@@ -391,7 +462,11 @@ impl<'s> SiteIndex<'s> {
     /// [`GRID_MAX_WEIGHT_SPAN`] squared bucket sizes (or there are very few
     /// sites), the k-d tree otherwise.
     fn choose(sites: &'s [Site]) -> Self {
-        let positions: Vec<Vec2> = sites.iter().map(|s| s.position).collect();
+        let positions: Vec<Vec2> = if sites.len() >= PARALLEL_MIN_SITES {
+            sites.par_iter().map(|s| s.position).collect()
+        } else {
+            sites.iter().map(|s| s.position).collect()
+        };
         let grid = SiteGrid::new(&positions);
         let (w_min, w_max) = sites
             .iter()
@@ -473,13 +548,21 @@ fn for_each_slot<T: Send>(
 /// that one's label on the shared edge, whichever owns the common cell (the
 /// lowest index, see [`power_cell`](super::power_cell)); this gives such
 /// edges the owner's label. Only such ties make an edge to an empty cell.
-fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) {
+///
+/// `empty[i]` tells whether cell i is empty (a table that stays in cache,
+/// where looking at `cells[j]` for every edge would not).
+fn relabel_coincident(cells: &mut [PowerCell], empty: &[bool], sites: &[Site]) {
     let to_empty = |cell: &PowerCell| {
         cell.neighbors
             .iter()
-            .any(|e| cells.get(e.site).is_some_and(PowerCell::is_empty))
+            .any(|e| empty.get(e.site).copied().unwrap_or(false))
     };
-    if !cells.iter().any(to_empty) {
+    let any_to_empty = if cells.len() >= PARALLEL_MIN_SITES {
+        cells.par_iter().any(to_empty)
+    } else {
+        cells.iter().any(to_empty)
+    };
+    if !any_to_empty {
         return;
     }
     let key = |s: &Site| {
@@ -510,12 +593,14 @@ fn symmetrize_neighbors(cells: &mut [PowerCell], tolerance: f64) {
     // neighboring bisectors, so their endpoints agree to within a few
     // clipping tolerances: an edge much longer than that is certainly seen
     // from both sides, and only the short ones need looking up.
-    let sure = 1e4 * tolerance;
+    // (Compared squared: only an edge within an ulp of `sure` could be
+    // classed otherwise, and such an edge is seen from both sides anyway.)
+    let sure_squared = (1e4 * tolerance).powi(2);
     let one_sided = |cell: &PowerCell| -> Vec<(usize, usize)> {
         cell.neighbors
             .iter()
             .filter(|edge| {
-                edge.length() < sure
+                (edge.end - edge.start).norm_squared() < sure_squared
                     && !cells
                         .get(edge.site)
                         .is_some_and(|other| other.neighbors.iter().any(|e| e.site == cell.site))

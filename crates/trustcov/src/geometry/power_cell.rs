@@ -126,6 +126,10 @@ pub(crate) struct CellClipper<'a> {
     polygon: Vec<(Vec2, EdgeLabel)>,
     scratch: Vec<(Vec2, EdgeLabel)>,
     radius: f64,
+    /// `(2 radius + tolerance)^2`: a site farther than this (with a weight
+    /// at most the cell's own) cannot cut, see
+    /// [`out_of_reach`](Self::out_of_reach).
+    reach_squared: f64,
     /// Whether [`finish`](Self::finish) builds the neighbor edges (off when
     /// only the vertices are wanted).
     neighbor_edges: bool,
@@ -142,6 +146,7 @@ impl<'a> CellClipper<'a> {
             polygon: Vec::with_capacity(16),
             scratch: Vec::with_capacity(16),
             radius: 0.0,
+            reach_squared: 0.0,
             neighbor_edges: true,
         }
     }
@@ -174,6 +179,8 @@ impl<'a> CellClipper<'a> {
             .map(|(v, _)| v.norm_squared())
             .fold(0.0, f64::max)
             .sqrt();
+        let reach = 2.0 * self.radius + self.tolerance;
+        self.reach_squared = reach * reach;
     }
 
     /// True when the cell is empty.
@@ -205,14 +212,34 @@ impl<'a> CellClipper<'a> {
             >= distance * distance + self.site.weight - weight
     }
 
+    /// A test that needs no square root and rejects only sites that
+    /// [`may_cut`](Self::may_cut) rejects too: true when a site at squared
+    /// distance `distance_squared` with weight `weight` lies beyond the
+    /// cell's reach, `d^2 > (2R + tol)^2 + 2 max(0, w_j - w_i)` with a
+    /// relative margin of `1e-9` (then `d > 2R + tol`, and `d (d - 2R - tol)
+    /// > (d^2 - (2R + tol)^2) / 2 >= max(0, w_j - w_i)`, so the bisector
+    /// misses the cell by more than round-off).
+    #[inline]
+    pub(crate) fn out_of_reach(&self, distance_squared: f64, weight: f64) -> bool {
+        let heavier = (weight - self.site.weight).max(0.0);
+        distance_squared * (1.0 - 1e-9) > self.reach_squared + 2.0 * heavier
+    }
+
     /// Clips by the bisector with site `j`; returns false once the cell is
     /// empty (no further clip can change it).
     pub(crate) fn clip(&mut self, j: usize, other: Site) -> bool {
+        let distance = (other.position - self.site.position).norm();
+        self.clip_at(j, other, distance)
+    }
+
+    /// [`clip`](Self::clip) given the distance `|p_j - p_i|` (as
+    /// `(p_j - p_i).norm()` computes it, so that the cell is the same to the
+    /// last bit).
+    pub(crate) fn clip_at(&mut self, j: usize, other: Site, distance: f64) -> bool {
         if j == self.index || self.is_empty() {
             return !self.is_empty();
         }
         let d = other.position - self.site.position;
-        let distance = d.norm();
         if distance == 0.0 {
             let other_wins = other.weight > self.site.weight
                 || (other.weight == self.site.weight && j < self.index);

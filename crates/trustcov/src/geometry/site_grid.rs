@@ -4,6 +4,8 @@
 
 use std::sync::OnceLock;
 
+use rayon::prelude::*;
+
 use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
 use super::site_tree::{SiteTree, TreeSearch};
 use super::{bounding_box, PowerCell, Site, Vec2};
@@ -57,13 +59,15 @@ impl SiteGrid {
             starts: vec![0; columns * rows + 1],
             items: vec![0; positions.len()],
         };
-        let buckets: Vec<usize> = positions
-            .iter()
-            .map(|&p| {
-                let (cx, cy) = grid.bucket_of(p);
-                cy * columns + cx
-            })
-            .collect();
+        let bucket_index = |p: &Vec2| {
+            let (cx, cy) = grid.bucket_of(*p);
+            cy * columns + cx
+        };
+        let buckets: Vec<usize> = if positions.len() >= 4096 {
+            positions.par_iter().map(bucket_index).collect()
+        } else {
+            positions.iter().map(bucket_index).collect()
+        };
         for &b in &buckets {
             grid.starts[b + 1] += 1;
         }
@@ -131,39 +135,51 @@ impl SiteGrid {
         &self,
         bucket: (usize, usize),
         ring: usize,
+        visit: impl FnMut(std::ops::Range<usize>),
+    ) {
+        let whole = (0, self.columns - 1, 0, self.rows - 1);
+        self.visit_ring_within(bucket, ring, whole, visit);
+    }
+
+    /// [`visit_ring`](Self::visit_ring) restricted to the buckets of the
+    /// block `(x0, x1, y0, y1)` (inclusive), in the same order.
+    pub(crate) fn visit_ring_within(
+        &self,
+        bucket: (usize, usize),
+        ring: usize,
+        block: (usize, usize, usize, usize),
         mut visit: impl FnMut(std::ops::Range<usize>),
     ) {
         let (cx, cy) = (bucket.0 as isize, bucket.1 as isize);
         let r = ring as isize;
+        let (bx0, bx1) = (block.0 as isize, block.1.min(self.columns - 1) as isize);
+        let (by0, by1) = (block.2 as isize, block.3.min(self.rows - 1) as isize);
         let mut visit_bucket = |x: isize, y: isize| {
-            if x >= 0 && y >= 0 && (x as usize) < self.columns && (y as usize) < self.rows {
-                let b = y as usize * self.columns + x as usize;
-                let range = self.starts[b] as usize..self.starts[b + 1] as usize;
-                if !range.is_empty() {
-                    visit(range);
-                }
+            let b = y as usize * self.columns + x as usize;
+            let range = self.starts[b] as usize..self.starts[b + 1] as usize;
+            if !range.is_empty() {
+                visit(range);
             }
         };
         if r == 0 {
-            visit_bucket(cx, cy);
+            if (bx0..=bx1).contains(&cx) && (by0..=by1).contains(&cy) {
+                visit_bucket(cx, cy);
+            }
             return;
         }
-        // Only the parts of the ring inside the grid: a ring of a grid one
-        // bucket high costs two buckets, not 8 r.
-        let (x_lo, x_hi) = ((cx - r).max(0), (cx + r).min(self.columns as isize - 1));
-        let (y_lo, y_hi) = (
-            (cy - r + 1).max(0),
-            (cy + r - 1).min(self.rows as isize - 1),
-        );
+        // Only the parts of the ring inside the grid (and the block): a
+        // ring of a grid one bucket high costs two buckets, not 8 r.
+        let (x_lo, x_hi) = ((cx - r).max(bx0), (cx + r).min(bx1));
+        let (y_lo, y_hi) = ((cy - r + 1).max(by0), (cy + r - 1).min(by1));
         for y in [cy - r, cy + r] {
-            if y >= 0 && (y as usize) < self.rows {
+            if (by0..=by1).contains(&y) {
                 for x in x_lo..=x_hi {
                     visit_bucket(x, y);
                 }
             }
         }
         for x in [cx - r, cx + r] {
-            if x >= 0 && (x as usize) < self.columns {
+            if (bx0..=bx1).contains(&x) {
                 for y in y_lo..=y_hi {
                     visit_bucket(x, y);
                 }
@@ -253,12 +269,15 @@ pub(crate) struct GridSearch<'s> {
 impl<'s> GridSearch<'s> {
     /// The search over `sites`, bucketed by `grid` (built from their positions).
     pub(crate) fn new(grid: SiteGrid, sites: &'s [Site]) -> Self {
-        let ordered = (0..grid.len())
-            .map(|slot| {
-                let i = grid.site_at(slot);
-                (i, sites[i])
-            })
-            .collect();
+        let entry = |slot: usize| {
+            let i = grid.site_at(slot);
+            (i, sites[i])
+        };
+        let ordered = if grid.len() >= 4096 {
+            (0..grid.len()).into_par_iter().map(entry).collect()
+        } else {
+            (0..grid.len()).map(entry).collect()
+        };
         let max_weight = sites
             .iter()
             .map(|s| s.weight)
@@ -277,6 +296,48 @@ impl<'s> GridSearch<'s> {
     fn offer_slot(&self, scratch: &mut SearchScratch<'_>, site: Site, slot: usize) -> bool {
         let (j, other) = self.ordered[slot];
         scratch.offer((other.position - site.position).norm_squared(), j, other)
+    }
+
+    /// Offers the sites of rings 2, 3, ... around `bucket` that lie in
+    /// `block` (from [`disc_block`](Self::disc_block), which holds every
+    /// site that can still cut), ring by ring in the order of
+    /// [`SiteGrid::visit_ring`], until the rings leave the block. The sites
+    /// a ring-by-ring search offers and these do not (outside the block),
+    /// or these offer and it does not (past the ring where its stopping
+    /// rule holds), cannot cut, so the cell is the same to the last bit;
+    /// this only spares the per-ring stopping tests and the buckets of a
+    /// ring that no vertex's disc reaches.
+    fn offer_block_by_rings(
+        &self,
+        scratch: &mut SearchScratch<'_>,
+        site: Site,
+        bucket: (usize, usize),
+        block: (usize, usize, usize, usize),
+    ) {
+        let (x0, x1, y0, y1) = block;
+        if x0 > x1 || y0 > y1 {
+            return;
+        }
+        let (cx, cy) = bucket;
+        let reach = cx
+            .saturating_sub(x0)
+            .max(x1.saturating_sub(cx))
+            .max(cy.saturating_sub(y0))
+            .max(y1.saturating_sub(cy));
+        let mut alive = true;
+        for ring in 2..=reach.min(self.grid.last_ring(bucket)) {
+            scratch.regions += 1;
+            self.grid.visit_ring_within(bucket, ring, block, |slots| {
+                for s in slots {
+                    if alive {
+                        alive = self.offer_slot(scratch, site, s);
+                    }
+                }
+            });
+            if !alive {
+                return;
+            }
+        }
     }
 
     /// The stopping rule: every site outside rings `0..=ring` lies at least
@@ -369,6 +430,12 @@ impl CellSearch for GridSearch<'_> {
         }
         if !scratch.offer_nearest_first(|s| self.ordered[s]) {
             return scratch.clipper.finish();
+        }
+        if last_ring >= 2 {
+            if let Some(block) = self.disc_block(scratch, site) {
+                self.offer_block_by_rings(scratch, site, bucket, block);
+                return scratch.clipper.finish();
+            }
         }
         let mut ring = 1;
         while ring < last_ring && !self.search_is_complete(scratch, site, bucket, ring) {
