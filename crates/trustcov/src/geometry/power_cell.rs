@@ -216,9 +216,9 @@ impl<'a> CellClipper<'a> {
     /// [`may_cut`](Self::may_cut) rejects too: true when a site at squared
     /// distance `distance_squared` with weight `weight` lies beyond the
     /// cell's reach, `d^2 > (2R + tol)^2 + 2 max(0, w_j - w_i)` with a
-    /// relative margin of `1e-9` (then `d > 2R + tol`, and `d (d - 2R - tol)
-    /// > (d^2 - (2R + tol)^2) / 2 >= max(0, w_j - w_i)`, so the bisector
-    /// misses the cell by more than round-off).
+    /// relative margin of `1e-9`. Then, with `c = 2R + tol`, `d > c` and
+    /// `d (d - c) >= (d^2 - c^2) / 2 > max(0, w_j - w_i)`, so the bisector
+    /// misses the cell by more than round-off.
     #[inline]
     pub(crate) fn out_of_reach(&self, distance_squared: f64, weight: f64) -> bool {
         let heavier = (weight - self.site.weight).max(0.0);
