@@ -49,6 +49,10 @@
 //! only the laws whose label contains TEXT. It also counts the steps on which
 //! the paper's second Lyapunov function `V = 1/2 sum_i (w_i - h_i)^2` went up.
 //!
+//! `--coupled` runs instead paper-a's setup scaled to each n with the
+//! positions moving (see [`coupled`]): the point law through the simulator
+//! at paper-a's gain and at half its limit, and heavy-ball at half its limit.
+//!
 //! Why W cannot go up when `sum_i M_i dw_i = 0`: with the positions fixed,
 //! `W(w) = int min_i 1/2 (|q - p_i|^2 - w_i) phi(q) dq` (each point belongs to
 //! the cell of least power distance), a minimum of functions affine in w,
@@ -528,6 +532,9 @@ fn main() {
             first("metropolis f=0.75", Weighting::Metropolis, metro, 0.75),
             momentum("heavy-ball f=0.75", unit, 0.75, false),
             momentum("naive-momentum f=0.75", unit, 0.75, true),
+            // Near the limit: the linearization at the start no longer
+            // bounds the changing spectrum (run with `--only f=0.95`).
+            first("point f=0.95", Weighting::Unit, unit, 0.95),
         ];
         let cap = 20_000.max(40 * n);
         for law in laws {
