@@ -57,12 +57,13 @@ fn main() {
         let start = Instant::now();
         let (d, stats) = power_diagram_with_stats(&sites, &q);
         println!(
-            "{name:>13} n={n}: {:.3} s, total area {:.6}, candidates per cell {:.1} (max {}), regions per cell {:.1}",
+            "{name:>13} n={n}: {:.3} s, total area {:.6}, candidates per cell {:.1} (max {}), regions per cell {:.1}, relaxed cells {}",
             start.elapsed().as_secs_f64(),
             d.total_area(),
             stats.candidates_examined as f64 / n as f64,
             stats.max_candidates_per_cell,
             stats.regions_examined as f64 / n as f64,
+            stats.relaxed_cells,
         );
     }
 }

@@ -43,6 +43,9 @@ pub(crate) struct SearchScratch<'a> {
     pub(crate) examined: usize,
     /// Index nodes (or bucket rings) examined for the current cell.
     pub(crate) regions: usize,
+    /// Whether the current cell was certified with the relaxed tolerance of
+    /// the tree search (see `site_tree::RELAX_AFTER`).
+    pub(crate) relaxed: bool,
 }
 
 impl<'a> SearchScratch<'a> {
@@ -54,6 +57,7 @@ impl<'a> SearchScratch<'a> {
             stack: Vec::with_capacity(64),
             examined: 0,
             regions: 0,
+            relaxed: false,
         }
     }
 
@@ -62,6 +66,7 @@ impl<'a> SearchScratch<'a> {
         self.clipper.start(index, site);
         self.examined = 0;
         self.regions = 0;
+        self.relaxed = false;
     }
 
     /// Sorts the first candidates (`candidates`: squared distance and slot)

@@ -230,6 +230,11 @@ pub struct DiagramStats {
     pub max_candidates_per_cell: usize,
     /// Index regions (tree nodes, bucket rings) examined, over all cells.
     pub regions_examined: usize,
+    /// Cells certified with the relaxed tolerance of an expensive search
+    /// (a cut smaller than the uncertainty of its vertex ignored; see
+    /// docs/geometry.md, "Degenerate layouts"); 0 means every cell is exact
+    /// to the clipping tolerance.
+    pub relaxed_cells: usize,
 }
 
 /// [`power_diagram`] with the work counts of its candidate search.
@@ -257,6 +262,7 @@ fn assemble(
         stats.candidates_examined += work.candidates_examined;
         stats.max_candidates_per_cell = stats.max_candidates_per_cell.max(work.candidates_examined);
         stats.regions_examined += work.regions_examined;
+        stats.relaxed_cells += work.relaxed_cells;
         let i = cell.site;
         cells[i] = cell;
     }
@@ -271,6 +277,7 @@ fn work_of(scratch: &SearchScratch<'_>) -> DiagramStats {
         candidates_examined: scratch.examined,
         max_candidates_per_cell: 0,
         regions_examined: scratch.regions,
+        relaxed_cells: usize::from(scratch.relaxed),
     }
 }
 

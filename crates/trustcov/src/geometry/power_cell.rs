@@ -186,6 +186,17 @@ impl<'a> CellClipper<'a> {
         self.polygon.iter().map(|&(v, _)| v)
     }
 
+    /// The vertices of the current cell, relative to the site, each with
+    /// the label of the edge leaving it.
+    pub(crate) fn edges(&self) -> &[(Vec2, EdgeLabel)] {
+        &self.polygon
+    }
+
+    /// The environment Q the cells are clipped to.
+    pub(crate) fn environment(&self) -> &ConvexPolygon {
+        self.environment
+    }
+
     /// The clipping tolerance (a distance).
     pub(crate) fn tolerance(&self) -> f64 {
         self.tolerance

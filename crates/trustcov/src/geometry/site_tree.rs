@@ -7,6 +7,8 @@
 //! a row, on a circle).
 
 use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
+use super::clip::EdgeLabel;
+use super::power_cell::CellClipper;
 use super::{PowerCell, Site, Vec2};
 
 /// The most sites a leaf holds.
@@ -124,6 +126,8 @@ impl Node {
 pub(crate) struct SiteTree {
     pub(crate) nodes: Vec<Node>,
     pub(crate) slots: Vec<(usize, Site)>,
+    /// The slot of every site, by input index.
+    slot_of: Vec<u32>,
 }
 
 impl SiteTree {
@@ -153,7 +157,20 @@ impl SiteTree {
         if !sites.is_empty() {
             build(&mut slots, &mut nodes, 0, 0, &counts);
         }
-        SiteTree { nodes, slots }
+        let mut slot_of = vec![0; slots.len()];
+        for (slot, &(i, _)) in slots.iter().enumerate() {
+            slot_of[i] = slot as u32;
+        }
+        SiteTree {
+            nodes,
+            slots,
+            slot_of,
+        }
+    }
+
+    /// The site of input index `i`.
+    fn site(&self, i: usize) -> Site {
+        self.slots[self.slot_of[i] as usize].1
     }
 
     /// The number of sites.
@@ -291,7 +308,9 @@ impl TreeSearch {
         while let Some(n) = scratch.stack.pop() {
             let node = &tree.nodes[n];
             scratch.regions += 1;
-            if (node.start >= seen.start && node.end <= seen.end) || !may_cut(scratch, site, node) {
+            if (node.start >= seen.start && node.end <= seen.end)
+                || !may_cut(scratch, tree, site, node)
+            {
                 continue;
             }
             match node.children {
@@ -324,13 +343,27 @@ impl TreeSearch {
     }
 }
 
+/// The number of candidates after which a cell's search is expensive: the
+/// rest of it ignores cuts smaller than the uncertainty of the vertex they
+/// cut ([`vertex_uncertainty`]). No cell of evenly spread, clustered or
+/// lattice sites comes near it (about 27 candidates a cell, 100 at most);
+/// sites on a circle need thousands at n = 1e5 without it.
+pub(crate) const RELAX_AFTER: usize = 128;
+
 /// The stopping rule for a whole tree node: a site j cuts the cell only if
 /// some vertex v has `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i` by more than
 /// `2 |p_j - p_i| tol` (the clipper ignores cuts within its tolerance). Two
 /// lower bounds on the left side hold for every site of the node: the
 /// distance from v to its box less its largest weight, and its [`Lift`]; if
 /// at no vertex both bounds fall short, no site of the node can cut.
-fn may_cut(scratch: &SearchScratch<'_>, site: Site, node: &Node) -> bool {
+///
+/// Once the cell has examined [`RELAX_AFTER`] candidates, `tol` at vertex v
+/// becomes the larger of `tol` and [`vertex_uncertainty`] (a cut of v
+/// shallower than the distance v moves when the sites move by half a unit
+/// in the last place is not meaningful), and a node ruled out only by that
+/// marks the cell as relaxed. At well-conditioned vertices the uncertainty
+/// is far below `tol`, so the rule is the exact one.
+fn may_cut(scratch: &mut SearchScratch<'_>, tree: &SiteTree, site: Site, node: &Node) -> bool {
     let clipper = &scratch.clipper;
     let slack = node.max_weight - site.weight;
     let tol = clipper.tolerance();
@@ -346,9 +379,9 @@ fn may_cut(scratch: &SearchScratch<'_>, site: Site, node: &Node) -> bool {
     if gap2 > reach * reach {
         return false;
     }
+    let gap = gap2.sqrt();
     // A cut within the tolerance is no cut: `2 |d| tol` in power distance.
-    let ignored = 2.0 * gap2.sqrt() * tol;
-    clipper.vertices().any(|v| {
+    let cuts_at = |v: Vec2, tol_v: f64| {
         let own = v.norm_squared() + slack;
         let q = site.position + v;
         if node.distance_squared(q) >= own + 1e-9 * own.abs() + tol * tol {
@@ -356,8 +389,78 @@ fn may_cut(scratch: &SearchScratch<'_>, site: Site, node: &Node) -> bool {
         }
         let (bound, scale) = node.lifted_bound(q);
         let own_power = v.norm_squared() - site.weight;
-        bound - 1e-13 * (scale + own_power.abs()) < own_power - ignored
-    })
+        bound - 1e-13 * (scale + own_power.abs()) < own_power - 2.0 * gap * tol_v
+    };
+    if !clipper.vertices().any(|v| cuts_at(v, tol)) {
+        return false;
+    }
+    if scratch.examined < RELAX_AFTER {
+        return true;
+    }
+    let edges = clipper.edges();
+    let relaxed_cut = (0..edges.len()).any(|k| {
+        let tol_v = vertex_uncertainty(clipper, tree, site, k).max(tol);
+        cuts_at(edges[k].0, tol_v)
+    });
+    if !relaxed_cut {
+        scratch.relaxed = true;
+    }
+    relaxed_cut
+}
+
+/// Half a unit in the last place, relative: the rounding of an input
+/// coordinate.
+const HALF_ULP: f64 = f64::EPSILON / 2.0;
+
+/// How far vertex `k` of the current cell of `site` (clipped by `clipper`)
+/// can move when every site's coordinates and weight move by half a unit
+/// in their last place (Q's vertices are exact), to first order: the two
+/// lines meeting at the vertex each move by `u_a`, `u_b`, and the vertex by
+/// at most `(u_a + u_b) / |sin theta|`, theta the angle between them. The
+/// bisector of sites i and j, `|x - p_i|^2 - w_i = |x - p_j|^2 - w_j`,
+/// moves at v by `(2 |v - p_i| e_i + 2 |v - p_j| e_j + h (|w_i| + |w_j|)) /
+/// (2 |p_j - p_i|)`, `e` a site's displacement (`sqrt 2 h |p|_inf`, h half
+/// an ulp); each line also gets `e_i` for the rounding of the vertex's own
+/// coordinates. Large where two nearly parallel bisectors meet far from
+/// close sites: the centre of sites on a circle, where it is about
+/// `4 e / alpha^2` (alpha the angle between neighbors seen from the centre).
+fn vertex_uncertainty(clipper: &CellClipper<'_>, tree: &SiteTree, site: Site, k: usize) -> f64 {
+    let edges = clipper.edges();
+    let m = edges.len();
+    let v = edges[k].0;
+    let displacement = |p: Vec2| std::f64::consts::SQRT_2 * HALF_ULP * p.x.abs().max(p.y.abs());
+    let e_i = displacement(site.position);
+    // The unit normal of an edge's line and how far the line moves at v.
+    let line = |label: EdgeLabel| -> (Vec2, f64) {
+        match label {
+            EdgeLabel::Boundary(b) => {
+                let q = clipper.environment().vertices();
+                let along = q[(b + 1) % q.len()] - q[b];
+                (along.perp() / along.norm(), e_i)
+            }
+            EdgeLabel::Site(j) => {
+                let other = tree.site(j);
+                let d = other.position - site.position;
+                let distance = d.norm();
+                let shift = 2.0 * v.norm() * e_i
+                    + 2.0 * (v - d).norm() * displacement(other.position)
+                    + HALF_ULP * (site.weight.abs() + other.weight.abs());
+                (d / distance, shift / (2.0 * distance) + e_i)
+            }
+        }
+    };
+    let (n_a, u_a) = line(edges[(k + m - 1) % m].1);
+    let (n_b, u_b) = line(edges[k].1);
+    let sin = n_a.cross(n_b).abs();
+    let moved = (u_a + u_b) / sin;
+    // Parallel lines (sin 0, or NaN from a zero-length normal): the vertex
+    // is not determined at all; bound it by the diameter of Q.
+    let diameter = clipper.environment().diameter();
+    if moved.is_nan() {
+        diameter
+    } else {
+        moved.min(diameter)
+    }
 }
 
 impl CellSearch for TreeSearch {
