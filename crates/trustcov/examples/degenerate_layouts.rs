@@ -1,11 +1,36 @@
 //! Times the power diagram of degenerate site layouts (sites in a row, on a
-//! circle, in a zig-zag, in two tight clusters far apart).
+//! circle, in a zig-zag, in two tight clusters far apart) and reports the
+//! work of its candidate search: candidates per cell (mean, max), index
+//! regions per cell, and the cells certified with the relaxed tolerance of
+//! an expensive search (`DiagramStats::relaxed_cells`). Then the same for
+//! non-degenerate controls (uniform and clustered random sites, with and
+//! without weights; a square lattice), where no cell may be relaxed.
 //!
 //! `cargo run --release -p trustcov --example degenerate_layouts -- 100000`
 
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
 use trustcov::geometry::{power_diagram_with_stats, Site};
 use trustcov::{ConvexPolygon, Vec2};
+
+mod common;
+
+/// Prints one line: time, area, work counts.
+fn report(name: &str, sites: &[Site], q: &ConvexPolygon) {
+    let n = sites.len();
+    let start = Instant::now();
+    let (d, stats) = power_diagram_with_stats(sites, q);
+    println!(
+        "{name:>18} n={n}: {:.3} s, total area / |Q| - 1 = {:.1e}, candidates per cell {:.1} (max {}), regions per cell {:.1}, relaxed cells {}",
+        start.elapsed().as_secs_f64(),
+        d.total_area() / q.area() - 1.0,
+        stats.candidates_examined as f64 / n as f64,
+        stats.max_candidates_per_cell,
+        stats.regions_examined as f64 / n as f64,
+        stats.relaxed_cells,
+    );
+}
 
 fn main() {
     let n: usize = std::env::args()
@@ -53,17 +78,30 @@ fn main() {
                 .collect(),
         ),
     ];
-    for (name, sites) in layouts {
-        let start = Instant::now();
-        let (d, stats) = power_diagram_with_stats(&sites, &q);
-        println!(
-            "{name:>13} n={n}: {:.3} s, total area {:.6}, candidates per cell {:.1} (max {}), regions per cell {:.1}, relaxed cells {}",
-            start.elapsed().as_secs_f64(),
-            d.total_area(),
-            stats.candidates_examined as f64 / n as f64,
-            stats.max_candidates_per_cell,
-            stats.regions_examined as f64 / n as f64,
-            stats.relaxed_cells,
-        );
+    for (name, sites) in &layouts {
+        report(name, sites, &q);
     }
+    // Controls in the unit square (seed 7).
+    let unit = ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).unwrap();
+    for (name, clustered, weighted) in [
+        ("uniform", false, false),
+        ("uniform weighted", false, true),
+        ("clustered", true, false),
+        ("clustered weighted", true, true),
+    ] {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let sites = common::random_sites(n, clustered, weighted, &mut rng);
+        report(name, &sites, &unit);
+    }
+    let side = (n as f64).sqrt().ceil() as usize;
+    let lattice: Vec<Site> = (0..side * side)
+        .map(|k| {
+            let (a, b) = ((k % side) as f64, (k / side) as f64);
+            Site::new(
+                Vec2::new((a + 0.5) / side as f64, (b + 0.5) / side as f64),
+                0.0,
+            )
+        })
+        .collect();
+    report("lattice", &lattice, &unit);
 }

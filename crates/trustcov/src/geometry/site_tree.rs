@@ -23,6 +23,17 @@ const LEAF_SIZE: usize = 8;
 /// coplanar, as for sites on a circle (whose centre is a vertex of every
 /// cell, at the same power distance from every site: a bound from the box
 /// alone can never rule such a node out).
+///
+/// The plane's sites lie on the circle of centre `c = o + slope / 2`
+/// (`|p - c|^2 = const + w`), and the power distance from q to a site on
+/// the plane is `|q - o|^2 + offset + t . (p_j - o)` with `t = 2 (c - q)`.
+/// The bound needs the least `t . (p_j - o)` over the node: from its box
+/// it is loose by `|t|` times the box's size, which near the centre of sites
+/// on a circle is far more than the cuts the clipper ignores (nodes would
+/// have to shrink until the looseness fell below them, O(n) sites a cell);
+/// so the node also keeps the sector about c that holds its sites (an axis,
+/// the half-angle, the least and largest distance from c), over which that
+/// least value is exact for sites on a circle.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Lift {
     pub(crate) origin: Vec2,
@@ -30,6 +41,104 @@ pub(crate) struct Lift {
     pub(crate) offset: f64,
     /// The largest `|z_j| + |slope . (p_j - o)|` (the round-off scale).
     pub(crate) scale: f64,
+    /// The sector about `c` (`o + slope / 2`) holding the sites.
+    pub(crate) sector: Sector,
+}
+
+/// The sites' directions from a centre `c` lie within the half-angle h of
+/// `axis` (cosine `cos_half`, sine `sin_half`, rounded so the sector only
+/// grows) and their distances from c within `[rho_min, rho_max]`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Sector {
+    pub(crate) axis: Vec2,
+    pub(crate) cos_half: f64,
+    pub(crate) sin_half: f64,
+    pub(crate) rho_min: f64,
+    pub(crate) rho_max: f64,
+}
+
+impl Sector {
+    /// Every direction: no information.
+    const FULL: Sector = Sector {
+        axis: Vec2 { x: 1.0, y: 0.0 },
+        cos_half: -1.0,
+        sin_half: 0.0,
+        rho_min: 0.0,
+        rho_max: f64::INFINITY,
+    };
+
+    /// The sector about `centre` holding the points `r` (relative to the
+    /// same origin).
+    fn around(centre: Vec2, points: impl Iterator<Item = Vec2> + Clone) -> Self {
+        let mut sum = Vec2::ZERO;
+        let (mut rho_min, mut rho_max) = (f64::INFINITY, 0.0f64);
+        for r in points.clone() {
+            let d = r - centre;
+            let rho = d.norm();
+            rho_min = rho_min.min(rho);
+            rho_max = rho_max.max(rho);
+            if rho > 0.0 {
+                sum += d / rho;
+            }
+        }
+        let length = sum.norm();
+        if !(length > 1e-6 && rho_max.is_finite()) {
+            return Sector {
+                rho_min: if rho_min.is_finite() { rho_min } else { 0.0 },
+                rho_max,
+                ..Sector::FULL
+            };
+        }
+        let axis = sum / length;
+        let (mut cos_half, mut sin_half) = (1.0f64, 0.0f64);
+        for r in points {
+            let d = r - centre;
+            let rho = d.norm();
+            if rho > 0.0 {
+                let e = d / rho;
+                cos_half = cos_half.min(axis.dot(e));
+                if axis.dot(e) > 0.0 {
+                    sin_half = sin_half.max(axis.cross(e).abs());
+                }
+            }
+        }
+        // Widen by the round-off of the directions (a few units in the last
+        // place each); the sine also from the cosine, for h past 90 degrees.
+        cos_half = (cos_half - 1e-15).max(-1.0);
+        sin_half = sin_half.max((1.0 - cos_half * cos_half).max(0.0).sqrt()) + 1e-15;
+        Sector {
+            axis,
+            cos_half,
+            sin_half,
+            rho_min,
+            rho_max,
+        }
+    }
+
+    /// The least `t . (p - c)` over points p of the sector (exact for points
+    /// spread along the sector's arc).
+    #[inline]
+    fn least_along(&self, t: Vec2) -> f64 {
+        let length = t.norm();
+        if !(length > 0.0) {
+            return 0.0;
+        }
+        // The sector's direction nearest to -t: -t itself when within the
+        // half-angle, else an edge of the sector (angle gamma - h from -t).
+        let along = -t.dot(self.axis) / length;
+        let least = if along >= self.cos_half {
+            -1.0
+        } else {
+            let across = (1.0 - along * along).max(0.0).sqrt();
+            -(along * self.cos_half + across * self.sin_half)
+        };
+        let rho = if least < 0.0 {
+            self.rho_max
+        } else {
+            self.rho_min
+        };
+        length * rho * least
+    }
 }
 
 impl Lift {
@@ -72,11 +181,16 @@ impl Lift {
             offset = offset.min(z - along);
             scale = scale.max(z.abs() + along.abs());
         }
+        let sector = Sector::around(
+            slope * 0.5,
+            sites.iter().map(move |(_, s)| s.position - origin),
+        );
         Lift {
             origin,
             slope,
             offset,
             scale,
+            sector,
         }
     }
 }
@@ -103,7 +217,9 @@ impl Node {
     }
 
     /// A lower bound on `|q - p_j|^2 - w_j` over the node's sites from its
-    /// [`Lift`], and the size of its round-off.
+    /// [`Lift`], and the size of its round-off: the least of
+    /// `t . (p_j - o)` from the box or from the sector, whichever bound is
+    /// higher after its round-off (`ROUND_OFF` times its scale).
     #[inline]
     fn lifted_bound(&self, q: Vec2) -> (f64, f64) {
         let lift = &self.lift;
@@ -111,11 +227,23 @@ impl Node {
         let half = (self.hi - self.lo) * 0.5;
         let tilt = lift.slope - u * 2.0;
         let spread = tilt.x.abs() * half.x + tilt.y.abs() * half.y;
-        let bound = u.norm_squared() + lift.offset - spread;
-        (
-            bound,
+        let base = u.norm_squared() + lift.offset;
+        let boxed = (
+            base - spread,
             u.norm_squared() + lift.offset.abs() + spread + lift.scale,
-        )
+        );
+        let centre = lift.slope * 0.5;
+        let arc = tilt.dot(centre) + lift.sector.least_along(tilt);
+        let sector = (
+            base + arc,
+            boxed.1 + tilt.norm() * (centre.norm() + lift.sector.rho_max),
+        );
+        let sure = |(bound, scale): (f64, f64)| bound - ROUND_OFF * scale;
+        if sure(sector) > sure(boxed) {
+            sector
+        } else {
+            boxed
+        }
     }
 }
 
@@ -148,6 +276,7 @@ impl SiteTree {
                 slope: Vec2::ZERO,
                 offset: 0.0,
                 scale: 0.0,
+                sector: Sector::FULL,
             },
             start: 0,
             end: 0,
@@ -194,6 +323,47 @@ impl SiteTree {
             at = next;
         }
         at
+    }
+}
+
+impl SiteTree {
+    /// The `k` sites nearest to `q` (fewer when the tree is smaller), as
+    /// (squared distance, slot), in `out`, by a depth-first search that
+    /// skips nodes farther than the k-th nearest found so far.
+    fn nearest(&self, q: Vec2, k: usize, out: &mut Vec<(f64, usize)>) {
+        out.clear();
+        if self.nodes.is_empty() || k == 0 {
+            return;
+        }
+        let mut stack = vec![0];
+        while let Some(n) = stack.pop() {
+            let node = &self.nodes[n];
+            let d2 = node.distance_squared(q);
+            if out.len() == k && d2 >= out[k - 1].0 {
+                continue;
+            }
+            match node.children {
+                Some((left, right)) => {
+                    let (l, r) = (&self.nodes[left], &self.nodes[right]);
+                    if l.distance_squared(q) <= r.distance_squared(q) {
+                        stack.extend([right, left]);
+                    } else {
+                        stack.extend([left, right]);
+                    }
+                }
+                None => {
+                    for slot in node.start..node.end {
+                        let d2 = (self.slots[slot].1.position - q).norm_squared();
+                        if out.len() == k && d2 >= out[k - 1].0 {
+                            continue;
+                        }
+                        let at = out.partition_point(|e| e.0 <= d2);
+                        out.insert(at, (d2, slot));
+                        out.truncate(k);
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -305,7 +475,23 @@ impl TreeSearch {
         let tree = &self.tree;
         scratch.stack.clear();
         scratch.stack.push(0);
+        let mut expensive = false;
         while let Some(n) = scratch.stack.pop() {
+            if !expensive && scratch.examined >= NEAREST_AFTER {
+                // The first candidates were those of the node around the
+                // site; next to a split they lie on one side of it only,
+                // and the cell stays open (and costly) on the other side
+                // until the nearest sites there come: clip by them now.
+                expensive = true;
+                tree.nearest(
+                    site.position,
+                    NEAREST_WHEN_EXPENSIVE,
+                    &mut scratch.candidates,
+                );
+                if !scratch.offer_nearest_first(|s| tree.slots[s]) {
+                    return scratch.clipper.finish();
+                }
+            }
             let node = &tree.nodes[n];
             scratch.regions += 1;
             if (node.start >= seen.start && node.end <= seen.end)
@@ -342,6 +528,19 @@ impl TreeSearch {
         scratch.clipper.finish()
     }
 }
+
+/// The number of nearest sites a cell is clipped by once it has examined
+/// [`NEAREST_AFTER`] candidates.
+const NEAREST_WHEN_EXPENSIVE: usize = 16;
+
+/// The number of candidates after which a cell is clipped by its
+/// [`NEAREST_WHEN_EXPENSIVE`] nearest sites (which changes the order of its
+/// clips, and so its vertices in their last bits: far above what cells of
+/// non-degenerate inputs need, about 210 at most at n = 1e5).
+const NEAREST_AFTER: usize = 512;
+
+/// The relative round-off allowed for in a node's lifted bound.
+const ROUND_OFF: f64 = 1e-13;
 
 /// The number of candidates after which a cell's search is expensive: the
 /// rest of it ignores cuts smaller than the uncertainty of the vertex they
@@ -381,7 +580,7 @@ fn may_cut(scratch: &mut SearchScratch<'_>, tree: &SiteTree, site: Site, node: &
     }
     let gap = gap2.sqrt();
     // A cut within the tolerance is no cut: `2 |d| tol` in power distance.
-    let cuts_at = |v: Vec2, tol_v: f64| {
+    let cuts_at = |v: Vec2, tol_v: f64, round_off: f64| {
         let own = v.norm_squared() + slack;
         let q = site.position + v;
         if node.distance_squared(q) >= own + 1e-9 * own.abs() + tol * tol {
@@ -389,9 +588,9 @@ fn may_cut(scratch: &mut SearchScratch<'_>, tree: &SiteTree, site: Site, node: &
         }
         let (bound, scale) = node.lifted_bound(q);
         let own_power = v.norm_squared() - site.weight;
-        bound - 1e-13 * (scale + own_power.abs()) < own_power - 2.0 * gap * tol_v
+        bound - round_off * (scale + own_power.abs()) < own_power - 2.0 * gap * tol_v
     };
-    if !clipper.vertices().any(|v| cuts_at(v, tol)) {
+    if !clipper.vertices().any(|v| cuts_at(v, tol, ROUND_OFF)) {
         return false;
     }
     if scratch.examined < RELAX_AFTER {
@@ -400,7 +599,7 @@ fn may_cut(scratch: &mut SearchScratch<'_>, tree: &SiteTree, site: Site, node: &
     let edges = clipper.edges();
     let relaxed_cut = (0..edges.len()).any(|k| {
         let tol_v = vertex_uncertainty(clipper, tree, site, k).max(tol);
-        cuts_at(edges[k].0, tol_v)
+        cuts_at(edges[k].0, tol_v, 0.0)
     });
     if !relaxed_cut {
         scratch.relaxed = true;
