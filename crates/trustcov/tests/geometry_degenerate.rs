@@ -2,10 +2,16 @@
 //! tight clusters far apart): the diagram matches brute force (every site a
 //! candidate of every cell), and the candidate search stays local: the
 //! number of candidates examined per cell is bounded (a work count, not a
-//! clock).
+//! clock). Sites on a circle are certified with the relaxed tolerance of an
+//! expensive search (docs/geometry.md, "Degenerate layouts"): they match
+//! brute force to that tolerance, and non-degenerate inputs never take it.
 
 use proptest::prelude::*;
-use trustcov::geometry::{power_cell, power_diagram, power_diagram_with_stats, Site};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use trustcov::geometry::{
+    convex_contains, power_cell, power_diagram, power_diagram_with_stats, PowerDiagram, Site,
+};
 use trustcov::{ConvexPolygon, Vec2};
 
 fn q() -> ConvexPolygon {
@@ -87,7 +93,7 @@ proptest! {
 fn work(kind: usize, n: usize) -> (f64, usize) {
     let sites = layout(kind, n, |_| 0.0);
     let (diagram, stats) = power_diagram_with_stats(&sites, &q());
-    assert!((diagram.total_area() - 100.0).abs() < 1e-9);
+    assert!((diagram.total_area() - 100.0).abs() < 1e-9 * 100.0);
     (
         stats.candidates_examined as f64 / n as f64,
         stats.max_candidates_per_cell,
@@ -117,5 +123,198 @@ fn zigzag_and_clusters_examine_a_bounded_number_of_candidates() {
                 "layout {kind}, n {n}: mean {mean}, max {max}"
             );
         }
+    }
+}
+
+#[test]
+fn sites_on_a_circle_examine_a_bounded_number_of_candidates() {
+    // Before the relaxed rule and the sector bound: mean 362, max 12,561
+    // at n = 20,000, growing with n. Now about 45 at n = 2,000 and 110 from
+    // n = 20,000 on (the budget of 128 exact candidates), max about 540.
+    for n in [2_000, 5_000, 10_000, 20_000] {
+        let (mean, max) = work(1, n);
+        assert!(
+            mean <= 130.0 && max <= 640,
+            "n = {n}: mean {mean}, max {max}"
+        );
+    }
+}
+
+/// The cut depth a relaxed cell of `n` sites evenly on a circle of radius
+/// `radius` may ignore, with room: twice the uncertainty of the vertex where
+/// the bisectors of two neighbors meet near the centre, `4 e / alpha^2`
+/// (`e = sqrt 2 h |p|_inf` the displacement of a site by half an ulp,
+/// `alpha` the angle between neighbors), or the clipping tolerance.
+fn circle_depth(n: usize, largest_coordinate: f64, q: &ConvexPolygon) -> f64 {
+    let alpha = std::f64::consts::TAU / n as f64;
+    let e = std::f64::consts::SQRT_2 * f64::EPSILON / 2.0 * largest_coordinate;
+    (8.0 * e / (alpha * alpha)).max(1e-12 * q.diameter())
+}
+
+/// Checks `diagram` against brute force: every cell's area, their sum, and
+/// sample points on a lattice, each in a cell whose power distance is the
+/// least up to `2 diam(Q) depth + 4e-12 diam(Q)^2` (a cut of depth `depth`
+/// ignored, plus the round-off of the bound and points within the clipping
+/// tolerance outside a cell); neighbor edges symmetric.
+fn check_against_brute_force(
+    sites: &[Site],
+    q: &ConvexPolygon,
+    diagram: &PowerDiagram,
+    depth: f64,
+) -> Result<(), TestCaseError> {
+    let truth = brute_force_areas(sites, q);
+    for (cell, area) in diagram.cells.iter().zip(&truth) {
+        prop_assert!(
+            (cell.area() - area).abs() <= 1e-9 * q.area(),
+            "cell {} area {} vs brute force {area}",
+            cell.site,
+            cell.area()
+        );
+    }
+    prop_assert!((diagram.total_area() - q.area()).abs() <= 1e-9 * q.area());
+    let diam = q.diameter();
+    let power_tolerance = 2.0 * diam * depth + 4e-12 * diam * diam;
+    let (lo, hi) = trustcov::geometry::bounding_box(q.vertices());
+    let steps = 40;
+    for a in 0..steps {
+        for b in 0..steps {
+            let x = Vec2::new(
+                lo.x + (hi.x - lo.x) * (a as f64 + 0.318) / steps as f64,
+                lo.y + (hi.y - lo.y) * (b as f64 + 0.577) / steps as f64,
+            );
+            if !q.contains(x) {
+                continue;
+            }
+            let least = sites
+                .iter()
+                .map(|s| s.power_distance(x))
+                .fold(f64::INFINITY, f64::min);
+            let owners: Vec<usize> = diagram
+                .cells
+                .iter()
+                .filter(|c| !c.is_empty() && convex_contains(&c.vertices, x, 1e-12 * diam))
+                .map(|c| c.site)
+                .collect();
+            prop_assert!(!owners.is_empty(), "sample point {x:?} in no cell");
+            for i in owners {
+                prop_assert!(
+                    sites[i].power_distance(x) <= least + power_tolerance,
+                    "sample point {x:?} in cell {i}: power {} vs least {least}",
+                    sites[i].power_distance(x)
+                );
+            }
+        }
+    }
+    for cell in &diagram.cells {
+        for e in &cell.neighbors {
+            prop_assert!(
+                diagram.cells[e.site]
+                    .neighbors
+                    .iter()
+                    .any(|b| b.site == cell.site),
+                "edge {}-{} one-sided",
+                cell.site,
+                e.site
+            );
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn relaxed_cells_on_a_circle_match_brute_force_to_their_tolerance() {
+    let q = q();
+    let n = 3_000;
+    let sites = layout(1, n, |_| 0.0);
+    let (diagram, stats) = power_diagram_with_stats(&sites, &q);
+    // The relaxed path is taken (else this test would check nothing new).
+    assert!(stats.relaxed_cells > 0, "{stats:?}");
+    check_against_brute_force(&sites, &q, &diagram, circle_depth(n, 9.0, &q)).unwrap();
+}
+
+#[test]
+fn non_degenerate_inputs_are_never_relaxed() {
+    // Uniform and clustered random sites, with and without weights, and
+    // square lattices (co-circular sites in fours): no cell is certified
+    // with the relaxed tolerance, so every cell is exact to the clipping
+    // tolerance there, as before the relaxed rule.
+    let unit = ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).unwrap();
+    for n in [2_000, 20_000, 100_000] {
+        for (clustered, weighted) in [(false, false), (false, true), (true, false), (true, true)] {
+            let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
+            let sites: Vec<Site> = (0..n)
+                .map(|k| {
+                    let p = if clustered && k % 10 != 0 {
+                        // A blob of sigma about 0.02 around (0.3, 0.6).
+                        let (u, v): (f64, f64) = (rng.gen::<f64>().max(1e-300), rng.gen());
+                        let r = 0.02 * (-2.0 * u.ln()).sqrt();
+                        let a = std::f64::consts::TAU * v;
+                        Vec2::new(
+                            (0.3 + r * a.cos()).clamp(0.0, 1.0),
+                            (0.6 + r * a.sin()).clamp(0.0, 1.0),
+                        )
+                    } else {
+                        Vec2::new(rng.gen(), rng.gen())
+                    };
+                    let w = rng.gen::<f64>() * 0.5 / n as f64;
+                    Site::new(p, if weighted { w } else { 0.0 })
+                })
+                .collect();
+            let (_, stats) = power_diagram_with_stats(&sites, &unit);
+            assert_eq!(
+                stats.relaxed_cells, 0,
+                "n {n}, clustered {clustered}, weighted {weighted}: {stats:?}"
+            );
+        }
+        let side = (n as f64).sqrt() as usize;
+        let lattice: Vec<Site> = (0..side * side)
+            .map(|k| {
+                let (a, b) = ((k % side) as f64, (k / side) as f64);
+                Site::new(
+                    Vec2::new((a + 0.5) / side as f64, (b + 0.5) / side as f64),
+                    0.0,
+                )
+            })
+            .collect();
+        let (_, stats) = power_diagram_with_stats(&lattice, &unit);
+        assert_eq!(stats.relaxed_cells, 0, "lattice of {side}^2: {stats:?}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 12,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// Sites on a circle or an arc of it, of random radius and centre in
+    /// [0,10]^2, jittered radially by up to `jitter` times the radius:
+    /// brute force up to the relaxed tolerance.
+    #[test]
+    fn circles_and_arcs_match_brute_force(
+        n in 300..2_500usize,
+        radius in 0.5..4.5f64,
+        centre in (0.0..1.0f64, 0.0..1.0f64),
+        arc in prop_oneof![Just(1.0), 0.1..1.0f64],
+        jitter in prop_oneof![Just(0.0), Just(1e-12), Just(1e-9), Just(1e-6)],
+        phase in 0.0..1.0f64,
+    ) {
+        let q = q();
+        let c = Vec2::new(
+            radius + 0.01 + centre.0 * (10.0 - 2.0 * radius - 0.02),
+            radius + 0.01 + centre.1 * (10.0 - 2.0 * radius - 0.02),
+        );
+        let sites: Vec<Site> = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (phase + arc * (k as f64 + 0.5) / n as f64);
+                let r = radius * (1.0 + jitter * ((k as f64 * 0.618_034).fract() - 0.5));
+                Site::new(Vec2::new(c.x + r * a.cos(), c.y + r * a.sin()), 0.0)
+            })
+            .collect();
+        let diagram = power_diagram(&sites, &q);
+        // Neighbors on the arc are `arc tau / n` apart.
+        let spacing_n = (n as f64 / arc).ceil() as usize;
+        check_against_brute_force(&sites, &q, &diagram, circle_depth(spacing_n, 10.0, &q))?;
     }
 }
