@@ -179,7 +179,7 @@ fn check_against_brute_force(
     for a in 0..steps {
         for b in 0..steps {
             let x = Vec2::new(
-                lo.x + (hi.x - lo.x) * (a as f64 + 0.318) / steps as f64,
+                lo.x + (hi.x - lo.x) * (a as f64 + 0.3137) / steps as f64,
                 lo.y + (hi.y - lo.y) * (b as f64 + 0.577) / steps as f64,
             );
             if !q.contains(x) {

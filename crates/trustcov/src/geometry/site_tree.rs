@@ -120,7 +120,8 @@ impl Sector {
     #[inline]
     fn least_along(&self, t: Vec2) -> f64 {
         let length = t.norm();
-        if !(length > 0.0) {
+        // Zero (or NaN) tilt: no slope to follow.
+        if length.is_nan() || length <= 0.0 {
             return 0.0;
         }
         // The sector's direction nearest to -t: -t itself when within the
@@ -543,10 +544,14 @@ const NEAREST_AFTER: usize = 512;
 const ROUND_OFF: f64 = 1e-13;
 
 /// The number of candidates after which a cell's search is expensive: the
-/// rest of it ignores cuts smaller than the uncertainty of the vertex they
-/// cut ([`vertex_uncertainty`]). No cell of evenly spread, clustered or
-/// lattice sites comes near it (about 27 candidates a cell, 100 at most);
-/// sites on a circle need thousands at n = 1e5 without it.
+/// rest of it skips a node when its bound, without its round-off allowance,
+/// shows that no site of it cuts a vertex deeper than the larger of the
+/// clipping tolerance and the vertex's [`vertex_uncertainty`]. Cells of
+/// evenly spread sites take about 27 candidates (up to about 110 at
+/// n = 1e5; clustered and weighted sites up to about 210): those that pass
+/// the budget have well-conditioned vertices and tight bounds, so the rule
+/// skips nothing the exact one would not (`relaxed_cells` stays 0, tested).
+/// Sites on a circle need ever more candidates as n grows without it.
 pub(crate) const RELAX_AFTER: usize = 128;
 
 /// The stopping rule for a whole tree node: a site j cuts the cell only if
@@ -744,6 +749,112 @@ mod tests {
                 }
                 None => assert!(node.end - node.start <= LEAF_SIZE),
             }
+        }
+    }
+
+    /// Sites evenly on the circle of radius 4 about (5, 5).
+    fn circle(n: usize) -> Vec<Site> {
+        (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (k as f64 + 0.5) / n as f64;
+                Site::new(Vec2::new(5.0 + 4.0 * a.cos(), 5.0 + 4.0 * a.sin()), 0.0)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn lifted_bounds_lie_below_every_power_distance() {
+        // Random sites with weights, and sites on a circle queried near its
+        // centre (where the sector bound is the tight one).
+        for (s, near) in [(sites(400), false), (circle(2000), true)] {
+            let tree = SiteTree::new(&s);
+            for (m, node) in tree.nodes.iter().enumerate() {
+                for k in 0..12 {
+                    let t = (m * 12 + k) as f64;
+                    let q = if near {
+                        Vec2::new(5.0, 5.0)
+                            + Vec2::new((t * 0.618).fract() - 0.5, (t * 0.414).fract() - 0.5) * 1e-6
+                    } else {
+                        Vec2::new(
+                            (t * 0.618).fract() * 7.0 - 1.0,
+                            (t * 0.414).fract() * 3.0 - 1.0,
+                        )
+                    };
+                    let (bound, scale) = node.lifted_bound(q);
+                    let least = tree.slots[node.start..node.end]
+                        .iter()
+                        .map(|(_, site)| site.power_distance(q))
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(
+                        bound - ROUND_OFF * (scale + least.abs()) <= least,
+                        "node {m}, q {q:?}: bound {bound} above {least}"
+                    );
+                    if near {
+                        // Exact for sites on a circle, but for the gaps
+                        // between them (the nearest direction to -t is at
+                        // most alpha / 2 from a site): |t| rho alpha^2 / 8.
+                        let alpha = std::f64::consts::TAU / s.len() as f64;
+                        let gaps =
+                            2.0 * q.distance(Vec2::new(5.0, 5.0)) * 4.0 * alpha * alpha / 8.0;
+                        assert!(
+                            least - bound <= gaps + 1e-12,
+                            "node {m}: {bound} vs {least}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn nearest_finds_the_k_nearest_sites() {
+        let s = sites(500);
+        let tree = SiteTree::new(&s);
+        let mut out = Vec::new();
+        for k in [1, 16, 40] {
+            let q = Vec2::new(2.3, 0.4);
+            tree.nearest(q, k, &mut out);
+            let mut all: Vec<f64> = s.iter().map(|p| (p.position - q).norm_squared()).collect();
+            all.sort_by(f64::total_cmp);
+            let found: Vec<f64> = out.iter().map(|e| e.0).collect();
+            assert_eq!(found, all[..k].to_vec());
+            assert!(out
+                .iter()
+                .all(|&(d2, slot)| (tree.slots[slot].1.position - q).norm_squared() == d2));
+        }
+    }
+
+    #[test]
+    fn vertex_uncertainty_is_large_only_where_bisectors_meet_at_a_small_angle() {
+        let q = super::super::ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap();
+        let e = std::f64::consts::SQRT_2 * HALF_ULP * 9.0;
+        // The wedge of a site on a circle: its tip, where the bisectors with
+        // both neighbors meet, is uncertain by about 4 e / alpha^2.
+        let n = 2000;
+        let s = circle(n);
+        let tree = SiteTree::new(&s);
+        let mut clipper = CellClipper::new(&q);
+        clipper.start(0, s[0]);
+        clipper.clip(1, s[1]);
+        clipper.clip(n - 1, s[n - 1]);
+        let alpha = std::f64::consts::TAU / n as f64;
+        let tip = (0..clipper.edges().len())
+            .map(|k| vertex_uncertainty(&clipper, &tree, s[0], k))
+            .fold(0.0, f64::max);
+        let expected = 4.0 * e / (alpha * alpha);
+        assert!(
+            tip > 0.5 * expected && tip < 2.0 * expected,
+            "{tip} vs {expected}"
+        );
+        // A vertex of a square lattice cell: a few units in the last place.
+        let lattice = [(0, 5.0, 5.0), (1, 6.0, 5.0), (2, 5.0, 6.0)]
+            .map(|(_, x, y)| Site::new(Vec2::new(x, y), 0.0));
+        let tree = SiteTree::new(&lattice);
+        clipper.start(0, lattice[0]);
+        clipper.clip(1, lattice[1]);
+        clipper.clip(2, lattice[2]);
+        for k in 0..clipper.edges().len() {
+            assert!(vertex_uncertainty(&clipper, &tree, lattice[0], k) < 100.0 * e);
         }
     }
 
