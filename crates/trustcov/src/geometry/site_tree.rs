@@ -1,10 +1,13 @@
 //! A k-d tree over the sites with, in every node, the bounding box of its
 //! sites, their largest weight and a lower bound on their power distances
-//! that is linear in the lifted sites: the index of the power diagram's
-//! candidate search. A node whose bounds show that none of its sites can cut
-//! a cell is skipped whole, so the search adapts to clustered sites, to
-//! weights that vary from place to place and to degenerate layouts (sites in
-//! a row, on a circle).
+//! that is linear in the lifted sites (with the sector of the sites about
+//! the lifted plane's centre): the index of the power diagram's candidate
+//! search. A node whose bounds show that none of its sites can cut a cell
+//! is skipped whole, so the search adapts to clustered sites, to weights
+//! that vary from place to place and to degenerate layouts (sites in a row,
+//! on a circle). A cell whose search grows expensive ([`RELAX_AFTER`]
+//! candidates) ignores cuts below the uncertainty of the vertex they cut
+//! (docs/geometry.md, "Degenerate layouts").
 
 use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
 use super::clip::EdgeLabel;
@@ -537,7 +540,7 @@ const NEAREST_WHEN_EXPENSIVE: usize = 16;
 /// The number of candidates after which a cell is clipped by its
 /// [`NEAREST_WHEN_EXPENSIVE`] nearest sites (which changes the order of its
 /// clips, and so its vertices in their last bits: far above what cells of
-/// non-degenerate inputs need, about 210 at most at n = 1e5).
+/// non-degenerate inputs need, 190 at most at n = 1e5).
 const NEAREST_AFTER: usize = 512;
 
 /// The relative round-off allowed for in a node's lifted bound.
@@ -548,7 +551,7 @@ const ROUND_OFF: f64 = 1e-13;
 /// shows that no site of it cuts a vertex deeper than the larger of the
 /// clipping tolerance and the vertex's [`vertex_uncertainty`]. Cells of
 /// evenly spread sites take about 27 candidates (up to about 110 at
-/// n = 1e5; clustered and weighted sites up to about 210): those that pass
+/// n = 1e5; clustered and weighted sites up to 190): those that pass
 /// the budget have well-conditioned vertices and tight bounds, so the rule
 /// skips nothing the exact one would not (`relaxed_cells` stays 0, tested).
 /// Sites on a circle need ever more candidates as n grows without it.
