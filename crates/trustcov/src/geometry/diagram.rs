@@ -230,6 +230,11 @@ pub struct DiagramStats {
     pub max_candidates_per_cell: usize,
     /// Index regions (tree nodes, bucket rings) examined, over all cells.
     pub regions_examined: usize,
+    /// Cells certified with the relaxed tolerance of an expensive search
+    /// (a cut smaller than the uncertainty of its vertex ignored; see
+    /// docs/geometry.md, "Degenerate layouts"); 0 means every cell is exact
+    /// to the clipping tolerance.
+    pub relaxed_cells: usize,
 }
 
 /// [`power_diagram`] with the work counts of its candidate search.
@@ -255,6 +260,7 @@ fn assemble(
         candidates_examined: a.candidates_examined + b.candidates_examined,
         max_candidates_per_cell: a.max_candidates_per_cell.max(b.max_candidates_per_cell),
         regions_examined: a.regions_examined + b.regions_examined,
+        relaxed_cells: a.relaxed_cells + b.relaxed_cells,
     };
     let of_cell = |(_, work): &(PowerCell, DiagramStats)| DiagramStats {
         max_candidates_per_cell: work.candidates_examined,
@@ -349,6 +355,7 @@ fn work_of(scratch: &SearchScratch<'_>) -> DiagramStats {
         candidates_examined: scratch.examined,
         max_candidates_per_cell: 0,
         regions_examined: scratch.regions,
+        relaxed_cells: usize::from(scratch.relaxed),
     }
 }
 

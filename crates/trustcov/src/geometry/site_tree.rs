@@ -1,12 +1,17 @@
 //! A k-d tree over the sites with, in every node, the bounding box of its
 //! sites, their largest weight and a lower bound on their power distances
-//! that is linear in the lifted sites: the index of the power diagram's
-//! candidate search. A node whose bounds show that none of its sites can cut
-//! a cell is skipped whole, so the search adapts to clustered sites, to
-//! weights that vary from place to place and to degenerate layouts (sites in
-//! a row, on a circle).
+//! that is linear in the lifted sites (with the sector of the sites about
+//! the lifted plane's centre): the index of the power diagram's candidate
+//! search. A node whose bounds show that none of its sites can cut a cell
+//! is skipped whole, so the search adapts to clustered sites, to weights
+//! that vary from place to place and to degenerate layouts (sites in a row,
+//! on a circle). A cell whose search grows expensive ([`RELAX_AFTER`]
+//! candidates) ignores cuts below the uncertainty of the vertex they cut
+//! (docs/geometry.md, "Degenerate layouts").
 
 use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
+use super::clip::EdgeLabel;
+use super::power_cell::CellClipper;
 use super::{PowerCell, Site, Vec2};
 
 /// The most sites a leaf holds.
@@ -21,6 +26,17 @@ const LEAF_SIZE: usize = 8;
 /// coplanar, as for sites on a circle (whose centre is a vertex of every
 /// cell, at the same power distance from every site: a bound from the box
 /// alone can never rule such a node out).
+///
+/// The plane's sites lie on the circle of centre `c = o + slope / 2`
+/// (`|p - c|^2 = const + w`), and the power distance from q to a site on
+/// the plane is `|q - o|^2 + offset + t . (p_j - o)` with `t = 2 (c - q)`.
+/// The bound needs the least `t . (p_j - o)` over the node: from its box
+/// it is loose by `|t|` times the box's size, which near the centre of sites
+/// on a circle is far more than the cuts the clipper ignores (nodes would
+/// have to shrink until the looseness fell below them, O(n) sites a cell);
+/// so the node also keeps the sector about c that holds its sites (an axis,
+/// the half-angle, the least and largest distance from c), over which that
+/// least value is exact for sites on a circle.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Lift {
     pub(crate) origin: Vec2,
@@ -28,6 +44,105 @@ pub(crate) struct Lift {
     pub(crate) offset: f64,
     /// The largest `|z_j| + |slope . (p_j - o)|` (the round-off scale).
     pub(crate) scale: f64,
+    /// The sector about `c` (`o + slope / 2`) holding the sites.
+    pub(crate) sector: Sector,
+}
+
+/// The sites' directions from a centre `c` lie within the half-angle h of
+/// `axis` (cosine `cos_half`, sine `sin_half`, rounded so the sector only
+/// grows) and their distances from c within `[rho_min, rho_max]`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Sector {
+    pub(crate) axis: Vec2,
+    pub(crate) cos_half: f64,
+    pub(crate) sin_half: f64,
+    pub(crate) rho_min: f64,
+    pub(crate) rho_max: f64,
+}
+
+impl Sector {
+    /// Every direction: no information.
+    const FULL: Sector = Sector {
+        axis: Vec2 { x: 1.0, y: 0.0 },
+        cos_half: -1.0,
+        sin_half: 0.0,
+        rho_min: 0.0,
+        rho_max: f64::INFINITY,
+    };
+
+    /// The sector about `centre` holding the points `r` (relative to the
+    /// same origin).
+    fn around(centre: Vec2, points: impl Iterator<Item = Vec2> + Clone) -> Self {
+        let mut sum = Vec2::ZERO;
+        let (mut rho_min, mut rho_max) = (f64::INFINITY, 0.0f64);
+        for r in points.clone() {
+            let d = r - centre;
+            let rho = d.norm();
+            rho_min = rho_min.min(rho);
+            rho_max = rho_max.max(rho);
+            if rho > 0.0 {
+                sum += d / rho;
+            }
+        }
+        let length = sum.norm();
+        if !(length > 1e-6 && rho_max.is_finite()) {
+            return Sector {
+                rho_min: if rho_min.is_finite() { rho_min } else { 0.0 },
+                rho_max,
+                ..Sector::FULL
+            };
+        }
+        let axis = sum / length;
+        let (mut cos_half, mut sin_half) = (1.0f64, 0.0f64);
+        for r in points {
+            let d = r - centre;
+            let rho = d.norm();
+            if rho > 0.0 {
+                let e = d / rho;
+                cos_half = cos_half.min(axis.dot(e));
+                if axis.dot(e) > 0.0 {
+                    sin_half = sin_half.max(axis.cross(e).abs());
+                }
+            }
+        }
+        // Widen by the round-off of the directions (a few units in the last
+        // place each); the sine also from the cosine, for h past 90 degrees.
+        cos_half = (cos_half - 1e-15).max(-1.0);
+        sin_half = sin_half.max((1.0 - cos_half * cos_half).max(0.0).sqrt()) + 1e-15;
+        Sector {
+            axis,
+            cos_half,
+            sin_half,
+            rho_min,
+            rho_max,
+        }
+    }
+
+    /// The least `t . (p - c)` over points p of the sector (exact for points
+    /// spread along the sector's arc).
+    #[inline]
+    fn least_along(&self, t: Vec2) -> f64 {
+        let length = t.norm();
+        // Zero (or NaN) tilt: no slope to follow.
+        if length.is_nan() || length <= 0.0 {
+            return 0.0;
+        }
+        // The sector's direction nearest to -t: -t itself when within the
+        // half-angle, else an edge of the sector (angle gamma - h from -t).
+        let along = -t.dot(self.axis) / length;
+        let least = if along >= self.cos_half {
+            -1.0
+        } else {
+            let across = (1.0 - along * along).max(0.0).sqrt();
+            -(along * self.cos_half + across * self.sin_half)
+        };
+        let rho = if least < 0.0 {
+            self.rho_max
+        } else {
+            self.rho_min
+        };
+        length * rho * least
+    }
 }
 
 impl Lift {
@@ -70,11 +185,16 @@ impl Lift {
             offset = offset.min(z - along);
             scale = scale.max(z.abs() + along.abs());
         }
+        let sector = Sector::around(
+            slope * 0.5,
+            sites.iter().map(move |(_, s)| s.position - origin),
+        );
         Lift {
             origin,
             slope,
             offset,
             scale,
+            sector,
         }
     }
 }
@@ -101,7 +221,9 @@ impl Node {
     }
 
     /// A lower bound on `|q - p_j|^2 - w_j` over the node's sites from its
-    /// [`Lift`], and the size of its round-off.
+    /// [`Lift`], and the size of its round-off: the least of
+    /// `t . (p_j - o)` from the box or from the sector, whichever bound is
+    /// higher after its round-off (`ROUND_OFF` times its scale).
     #[inline]
     fn lifted_bound(&self, q: Vec2) -> (f64, f64) {
         let lift = &self.lift;
@@ -109,11 +231,23 @@ impl Node {
         let half = (self.hi - self.lo) * 0.5;
         let tilt = lift.slope - u * 2.0;
         let spread = tilt.x.abs() * half.x + tilt.y.abs() * half.y;
-        let bound = u.norm_squared() + lift.offset - spread;
-        (
-            bound,
+        let base = u.norm_squared() + lift.offset;
+        let boxed = (
+            base - spread,
             u.norm_squared() + lift.offset.abs() + spread + lift.scale,
-        )
+        );
+        let centre = lift.slope * 0.5;
+        let arc = tilt.dot(centre) + lift.sector.least_along(tilt);
+        let sector = (
+            base + arc,
+            boxed.1 + tilt.norm() * (centre.norm() + lift.sector.rho_max),
+        );
+        let sure = |(bound, scale): (f64, f64)| bound - ROUND_OFF * scale;
+        if sure(sector) > sure(boxed) {
+            sector
+        } else {
+            boxed
+        }
     }
 }
 
@@ -124,6 +258,8 @@ impl Node {
 pub(crate) struct SiteTree {
     pub(crate) nodes: Vec<Node>,
     pub(crate) slots: Vec<(usize, Site)>,
+    /// The slot of every site, by input index.
+    slot_of: Vec<u32>,
 }
 
 impl SiteTree {
@@ -144,6 +280,7 @@ impl SiteTree {
                 slope: Vec2::ZERO,
                 offset: 0.0,
                 scale: 0.0,
+                sector: Sector::FULL,
             },
             start: 0,
             end: 0,
@@ -153,7 +290,20 @@ impl SiteTree {
         if !sites.is_empty() {
             build(&mut slots, &mut nodes, 0, 0, &counts);
         }
-        SiteTree { nodes, slots }
+        let mut slot_of = vec![0; slots.len()];
+        for (slot, &(i, _)) in slots.iter().enumerate() {
+            slot_of[i] = slot as u32;
+        }
+        SiteTree {
+            nodes,
+            slots,
+            slot_of,
+        }
+    }
+
+    /// The site of input index `i`.
+    fn site(&self, i: usize) -> Site {
+        self.slots[self.slot_of[i] as usize].1
     }
 
     /// The number of sites.
@@ -177,6 +327,47 @@ impl SiteTree {
             at = next;
         }
         at
+    }
+}
+
+impl SiteTree {
+    /// The `k` sites nearest to `q` (fewer when the tree is smaller), as
+    /// (squared distance, slot), in `out`, by a depth-first search that
+    /// skips nodes farther than the k-th nearest found so far.
+    fn nearest(&self, q: Vec2, k: usize, out: &mut Vec<(f64, usize)>) {
+        out.clear();
+        if self.nodes.is_empty() || k == 0 {
+            return;
+        }
+        let mut stack = vec![0];
+        while let Some(n) = stack.pop() {
+            let node = &self.nodes[n];
+            let d2 = node.distance_squared(q);
+            if out.len() == k && d2 >= out[k - 1].0 {
+                continue;
+            }
+            match node.children {
+                Some((left, right)) => {
+                    let (l, r) = (&self.nodes[left], &self.nodes[right]);
+                    if l.distance_squared(q) <= r.distance_squared(q) {
+                        stack.extend([right, left]);
+                    } else {
+                        stack.extend([left, right]);
+                    }
+                }
+                None => {
+                    for slot in node.start..node.end {
+                        let d2 = (self.slots[slot].1.position - q).norm_squared();
+                        if out.len() == k && d2 >= out[k - 1].0 {
+                            continue;
+                        }
+                        let at = out.partition_point(|e| e.0 <= d2);
+                        out.insert(at, (d2, slot));
+                        out.truncate(k);
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -288,10 +479,28 @@ impl TreeSearch {
         let tree = &self.tree;
         scratch.stack.clear();
         scratch.stack.push(0);
+        let mut expensive = false;
         while let Some(n) = scratch.stack.pop() {
+            if !expensive && scratch.examined >= NEAREST_AFTER {
+                // The first candidates were those of the node around the
+                // site; next to a split they lie on one side of it only,
+                // and the cell stays open (and costly) on the other side
+                // until the nearest sites there come: clip by them now.
+                expensive = true;
+                tree.nearest(
+                    site.position,
+                    NEAREST_WHEN_EXPENSIVE,
+                    &mut scratch.candidates,
+                );
+                if !scratch.offer_nearest_first(|s| tree.slots[s]) {
+                    return scratch.clipper.finish();
+                }
+            }
             let node = &tree.nodes[n];
             scratch.regions += 1;
-            if (node.start >= seen.start && node.end <= seen.end) || !may_cut(scratch, site, node) {
+            if (node.start >= seen.start && node.end <= seen.end)
+                || !may_cut(scratch, tree, site, node)
+            {
                 continue;
             }
             match node.children {
@@ -324,13 +533,44 @@ impl TreeSearch {
     }
 }
 
+/// The number of nearest sites a cell is clipped by once it has examined
+/// [`NEAREST_AFTER`] candidates.
+const NEAREST_WHEN_EXPENSIVE: usize = 16;
+
+/// The number of candidates after which a cell is clipped by its
+/// [`NEAREST_WHEN_EXPENSIVE`] nearest sites (which changes the order of its
+/// clips, and so its vertices in their last bits: far above what cells of
+/// non-degenerate inputs need, 190 at most at n = 1e5).
+const NEAREST_AFTER: usize = 512;
+
+/// The relative round-off allowed for in a node's lifted bound.
+const ROUND_OFF: f64 = 1e-13;
+
+/// The number of candidates after which a cell's search is expensive: the
+/// rest of it skips a node when its bound, without its round-off allowance,
+/// shows that no site of it cuts a vertex deeper than the larger of the
+/// clipping tolerance and the vertex's [`vertex_uncertainty`]. Cells of
+/// evenly spread sites take about 27 candidates (up to about 110 at
+/// n = 1e5; clustered and weighted sites up to 190): those that pass
+/// the budget have well-conditioned vertices and tight bounds, so the rule
+/// skips nothing the exact one would not (`relaxed_cells` stays 0, tested).
+/// Sites on a circle need ever more candidates as n grows without it.
+pub(crate) const RELAX_AFTER: usize = 128;
+
 /// The stopping rule for a whole tree node: a site j cuts the cell only if
 /// some vertex v has `|v - p_j|^2 - w_j < |v - p_i|^2 - w_i` by more than
 /// `2 |p_j - p_i| tol` (the clipper ignores cuts within its tolerance). Two
 /// lower bounds on the left side hold for every site of the node: the
 /// distance from v to its box less its largest weight, and its [`Lift`]; if
 /// at no vertex both bounds fall short, no site of the node can cut.
-fn may_cut(scratch: &SearchScratch<'_>, site: Site, node: &Node) -> bool {
+///
+/// Once the cell has examined [`RELAX_AFTER`] candidates, `tol` at vertex v
+/// becomes the larger of `tol` and [`vertex_uncertainty`] (a cut of v
+/// shallower than the distance v moves when the sites move by half a unit
+/// in the last place is not meaningful), and a node ruled out only by that
+/// marks the cell as relaxed. At well-conditioned vertices the uncertainty
+/// is far below `tol`, so the rule is the exact one.
+fn may_cut(scratch: &mut SearchScratch<'_>, tree: &SiteTree, site: Site, node: &Node) -> bool {
     let clipper = &scratch.clipper;
     let slack = node.max_weight - site.weight;
     let tol = clipper.tolerance();
@@ -346,9 +586,9 @@ fn may_cut(scratch: &SearchScratch<'_>, site: Site, node: &Node) -> bool {
     if gap2 > reach * reach {
         return false;
     }
+    let gap = gap2.sqrt();
     // A cut within the tolerance is no cut: `2 |d| tol` in power distance.
-    let ignored = 2.0 * gap2.sqrt() * tol;
-    clipper.vertices().any(|v| {
+    let cuts_at = |v: Vec2, tol_v: f64, round_off: f64| {
         let own = v.norm_squared() + slack;
         let q = site.position + v;
         if node.distance_squared(q) >= own + 1e-9 * own.abs() + tol * tol {
@@ -356,8 +596,78 @@ fn may_cut(scratch: &SearchScratch<'_>, site: Site, node: &Node) -> bool {
         }
         let (bound, scale) = node.lifted_bound(q);
         let own_power = v.norm_squared() - site.weight;
-        bound - 1e-13 * (scale + own_power.abs()) < own_power - ignored
-    })
+        bound - round_off * (scale + own_power.abs()) < own_power - 2.0 * gap * tol_v
+    };
+    if !clipper.vertices().any(|v| cuts_at(v, tol, ROUND_OFF)) {
+        return false;
+    }
+    if scratch.examined < RELAX_AFTER {
+        return true;
+    }
+    let edges = clipper.edges();
+    let relaxed_cut = (0..edges.len()).any(|k| {
+        let tol_v = vertex_uncertainty(clipper, tree, site, k).max(tol);
+        cuts_at(edges[k].0, tol_v, 0.0)
+    });
+    if !relaxed_cut {
+        scratch.relaxed = true;
+    }
+    relaxed_cut
+}
+
+/// Half a unit in the last place, relative: the rounding of an input
+/// coordinate.
+const HALF_ULP: f64 = f64::EPSILON / 2.0;
+
+/// How far vertex `k` of the current cell of `site` (clipped by `clipper`)
+/// can move when every site's coordinates and weight move by half a unit
+/// in their last place (Q's vertices are exact), to first order: the two
+/// lines meeting at the vertex each move by `u_a`, `u_b`, and the vertex by
+/// at most `(u_a + u_b) / |sin theta|`, theta the angle between them. The
+/// bisector of sites i and j, `|x - p_i|^2 - w_i = |x - p_j|^2 - w_j`,
+/// moves at v by `(2 |v - p_i| e_i + 2 |v - p_j| e_j + h (|w_i| + |w_j|)) /
+/// (2 |p_j - p_i|)`, `e` a site's displacement (`sqrt 2 h |p|_inf`, h half
+/// an ulp); each line also gets `e_i` for the rounding of the vertex's own
+/// coordinates. Large where two nearly parallel bisectors meet far from
+/// close sites: the centre of sites on a circle, where it is about
+/// `4 e / alpha^2` (alpha the angle between neighbors seen from the centre).
+fn vertex_uncertainty(clipper: &CellClipper<'_>, tree: &SiteTree, site: Site, k: usize) -> f64 {
+    let edges = clipper.edges();
+    let m = edges.len();
+    let v = edges[k].0;
+    let displacement = |p: Vec2| std::f64::consts::SQRT_2 * HALF_ULP * p.x.abs().max(p.y.abs());
+    let e_i = displacement(site.position);
+    // The unit normal of an edge's line and how far the line moves at v.
+    let line = |label: EdgeLabel| -> (Vec2, f64) {
+        match label {
+            EdgeLabel::Boundary(b) => {
+                let q = clipper.environment().vertices();
+                let along = q[(b + 1) % q.len()] - q[b];
+                (along.perp() / along.norm(), e_i)
+            }
+            EdgeLabel::Site(j) => {
+                let other = tree.site(j);
+                let d = other.position - site.position;
+                let distance = d.norm();
+                let shift = 2.0 * v.norm() * e_i
+                    + 2.0 * (v - d).norm() * displacement(other.position)
+                    + HALF_ULP * (site.weight.abs() + other.weight.abs());
+                (d / distance, shift / (2.0 * distance) + e_i)
+            }
+        }
+    };
+    let (n_a, u_a) = line(edges[(k + m - 1) % m].1);
+    let (n_b, u_b) = line(edges[k].1);
+    let sin = n_a.cross(n_b).abs();
+    let moved = (u_a + u_b) / sin;
+    // Parallel lines (sin 0, or NaN from a zero-length normal): the vertex
+    // is not determined at all; bound it by the diameter of Q.
+    let diameter = clipper.environment().diameter();
+    if moved.is_nan() {
+        diameter
+    } else {
+        moved.min(diameter)
+    }
 }
 
 impl CellSearch for TreeSearch {
@@ -442,6 +752,112 @@ mod tests {
                 }
                 None => assert!(node.end - node.start <= LEAF_SIZE),
             }
+        }
+    }
+
+    /// Sites evenly on the circle of radius 4 about (5, 5).
+    fn circle(n: usize) -> Vec<Site> {
+        (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (k as f64 + 0.5) / n as f64;
+                Site::new(Vec2::new(5.0 + 4.0 * a.cos(), 5.0 + 4.0 * a.sin()), 0.0)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn lifted_bounds_lie_below_every_power_distance() {
+        // Random sites with weights, and sites on a circle queried near its
+        // centre (where the sector bound is the tight one).
+        for (s, near) in [(sites(400), false), (circle(2000), true)] {
+            let tree = SiteTree::new(&s);
+            for (m, node) in tree.nodes.iter().enumerate() {
+                for k in 0..12 {
+                    let t = (m * 12 + k) as f64;
+                    let q = if near {
+                        Vec2::new(5.0, 5.0)
+                            + Vec2::new((t * 0.618).fract() - 0.5, (t * 0.414).fract() - 0.5) * 1e-6
+                    } else {
+                        Vec2::new(
+                            (t * 0.618).fract() * 7.0 - 1.0,
+                            (t * 0.414).fract() * 3.0 - 1.0,
+                        )
+                    };
+                    let (bound, scale) = node.lifted_bound(q);
+                    let least = tree.slots[node.start..node.end]
+                        .iter()
+                        .map(|(_, site)| site.power_distance(q))
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(
+                        bound - ROUND_OFF * (scale + least.abs()) <= least,
+                        "node {m}, q {q:?}: bound {bound} above {least}"
+                    );
+                    if near {
+                        // Exact for sites on a circle, but for the gaps
+                        // between them (the nearest direction to -t is at
+                        // most alpha / 2 from a site): |t| rho alpha^2 / 8.
+                        let alpha = std::f64::consts::TAU / s.len() as f64;
+                        let gaps =
+                            2.0 * q.distance(Vec2::new(5.0, 5.0)) * 4.0 * alpha * alpha / 8.0;
+                        assert!(
+                            least - bound <= gaps + 1e-12,
+                            "node {m}: {bound} vs {least}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn nearest_finds_the_k_nearest_sites() {
+        let s = sites(500);
+        let tree = SiteTree::new(&s);
+        let mut out = Vec::new();
+        for k in [1, 16, 40] {
+            let q = Vec2::new(2.3, 0.4);
+            tree.nearest(q, k, &mut out);
+            let mut all: Vec<f64> = s.iter().map(|p| (p.position - q).norm_squared()).collect();
+            all.sort_by(f64::total_cmp);
+            let found: Vec<f64> = out.iter().map(|e| e.0).collect();
+            assert_eq!(found, all[..k].to_vec());
+            assert!(out
+                .iter()
+                .all(|&(d2, slot)| (tree.slots[slot].1.position - q).norm_squared() == d2));
+        }
+    }
+
+    #[test]
+    fn vertex_uncertainty_is_large_only_where_bisectors_meet_at_a_small_angle() {
+        let q = super::super::ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap();
+        let e = std::f64::consts::SQRT_2 * HALF_ULP * 9.0;
+        // The wedge of a site on a circle: its tip, where the bisectors with
+        // both neighbors meet, is uncertain by about 4 e / alpha^2.
+        let n = 2000;
+        let s = circle(n);
+        let tree = SiteTree::new(&s);
+        let mut clipper = CellClipper::new(&q);
+        clipper.start(0, s[0]);
+        clipper.clip(1, s[1]);
+        clipper.clip(n - 1, s[n - 1]);
+        let alpha = std::f64::consts::TAU / n as f64;
+        let tip = (0..clipper.edges().len())
+            .map(|k| vertex_uncertainty(&clipper, &tree, s[0], k))
+            .fold(0.0, f64::max);
+        let expected = 4.0 * e / (alpha * alpha);
+        assert!(
+            tip > 0.5 * expected && tip < 2.0 * expected,
+            "{tip} vs {expected}"
+        );
+        // A vertex of a square lattice cell: a few units in the last place.
+        let lattice = [(0, 5.0, 5.0), (1, 6.0, 5.0), (2, 5.0, 6.0)]
+            .map(|(_, x, y)| Site::new(Vec2::new(x, y), 0.0));
+        let tree = SiteTree::new(&lattice);
+        clipper.start(0, lattice[0]);
+        clipper.clip(1, lattice[1]);
+        clipper.clip(2, lattice[2]);
+        for k in 0..clipper.edges().len() {
+            assert!(vertex_uncertainty(&clipper, &tree, lattice[0], k) < 100.0 * e);
         }
     }
 
