@@ -37,6 +37,8 @@ pub(crate) fn animate(
                 cells: power_cells(&f.p, &f.w, &scene.data.environment),
                 voronoi: None,
                 trails: (scene.data.summary.n <= MAX_DETAILED_ROBOTS).then(|| scene.trails(k, 200)),
+                raster: false,
+                view: None,
             };
             let fig = ConfigurationFigure {
                 env: &scene.data.environment,

@@ -41,12 +41,13 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
                 "oracle" => "oracle weights",
                 _ => "adaptive weights",
             };
-            let last = sc.data.frames.len() - 1;
+            let last = sc.data.frames.len().saturating_sub(1);
             sc.snapshot_panel(
                 format!("{kind} (law '{}'), final", law_of(k)),
                 &sc.data.summary.final_state,
                 false,
-                (sc.data.summary.n <= MAX_DETAILED_ROBOTS).then(|| sc.trails(last, 600)),
+                (sc.data.summary.n <= MAX_DETAILED_ROBOTS && sc.data.robots.len() == sc.data.summary.n)
+                    .then(|| sc.trails(last, 600)),
             )
         })
         .collect();

@@ -53,15 +53,21 @@ pub struct CurveSpec<'a> {
     pub title: &'a str,
     /// y axis label.
     pub y_desc: &'a str,
-    /// Number of robots.
+    /// Number of recorded robots (the frames' length).
     pub n: usize,
+    /// The robot index (0-based) of each recorded robot: `0..n`, or a
+    /// sample out of `swarm` robots.
+    pub robot_ids: &'a [usize],
+    /// The number of robots of the swarm (`n` unless the frames hold a
+    /// sample; then the band labels say so).
+    pub swarm: usize,
     /// The (thinned) recorded steps.
     pub frames: &'a [Frame],
-    /// Highlighted robots (0-based).
+    /// Highlighted robots (places in the frames, 0-based).
     pub highlight: &'a [usize],
-    /// Legend entry of a highlighted robot.
+    /// Legend entry of a highlighted robot (by its place in the frames).
     pub highlight_label: &'a dyn Fn(usize) -> String,
-    /// The quantity of robot `i` at a step.
+    /// The quantity of the robot at place `i` of a frame.
     pub value: &'a dyn Fn(&Frame, usize) -> f64,
 }
 
@@ -113,7 +119,7 @@ impl CurveSpec<'_> {
         robots
             .iter()
             .map(|&i| Series {
-                label: Some(format!("robot {}", i + 1)),
+                label: Some(format!("robot {}", self.robot_ids[i] + 1)),
                 points: self.line(i),
                 color: ROBOT_COLORS[i],
                 width: 2,
@@ -128,10 +134,11 @@ impl CurveSpec<'_> {
         if robots.is_empty() {
             return (Vec::new(), Vec::new());
         }
-        let who = if self.highlight.is_empty() {
-            format!("robots 1..{}", self.n)
-        } else {
-            "others".to_string()
+        let who = match (self.n < self.swarm, self.highlight.is_empty()) {
+            (true, true) => format!("sample of {} robots", self.n),
+            (true, false) => format!("rest of the sample of {}", self.n),
+            (false, true) => format!("robots 1..{}", self.n),
+            (false, false) => "others".to_string(),
         };
         let t: Vec<f64> = self.frames.iter().map(|f| f.t).collect();
         let qs = [0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0];

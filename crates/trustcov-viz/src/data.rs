@@ -5,7 +5,10 @@
 use crate::VizError;
 use std::path::{Path, PathBuf};
 use trustcov::io::fmt_number;
-use trustcov::simulation::records::{CompareSummary, MetricsRow, Summary, TrajectoryRow};
+use trustcov::simulation::records::{
+    CompareSummary, FinalStateRow, MetricsRow, Snapshot, Summary, TrajectoryRow, FINAL_STATE_FILE,
+};
+use trustcov::simulation::scenario::OutputSpec;
 use trustcov::{ConvexPolygon, Vec2};
 
 /// The swarm at one recorded step, gathered from the rows of `trajectory.csv`.
@@ -34,7 +37,12 @@ pub struct RunData {
     pub summary: Summary,
     /// The environment Q.
     pub environment: ConvexPolygon,
-    /// `trajectory.csv`, one frame per recorded step, in time order.
+    /// The robots `trajectory.csv` records, in increasing order: `0..n`, or
+    /// a sample (`[output] trajectory`); empty for `"none"`.
+    pub robots: Vec<usize>,
+    /// `trajectory.csv`, one frame per recorded step, in time order; the
+    /// arrays of a frame are over [`RunData::robots`] (entry `k` is robot
+    /// `robots[k]`). Empty when no robot is recorded.
     pub frames: Vec<Frame>,
     /// `metrics.csv`, in time order.
     pub metrics: Vec<MetricsRow>,
@@ -159,12 +167,7 @@ fn check_finite(path: &Path, what: &str, values: &[f64]) -> Result<(), VizError>
     Ok(())
 }
 
-fn check_snapshot(
-    path: &Path,
-    name: &str,
-    s: &trustcov::simulation::records::Snapshot,
-    n: usize,
-) -> Result<(), VizError> {
+fn check_snapshot(path: &Path, name: &str, s: &Snapshot, n: usize) -> Result<(), VizError> {
     let lens = [
         ("p", s.p.len()),
         ("w", s.w.len()),
@@ -204,8 +207,39 @@ pub fn read_summary(dir: &Path) -> Result<(Summary, ConvexPolygon), VizError> {
     if summary.n == 0 {
         return Err(input(&path, "n = 0: a run needs at least one robot"));
     }
-    check_snapshot(&path, "initial", &summary.initial, summary.n)?;
-    check_snapshot(&path, "final", &summary.final_state, summary.n)?;
+    match &summary.final_state.robots_file {
+        None => {
+            check_snapshot(&path, "initial", &summary.initial, summary.n)?;
+            check_snapshot(&path, "final", &summary.final_state, summary.n)?;
+        }
+        // A large run: the final state is in its own file (read by
+        // `read_run` once its digest is checked), the initial one left out.
+        Some(file) => {
+            if file != FINAL_STATE_FILE {
+                return Err(input(
+                    &path,
+                    format!("final.robots_file = {file:?}: expected {FINAL_STATE_FILE:?}"),
+                ));
+            }
+            if !summary.files.contains_key(FINAL_STATE_FILE) {
+                return Err(input(
+                    &path,
+                    format!("final.robots_file names {FINAL_STATE_FILE}, but `files` does not record its length and hash"),
+                ));
+            }
+            for (name, s) in [("initial", &summary.initial), ("final", &summary.final_state)] {
+                if !s.has_no_robots() {
+                    return Err(input(
+                        &path,
+                        format!("{name} holds per-robot arrays although final.robots_file is set"),
+                    ));
+                }
+                if !s.t.is_finite() {
+                    return Err(input(&path, format!("{name}.t is not a finite number")));
+                }
+            }
+        }
+    }
     let env = ConvexPolygon::new(summary.environment.iter().map(|&v| Vec2::from(v)).collect())
         .map_err(|e| input(&path, format!("environment: {e}")))?;
     Ok((summary, env))
@@ -302,9 +336,35 @@ fn check_time_order(path: &Path, line: u64, t: f64, previous: Option<f64>) -> Re
     }
 }
 
+/// The robots `trajectory.csv` records, from the `[output]` table of the
+/// scenario in `scenario_toml` (every robot when it has none and n <= 100,000,
+/// the scenario's default, which folders of earlier versions follow too).
+pub fn recorded_robots(path: &Path, scenario_toml: &str, n: usize) -> Result<Vec<usize>, VizError> {
+    let doc: toml::Table = scenario_toml
+        .parse()
+        .map_err(|e| input(path, format!("scenario_toml is not valid TOML: {e}")))?;
+    let spec: OutputSpec = match doc.get("output") {
+        Some(t) => t
+            .clone()
+            .try_into()
+            .map_err(|e| input(path, format!("scenario_toml: [output]: {e}")))?,
+        None => OutputSpec::default(),
+    };
+    Ok(spec.trajectory_robots(n))
+}
+
 /// Reads `trajectory.csv` into frames: rows grouped by time, each frame
-/// holding robots `0..n` exactly once.
-pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
+/// holding the robots `robots` (increasing indices out of `0..n`, see
+/// [`recorded_robots`]) exactly once, in that order. No rows at all is an
+/// error unless `robots` is empty.
+pub fn read_trajectory(path: &Path, n: usize, robots: &[usize]) -> Result<Vec<Frame>, VizError> {
+    // slot[i]: robot i's place in a frame, when it is recorded.
+    let mut slot: Vec<Option<usize>> = vec![None; n];
+    for (k, &i) in robots.iter().enumerate() {
+        slot[i] = Some(k);
+    }
+    let m = robots.len();
+    let missing = |seen: &[bool]| seen.iter().position(|s| !s).map(|k| robots[k]);
     let mut frames: Vec<Frame> = Vec::new();
     let mut seen: Vec<bool> = Vec::new();
     for (line, row) in read_csv_rows::<TrajectoryRow>(path)? {
@@ -325,16 +385,25 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
                 ),
             ));
         }
+        let Some(k) = slot[row.robot] else {
+            return Err(input(
+                path,
+                format!(
+                    "line {line}: robot {} is not one of the {m} robots the scenario's [output] trajectory records",
+                    row.robot
+                ),
+            ));
+        };
         let previous = frames.last().map(|f| f.t);
         check_time_order(path, line, row.t, previous)?;
         let new_frame = previous.map_or(true, |t| row.t > t);
         if new_frame {
             if let Some(f) = frames.last() {
-                if let Some(k) = seen.iter().position(|s| !s) {
+                if let Some(i) = missing(&seen) {
                     return Err(input(
                         path,
                         format!(
-                            "before line {line}: robot {k} is missing at t = {}",
+                            "before line {line}: robot {i} is missing at t = {}",
                             fmt_number(f.t)
                         ),
                     ));
@@ -342,16 +411,16 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
             }
             frames.push(Frame {
                 t: row.t,
-                p: vec![Vec2::ZERO; n],
-                w: vec![0.0; n],
-                h: vec![0.0; n],
-                mass: vec![0.0; n],
-                centroid: vec![None; n],
+                p: vec![Vec2::ZERO; m],
+                w: vec![0.0; m],
+                h: vec![0.0; m],
+                mass: vec![0.0; m],
+                centroid: vec![None; m],
             });
-            seen = vec![false; n];
+            seen = vec![false; m];
         }
         let f = frames.last_mut().expect("a frame was just pushed");
-        if seen[row.robot] {
+        if seen[k] {
             return Err(input(
                 path,
                 format!(
@@ -361,28 +430,63 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Vec<Frame>, VizError> {
                 ),
             ));
         }
-        seen[row.robot] = true;
-        f.p[row.robot] = Vec2::new(row.x, row.y);
-        f.w[row.robot] = row.w;
-        f.h[row.robot] = row.h;
-        f.mass[row.robot] = row.mass;
-        f.centroid[row.robot] = match (row.cx, row.cy) {
+        seen[k] = true;
+        f.p[k] = Vec2::new(row.x, row.y);
+        f.w[k] = row.w;
+        f.h[k] = row.h;
+        f.mass[k] = row.mass;
+        f.centroid[k] = match (row.cx, row.cy) {
             (Some(x), Some(y)) => Some(Vec2::new(x, y)),
             _ => None,
         };
     }
     if let Some(f) = frames.last() {
-        if let Some(k) = seen.iter().position(|s| !s) {
+        if let Some(i) = missing(&seen) {
             return Err(input(
                 path,
-                format!("t = {}: robot {k} is missing", fmt_number(f.t)),
+                format!("t = {}: robot {i} is missing", fmt_number(f.t)),
             ));
         }
     }
-    if frames.is_empty() {
+    if frames.is_empty() && m > 0 {
         return Err(input(path, "no rows"));
     }
     Ok(frames)
+}
+
+/// Reads [`FINAL_STATE_FILE`] into `snapshot` (whose arrays are empty): `n`
+/// rows, robots `0..n` in order, finite values.
+pub fn read_final_state(path: &Path, n: usize, snapshot: &mut Snapshot) -> Result<(), VizError> {
+    let mut count = 0;
+    for (line, row) in read_csv_rows::<FinalStateRow>(path)? {
+        if row.robot != count {
+            return Err(input(
+                path,
+                format!(
+                    "line {line}: robot {} where robot {count} was expected (one row per robot, in index order)",
+                    row.robot
+                ),
+            ));
+        }
+        let values = [row.x, row.y, row.w, row.h, row.w_minus_h, row.mass, row.area];
+        if values.iter().any(|v| !v.is_finite())
+            || [row.cx, row.cy].iter().flatten().any(|v| !v.is_finite())
+        {
+            return Err(input(
+                path,
+                format!("line {line}: a value is not a finite number"),
+            ));
+        }
+        snapshot.push_row(&row);
+        count += 1;
+    }
+    if count != n {
+        return Err(input(
+            path,
+            format!("{count} robots, the summary records n = {n}"),
+        ));
+    }
+    Ok(())
 }
 
 /// Reads `metrics.csv`.
@@ -415,14 +519,24 @@ pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>, VizError> {
 /// Reads a whole run folder, checking first that its data files are the
 /// ones its `summary.json` records (see [`Summary::files`]).
 pub fn read_run(dir: &Path) -> Result<RunData, VizError> {
-    let (summary, environment) = read_summary(dir)?;
+    let (mut summary, environment) = read_summary(dir)?;
     check_digests(dir, &summary)?;
-    let frames = read_trajectory(&dir.join("trajectory.csv"), summary.n)?;
+    if let Some(file) = summary.final_state.robots_file.clone() {
+        let path = dir.join(file);
+        read_final_state(&path, summary.n, &mut summary.final_state)?;
+    }
+    let robots = recorded_robots(
+        &dir.join("summary.json"),
+        &summary.scenario_toml,
+        summary.n,
+    )?;
+    let frames = read_trajectory(&dir.join("trajectory.csv"), summary.n, &robots)?;
     let metrics = read_metrics(&dir.join("metrics.csv"))?;
     Ok(RunData {
         dir: dir.to_path_buf(),
         summary,
         environment,
+        robots,
         frames,
         metrics,
     })

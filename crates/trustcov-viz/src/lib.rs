@@ -52,7 +52,7 @@ pub use compare_figures::plot_compare_with;
 pub use curves::{MAX_DISTINCT_CURVES, ROBOT_COLORS};
 pub use data::{check_folder, read_run, Frame, RunData};
 pub use error::VizError;
-pub use options::{default_highlight, PlotOptions, MAX_DETAILED_ROBOTS};
+pub use options::{default_highlight, PlotOptions, MAX_DETAILED_ROBOTS, MAX_VECTOR_CELLS};
 pub use run_figures::plot_run_with;
 pub use run_report::MAX_ROBOT_ROWS;
 pub use scene::{density_field, power_cells, voronoi_cells};

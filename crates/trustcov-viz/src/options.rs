@@ -5,6 +5,12 @@
 /// them: index labels, trajectories and the ordinary-Voronoi overlay.
 pub const MAX_DETAILED_ROBOTS: usize = 60;
 
+/// Beyond this many robots the configuration figure is a PNG only, its
+/// cells painted as pixels (and a zoom on a few hundred of them drawn as
+/// polygons), and no animation is drawn: a polygon per cell would make SVG
+/// files of hundreds of megabytes.
+pub const MAX_VECTOR_CELLS: usize = 10_000;
+
 /// Options of the figures.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlotOptions {

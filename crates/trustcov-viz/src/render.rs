@@ -140,3 +140,14 @@ pub fn save_figure<F: Figure>(
     write_atomic(&png_path, &png)?;
     Ok((vec![svg_path, png_path], png))
 }
+
+/// Renders `fig` to `dir/stem.png` only (figures whose SVG would be too
+/// large, see [`crate::MAX_VECTOR_CELLS`]); returns the path and the bytes.
+pub fn save_png<F: Figure>(fig: &F, dir: &Path, stem: &str) -> Result<(PathBuf, Vec<u8>), VizError> {
+    let render_err = |m: String| VizError::Render(format!("{stem}: {m}"));
+    let rgb = render_rgb(fig, PNG_SUPERSAMPLE).map_err(render_err)?;
+    let png = encode_png(&rgb, fig.size()).map_err(render_err)?;
+    let path = dir.join(format!("{stem}.png"));
+    write_atomic(&path, &png)?;
+    Ok((path, png))
+}

@@ -6,11 +6,13 @@ use crate::colormap::ColorScale;
 use crate::curves::{CurveSpec, MAX_DISTINCT_CURVES};
 use crate::figures::{self, ConfigurationFigure, LineFigure, LinePanel, Series};
 use crate::format::fmt_short;
-use crate::render::{save_figure, write_atomic};
+use crate::render::{save_figure, save_png, write_atomic};
 use crate::report::ReportFigure;
 use crate::run_report::run_report;
 use crate::run_scene::{thin, RunScene};
-use crate::{default_highlight, Frame, PlotOptions, VizError, MAX_DETAILED_ROBOTS};
+use crate::{
+    default_highlight, Frame, PlotOptions, VizError, MAX_DETAILED_ROBOTS, MAX_VECTOR_CELLS,
+};
 use plotters::style::RGBColor;
 use std::path::{Path, PathBuf};
 
@@ -34,20 +36,43 @@ pub fn plot_run_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBuf>, 
             });
         }
     }
-    let highlight = options
-        .highlight
-        .clone()
-        .unwrap_or_else(|| default_highlight(&s.initial.h, &s.initial.w));
+    // Highlighted robots by their place in the frames (the recorded robots).
+    let robots = &scene.data.robots;
+    let highlight: Vec<usize> = match &options.highlight {
+        Some(h) => h
+            .iter()
+            .map(|&i| {
+                robots.binary_search(&i).map_err(|_| VizError::Input {
+                    path: dir.to_path_buf(),
+                    message: format!(
+                        "highlighted robot {} is not among the {} robots trajectory.csv records",
+                        i + 1,
+                        robots.len()
+                    ),
+                })
+            })
+            .collect::<Result<_, _>>()?,
+        None => match scene.data.frames.first() {
+            Some(f0) if robots.len() < n || s.initial.has_no_robots() => {
+                default_highlight(&f0.h, &f0.w)
+            }
+            Some(_) => default_highlight(&s.initial.h, &s.initial.w),
+            None => Vec::new(),
+        },
+    };
     let mut written = Vec::new();
     let mut figs = Vec::new();
-    for fig in [
-        configuration(&scene, options, dir, &mut written)?,
-        cost(&scene, dir, &mut written)?,
-    ] {
-        figs.push(fig);
+    let config = if n > MAX_VECTOR_CELLS {
+        raster_configuration(&scene, dir, &mut written)?
+    } else {
+        configuration(&scene, options, dir, &mut written)?
+    };
+    figs.push(config);
+    figs.push(cost(&scene, dir, &mut written)?);
+    if !robots.is_empty() {
+        figs.extend(per_robot_curves(&scene, &highlight, dir, &mut written)?);
     }
-    figs.extend(per_robot_curves(&scene, &highlight, dir, &mut written)?);
-    if options.animation {
+    if options.animation && n <= MAX_VECTOR_CELLS && robots.len() == n {
         let (gif, shown) = animate(&scene, options.max_frames, options.max_animation_bytes)?;
         let path = dir.join("animation.gif");
         write_atomic(&path, &gif)?;
@@ -79,7 +104,7 @@ fn configuration(
     let s = &scene.data.summary;
     let n = s.n;
     let detailed = n <= MAX_DETAILED_ROBOTS;
-    let last = scene.data.frames.len() - 1;
+    let last = scene.data.frames.len().saturating_sub(1);
     let panels = vec![
         scene.snapshot_panel(
             format!("initial, t = {} s", figures::tick(&s.initial.t)),
@@ -91,8 +116,8 @@ fn configuration(
             format!("final, t = {} s", figures::tick(&s.final_state.t)),
             &s.final_state,
             options.voronoi_overlay && detailed,
-            // Trajectories while they stay legible.
-            detailed.then(|| scene.trails(last, 600)),
+            // Trajectories while they stay legible (of every robot).
+            (detailed && scene.data.robots.len() == n).then(|| scene.trails(last, 600)),
         ),
     ];
     let scale = ColorScale::spanning(s.initial.w.iter().chain(&s.final_state.w).copied());
@@ -129,6 +154,64 @@ fn configuration(
         mime: "image/png",
         bytes: png,
         files: vec!["configuration.svg".into(), "configuration.png".into()],
+    })
+}
+
+/// `configuration.png` of a large swarm: the final power cells painted as
+/// pixels over the whole environment (the initial ones too when the summary
+/// holds them), and a zoom on a few hundred final cells drawn as polygons.
+fn raster_configuration(
+    scene: &RunScene,
+    dir: &Path,
+    written: &mut Vec<PathBuf>,
+) -> Result<ReportFigure, VizError> {
+    let s = &scene.data.summary;
+    let n = s.n;
+    let mut panels = Vec::new();
+    let with_initial = !s.initial.has_no_robots();
+    if with_initial {
+        let title = format!("initial, t = {} s", figures::tick(&s.initial.t));
+        panels.push(scene.raster_panels(&title, &s.initial).0);
+    }
+    let title = format!("final, t = {} s", figures::tick(&s.final_state.t));
+    let (whole, zoom, (lo, hi)) = scene.raster_panels(&title, &s.final_state);
+    let shown = zoom.p.len();
+    panels.push(whole);
+    panels.push(zoom);
+    let scale = ColorScale::spanning(s.initial.w.iter().chain(&s.final_state.w).copied());
+    let fig = ConfigurationFigure {
+        env: &scene.data.environment,
+        density: scene.density.as_ref(),
+        size: (if with_initial { 2300 } else { 1600 }, 860),
+        panels,
+        scale,
+        text: 1.0,
+        legend: true,
+    };
+    let (file, png) = save_png(&fig, dir, "configuration")?;
+    written.push(file);
+    let mut cap = format!(
+        "Final configuration of the {n} robots, law '{}'{}: each pixel takes the colour of the trust weight w_i of the power cell W_i (eq. 1) holding its centre (a cell smaller than a pixel may not show; the cells are recomputed from the final positions and weights in {}). Right: the {shown} cells of the robots nearest the centre of Q, drawn whole (x in [{}, {}], y in [{}, {}]), with the robots (black) and the cell centroids C_Wi (red crosses). With more than {MAX_VECTOR_CELLS} robots this figure is a PNG only (no SVG, no animation).",
+        s.law,
+        if with_initial { ", initial on the left" } else { "" },
+        if s.final_state.robots_file.is_some() { "final_state.csv" } else { "summary.json" },
+        figures::tick(&lo.x),
+        figures::tick(&hi.x),
+        figures::tick(&lo.y),
+        figures::tick(&hi.y),
+    );
+    if let Some(grid) = &scene.density {
+        cap.push_str(&format!(
+            " Grey lines with a white edge are contours of the density phi at {} levels (darker = higher).",
+            grid.contours.len()
+        ));
+    }
+    Ok(ReportFigure {
+        title: "Configuration".into(),
+        caption: cap,
+        mime: "image/png",
+        bytes: png,
+        files: vec!["configuration.png".into()],
     })
 }
 
@@ -189,26 +272,36 @@ fn per_robot_curves(
     written: &mut Vec<PathBuf>,
 ) -> Result<Vec<ReportFigure>, VizError> {
     let s = &scene.data.summary;
-    let n = s.n;
+    let ids = &scene.data.robots;
+    // The curves are of the recorded robots: every robot, or a sample.
+    let n = ids.len();
+    let sampled = n < s.n;
     // At most ~200k points over all lines (1500 per line for small swarms).
     let frames = thin(&scene.data.frames, (200_000 / n.max(1)).clamp(100, 1500));
-    let equal_health = s
-        .initial
-        .h
-        .iter()
-        .all(|&h| (h - s.initial.h[0]).abs() <= 1e-12);
+    // Initial health and weight by place in the frames (the first frame is
+    // the initial state of the recorded robots).
+    let (h0, w0) = match frames.first() {
+        Some(f) if sampled || s.initial.has_no_robots() => (f.h.clone(), f.w.clone()),
+        _ => (s.initial.h.clone(), s.initial.w.clone()),
+    };
+    let equal_health = h0.iter().all(|&h| (h - h0[0]).abs() <= 1e-12);
     let label = |i: usize| {
         if equal_health {
-            format!("robot {} (w(0) = {})", i + 1, fmt_short(s.initial.w[i]))
+            format!("robot {} (w(0) = {})", ids[i] + 1, fmt_short(w0[i]))
         } else {
-            format!("robot {} (h = {})", i + 1, fmt_short(s.initial.h[i]))
+            format!("robot {} (h = {})", ids[i] + 1, fmt_short(h0[i]))
         }
     };
     let hl: Vec<String> = highlight
         .iter()
-        .map(|i| format!("robot {}", i + 1))
+        .map(|&i| format!("robot {}", ids[i] + 1))
         .collect();
-    let how = if n <= MAX_DISTINCT_CURVES {
+    let how = if sampled && n > MAX_DISTINCT_CURVES {
+        format!(
+            "trajectory.csv records a sample of {n} of the {} robots (evenly spaced indices, `[output] trajectory`), so the curves are of the sample: the median (dark blue), the 25-75 % and 5-95 % bands and the smallest and largest value over the sampled robots at each time",
+            s.n
+        )
+    } else if n <= MAX_DISTINCT_CURVES {
         "one line per robot, in its own colour, labelled as in the configuration figures (robot index + 1)".to_string()
     } else {
         format!(
@@ -249,6 +342,8 @@ fn per_robot_curves(
             title: q.title,
             y_desc: q.y_desc,
             n,
+            robot_ids: ids,
+            swarm: s.n,
             frames: &frames,
             highlight,
             highlight_label: &label,

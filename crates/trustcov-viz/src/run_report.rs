@@ -110,14 +110,25 @@ pub(crate) fn run_report(scene: &RunScene, figures: Vec<ReportFigure>) -> Report
 /// robots left out summarized in rows of their own.
 fn robot_table(s: &Summary) -> Table {
     let (i0, fl) = (&s.initial, &s.final_state);
-    let columns: [(&str, &[f64]); 6] = [
-        ("h", &i0.h),
-        ("initial w", &i0.w),
-        ("final w", &fl.w),
-        ("final w - h", &fl.w_minus_h),
-        ("final mass", &fl.mass),
-        ("final area", &fl.area),
-    ];
+    // A large run's summary holds no initial state: h is the final one.
+    let columns: Vec<(&str, &[f64])> = if i0.has_no_robots() {
+        vec![
+            ("final h", &fl.h),
+            ("final w", &fl.w),
+            ("final w - h", &fl.w_minus_h),
+            ("final mass", &fl.mass),
+            ("final area", &fl.area),
+        ]
+    } else {
+        vec![
+            ("h", &i0.h),
+            ("initial w", &i0.w),
+            ("final w", &fl.w),
+            ("final w - h", &fl.w_minus_h),
+            ("final mass", &fl.mass),
+            ("final area", &fl.area),
+        ]
+    };
     let mut header = vec!["robot".to_string()];
     header.extend(columns.iter().map(|(name, _)| name.to_string()));
     let row = |i: usize| {
@@ -135,7 +146,7 @@ fn robot_table(s: &Summary) -> Table {
     }
     // Why each kept robot is shown.
     let mut reasons: Vec<Vec<String>> = vec![Vec::new(); n];
-    for (name, v) in columns {
+    for &(name, v) in &columns {
         let order = |a: &usize, b: &usize| v[*a].total_cmp(&v[*b]).then(a.cmp(b));
         let (lo, hi) = (
             (0..n).min_by(order).expect("n > 0"),
@@ -164,16 +175,26 @@ fn robot_table(s: &Summary) -> Table {
         rows.push(r);
         next = i + 1;
     }
+    let (text, file) = match &fl.robots_file {
+        Some(file) => (
+            format!("Every robot's final state is in {file}, every recorded step of the recorded robots in trajectory.csv:"),
+            file.clone(),
+        ),
+        None => (
+            "Every robot's initial and final state is in summary.json, every recorded step in trajectory.csv:".to_string(),
+            "summary.json".to_string(),
+        ),
+    };
     Table {
         header,
         rows,
         note: Some(TableNote {
             text: format!(
-                "{} of {n} robots shown: robots 1-{FIRST_ROWS}, robot {n} and those with the smallest and largest value of each column. Every robot's initial and final state is in summary.json, every recorded step in trajectory.csv:",
+                "{} of {n} robots shown: robots 1-{FIRST_ROWS}, robot {n} and those with the smallest and largest value of each column. {text}",
                 kept.len()
             ),
             links: vec![
-                ("summary.json".into(), "summary.json".into()),
+                (file.clone(), file),
                 ("trajectory.csv".into(), "trajectory.csv".into()),
             ],
         }),

@@ -17,6 +17,9 @@ pub(crate) fn thin<T: Clone>(v: &[T], max: usize) -> Vec<T> {
         .collect()
 }
 
+/// How many cells the zoom panel of a large swarm's configuration shows.
+pub(crate) const ZOOM_ROBOTS: usize = 300;
+
 /// Everything shared by a run's figures.
 pub(crate) struct RunScene {
     pub(crate) data: RunData,
@@ -64,13 +67,73 @@ impl RunScene {
             p,
             w: s.w.clone(),
             trails,
+            raster: false,
+            view: None,
         }
     }
 
+    /// The panels of a large swarm's snapshot `s`: the whole environment
+    /// with the power cells painted as pixels, and a zoom on the
+    /// [`ZOOM_ROBOTS`] robots nearest the environment's centre, drawn as
+    /// polygons with their robots and centroids. Returns the panels and
+    /// the zoom's corners.
+    pub(crate) fn raster_panels(&self, title: &str, s: &Snapshot) -> (Panel, Panel, (Vec2, Vec2)) {
+        let env = &self.data.environment;
+        let p: Vec<Vec2> = s.p.iter().map(|&v| Vec2::from(v)).collect();
+        let cells = power_cells(&p, &s.w, env);
+        let (lo, hi) = env.bounding_box();
+        let centre = (lo + hi) * 0.5;
+        let mut near: Vec<usize> = (0..p.len()).collect();
+        let k = ZOOM_ROBOTS.min(near.len());
+        let d = |i: &usize| (p[*i] - centre).norm_squared();
+        near.select_nth_unstable_by(k.saturating_sub(1), |a, b| d(a).total_cmp(&d(b)));
+        near.truncate(k);
+        near.sort_unstable();
+        // The zoom shows the chosen cells whole: its window is their box.
+        let (mut zlo, mut zhi) = (centre, centre);
+        for &i in &near {
+            for v in &cells[i] {
+                zlo = Vec2::new(zlo.x.min(v.x), zlo.y.min(v.y));
+                zhi = Vec2::new(zhi.x.max(v.x), zhi.y.max(v.y));
+            }
+        }
+        let zoom = Panel {
+            title: format!("{title}: zoom on the {k} robots nearest the centre"),
+            p: near.iter().map(|&i| p[i]).collect(),
+            w: near.iter().map(|&i| s.w[i]).collect(),
+            centroid: near
+                .iter()
+                .map(|&i| s.centroid[i].map(Vec2::from))
+                .collect(),
+            cells: near.iter().map(|&i| cells[i].clone()).collect(),
+            voronoi: None,
+            trails: None,
+            raster: false,
+            view: Some((zlo, zhi)),
+        };
+        let whole = Panel {
+            title: title.to_string(),
+            centroid: Vec::new(),
+            voronoi: None,
+            cells,
+            p,
+            w: s.w.clone(),
+            trails: None,
+            raster: true,
+            view: None,
+        };
+        (whole, zoom, (zlo, zhi))
+    }
+
+    /// The path of each recorded robot ([`RunData::robots`](crate::RunData))
+    /// up to frame `upto`, at most `max_points` points each.
     pub(crate) fn trails(&self, upto: usize, max_points: usize) -> Vec<Vec<Vec2>> {
-        let frames = &self.data.frames[..=upto.min(self.data.frames.len() - 1)];
+        let Some(last) = self.data.frames.len().checked_sub(1) else {
+            return Vec::new();
+        };
+        let frames = &self.data.frames[..=upto.min(last)];
         let idx = frame_indices(frames.len(), max_points);
-        (0..self.data.summary.n)
+        (0..self.data.robots.len())
             .map(|i| idx.iter().map(|&k| frames[k].p[i]).collect())
             .collect()
     }

@@ -153,6 +153,7 @@ fn snapshot(s: &State, h: &[f64], m: &Measured) -> Snapshot {
         mass: m.mass.clone(),
         area: m.area.clone(),
         centroid: m.centroid.iter().map(|c| c.map(|v| [v.x, v.y])).collect(),
+        robots_file: None,
     }
 }
 

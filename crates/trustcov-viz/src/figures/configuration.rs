@@ -2,6 +2,7 @@
 //! that their colours are the colour bar's), robots, centroids, trajectories,
 //! the ordinary Voronoi overlay and the density as contour lines.
 
+use super::raster::{paint_cells, PixelView};
 use super::{
     contour_lines, density_levels, draw_colorbar, fs, lw, px, tick, CENTROID, FONT, TRAIL, VORONOI,
 };
@@ -108,6 +109,14 @@ pub struct Panel {
     pub voronoi: Option<Vec<Vec<Vec2>>>,
     /// Trajectory of each robot up to this instant.
     pub trails: Option<Vec<Vec<Vec2>>>,
+    /// Paint the cells as pixels (each pixel the colour of the cell holding
+    /// its centre) instead of a polygon each: for PNG figures of many cells
+    /// (on an SVG backend the pixels would be a rectangle each).
+    pub raster: bool,
+    /// The part of the plane shown (lower-left, upper-right corners), for a
+    /// zoom; `None` shows the environment whole (with its outline and the
+    /// density contours).
+    pub view: Option<(Vec2, Vec2)>,
 }
 
 /// Side-by-side configuration panels with one colour bar for w.
@@ -158,8 +167,7 @@ impl Figure for ConfigurationFigure<'_> {
 
 /// Data ranges around Q's bounding box with the pixel aspect ratio of the
 /// plotting area, so that one unit is as long in x as in y.
-fn equal_aspect(env: &ConvexPolygon, pix: (u32, u32)) -> ((f64, f64), (f64, f64)) {
-    let (lo, hi) = env.bounding_box();
+fn equal_aspect((lo, hi): (Vec2, Vec2), pix: (u32, u32)) -> ((f64, f64), (f64, f64)) {
     let pad = 0.03 * (hi.x - lo.x).max(hi.y - lo.y);
     let (mut x0, mut x1, mut y0, mut y1) = (lo.x - pad, hi.x + pad, lo.y - pad, hi.y + pad);
     let (dx, dy) = (x1 - x0, y1 - y0);
@@ -221,7 +229,8 @@ impl ConfigurationFigure<'_> {
             aw.saturating_sub(2 * margin + yl),
             ah.saturating_sub(2 * margin + xl),
         );
-        let ((x0, x1), (y0, y1)) = equal_aspect(self.env, pix);
+        let bbox = panel.view.unwrap_or_else(|| self.env.bounding_box());
+        let ((x0, x1), (y0, y1)) = equal_aspect(bbox, pix);
         let mut chart = ChartBuilder::on(&area)
             .margin(margin)
             .x_label_area_size(xl)
@@ -242,6 +251,9 @@ impl ConfigurationFigure<'_> {
             .draw()
             .map_err(de)?;
 
+        if panel.raster {
+            self.paint_raster(&chart.plotting_area().strip_coord_spec(), panel, (x0, x1, y0, y1))?;
+        } else {
         // Power cells coloured by w (one <polygon> per non-empty cell).
         chart
             .draw_series(
@@ -256,10 +268,11 @@ impl ConfigurationFigure<'_> {
                     }),
             )
             .map_err(de)?;
+        }
         // The density as contour lines over the opaque cells: a white casing
         // under a grey line, darker for higher levels, visible on every
         // colour of the map.
-        if let Some(grid) = self.density {
+        if let Some(grid) = self.density.filter(|_| panel.view.is_none()) {
             let casing = WHITE.stroke_width(lw(3.0, k));
             for (level, lines) in &grid.contours {
                 let line = grid.contour_grey(*level).stroke_width(lw(1.5, k));
@@ -277,7 +290,7 @@ impl ConfigurationFigure<'_> {
         }
         // Past MAX_MARKED_ROBOTS, outlines and markers would cover the cells
         // (a black square at 1e5 robots): only the cells' colours are drawn.
-        let dense = panel.p.len() > MAX_MARKED_ROBOTS;
+        let dense = panel.raster || panel.p.len() > MAX_MARKED_ROBOTS;
         let edge = BLACK.stroke_width(lw(2.0 * crowd, k));
         if !dense {
             chart
@@ -303,12 +316,14 @@ impl ConfigurationFigure<'_> {
                     .map_err(de)?;
             }
         }
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                closed(self.env.vertices()),
-                BLACK.stroke_width(lw(3.0, k)),
-            )))
-            .map_err(de)?;
+        if panel.view.is_none() {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    closed(self.env.vertices()),
+                    BLACK.stroke_width(lw(3.0, k)),
+                )))
+                .map_err(de)?;
+        }
         if let Some(trails) = &panel.trails {
             // Opaque, so that every pixel of a trail has one known colour.
             let style = TRAIL.stroke_width(lw(2.0, k));
@@ -361,6 +376,35 @@ impl ConfigurationFigure<'_> {
                         )
                 }))
                 .map_err(de)?;
+        }
+        Ok(())
+    }
+
+    /// Paints the panel's cells into `plot` (the plotting area, showing
+    /// `x0..x1 x y0..y1`), a pixel at a time.
+    fn paint_raster<DB: DrawingBackend>(
+        &self,
+        plot: &DrawingArea<DB, Shift>,
+        panel: &Panel,
+        (x0, x1, y0, y1): (f64, f64, f64, f64),
+    ) -> Result<(), String> {
+        let (width, height) = plot.dim_in_pixel();
+        let view = PixelView {
+            x0,
+            x1,
+            y0,
+            y1,
+            width: width as usize,
+            height: height as usize,
+        };
+        let owner = paint_cells(&panel.cells, view);
+        let colors: Vec<RGBColor> = panel.w.iter().map(|&w| self.scale.fill(w)).collect();
+        for (k, o) in owner.iter().enumerate() {
+            if let Some(cell) = o {
+                let (c, r) = (k % view.width, k / view.width);
+                plot.draw_pixel((c as i32, r as i32), &colors[*cell as usize])
+                    .map_err(de)?;
+            }
         }
         Ok(())
     }

@@ -7,6 +7,7 @@ mod colorbar;
 mod configuration;
 mod contours;
 mod lines;
+mod raster;
 
 pub use colorbar::draw_colorbar;
 pub use configuration::{ConfigurationFigure, DensityGrid, Panel};

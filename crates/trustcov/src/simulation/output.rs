@@ -19,8 +19,14 @@
 //!   were written.
 //! - **Streamed records.** [`RunFilesWriter`] writes the CSV rows as the run
 //!   makes them and records each file's length and hash in `summary.json`.
+//! - **Bounded summary.** Past [`SUMMARY_MAX_ROBOTS`] robots the per-robot
+//!   arrays leave `summary.json`: the final state goes to
+//!   [`FINAL_STATE_FILE`], recorded like the other data files.
 
-use super::records::{CompareSummary, MetricsRow, Summary, TrajectoryRow, RUN_DATA_FILES};
+use super::records::{
+    CompareSummary, MetricsRow, Summary, TrajectoryRow, FINAL_STATE_FILE, RUN_DATA_FILES,
+    SUMMARY_MAX_ROBOTS,
+};
 use super::run::{RecordSink, RunOutput};
 use crate::io::{cleanup, FileDigest, HashingWriter};
 use serde::{Deserialize, Serialize};
@@ -145,7 +151,11 @@ impl RunFilesWriter {
     }
 
     /// Finishes the CSV files, records their digests in `summary.files` and
-    /// writes `summary.json`.
+    /// writes `summary.json`. Past [`SUMMARY_MAX_ROBOTS`] robots the final
+    /// state is written to [`FINAL_STATE_FILE`] instead of `summary.json`,
+    /// and the initial state is left out (see [`SUMMARY_MAX_ROBOTS`]);
+    /// `summary` itself keeps every array (only `final_state.robots_file`
+    /// is set, naming the file).
     pub fn finish(self, summary: &mut Summary) -> Result<(), OutputError> {
         let t = finish_csv(&self.dir.join(RUN_DATA_FILES[0]), self.trajectory)?;
         let m = finish_csv(&self.dir.join(RUN_DATA_FILES[1]), self.metrics)?;
@@ -153,8 +163,32 @@ impl RunFilesWriter {
             (RUN_DATA_FILES[0].to_string(), t),
             (RUN_DATA_FILES[1].to_string(), m),
         ]);
-        write_json(&self.dir.join("summary.json"), summary)
+        let path = self.dir.join("summary.json");
+        if summary.n <= SUMMARY_MAX_ROBOTS {
+            return write_json(&path, summary);
+        }
+        let f = write_final_state(&self.dir.join(FINAL_STATE_FILE), summary)?;
+        summary.files.insert(FINAL_STATE_FILE.to_string(), f);
+        summary.final_state.robots_file = Some(FINAL_STATE_FILE.to_string());
+        // Written without the arrays, which are then put back.
+        let initial = summary.initial.take_robots();
+        let last = summary.final_state.take_robots();
+        let written = write_json(&path, summary);
+        summary.initial.restore_robots(initial);
+        summary.final_state.restore_robots(last);
+        written
     }
+}
+
+/// Writes every robot's final state (`summary.final_state`) to `path`, a
+/// [`FinalStateRow`](super::records::FinalStateRow) per robot in index order.
+fn write_final_state(path: &Path, summary: &Summary) -> Result<FileDigest, OutputError> {
+    let mut w = csv_out(path)?;
+    for i in 0..summary.final_state.p.len() {
+        w.serialize(summary.final_state.row(i))
+            .map_err(|e| OutputError::new(path, e))?;
+    }
+    finish_csv(path, w)
 }
 
 impl RecordSink for RunFilesWriter {

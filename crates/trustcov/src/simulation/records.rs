@@ -16,25 +16,79 @@ pub const TRUSTCOV_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The data files of a run folder whose digests `summary.json` records.
 pub const RUN_DATA_FILES: [&str; 2] = ["trajectory.csv", "metrics.csv"];
 
+/// Up to this many robots `summary.json` holds every robot's initial and
+/// final state (the `initial` and `final` arrays). Beyond, it holds their
+/// times only, the final state of every robot goes to [`FINAL_STATE_FILE`]
+/// (`final.robots_file` names it) and the initial state is not written (the
+/// scenario in `scenario_toml` reproduces it; `trajectory.csv` holds the
+/// recorded robots at t = 0): `summary.json` stays a few kilobytes at any n.
+pub const SUMMARY_MAX_ROBOTS: usize = 10_000;
+
+/// The file holding every robot's final state in runs of more than
+/// [`SUMMARY_MAX_ROBOTS`] robots: a [`FinalStateRow`] per robot, in index
+/// order.
+pub const FINAL_STATE_FILE: &str = "final_state.csv";
+
 /// The state of the swarm at one instant, as written in `summary.json`.
+///
+/// The per-robot arrays are all empty in a `summary.json` of more than
+/// [`SUMMARY_MAX_ROBOTS`] robots (and then left out of the file).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
     /// Time, seconds.
     pub t: f64,
     /// Positions `[[x, y], ...]`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub p: Vec<[f64; 2]>,
     /// Trust weights.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub w: Vec<f64>,
     /// Sensor health values.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub h: Vec<f64>,
     /// `w - h` per robot.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub w_minus_h: Vec<f64>,
     /// Mass `M_Wi` of each power cell.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub mass: Vec<f64>,
     /// Area of each power cell.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub area: Vec<f64>,
     /// Centroid `C_Wi` of each power cell, `null` when the cell is empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub centroid: Vec<Option<[f64; 2]>>,
+    /// The file of the run folder holding the per-robot arrays when
+    /// `summary.json` does not ([`FINAL_STATE_FILE`] for the final state of
+    /// runs of more than [`SUMMARY_MAX_ROBOTS`] robots); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robots_file: Option<String>,
+}
+
+/// One row of [`FINAL_STATE_FILE`]: one robot's final state, the per-robot
+/// values of the `final` object of a small run's `summary.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FinalStateRow {
+    /// Robot index (0-based); the rows are in index order.
+    pub robot: usize,
+    /// Position x.
+    pub x: f64,
+    /// Position y.
+    pub y: f64,
+    /// Trust weight.
+    pub w: f64,
+    /// Sensor health.
+    pub h: f64,
+    /// `w - h`.
+    pub w_minus_h: f64,
+    /// Mass `M_Wi` of the robot's power cell.
+    pub mass: f64,
+    /// Area of the robot's power cell.
+    pub area: f64,
+    /// Centroid x (empty field when the cell is empty).
+    pub cx: Option<f64>,
+    /// Centroid y (empty field when the cell is empty).
+    pub cy: Option<f64>,
 }
 
 impl Snapshot {
@@ -59,7 +113,81 @@ impl Snapshot {
                 .iter()
                 .map(|u| u.centroid.map(|c| c.to_array()))
                 .collect(),
+            robots_file: None,
         }
+    }
+
+    /// Whether the snapshot holds no per-robot array (as read from a large
+    /// run's `summary.json`).
+    pub fn has_no_robots(&self) -> bool {
+        self.p.is_empty()
+            && self.w.is_empty()
+            && self.h.is_empty()
+            && self.w_minus_h.is_empty()
+            && self.mass.is_empty()
+            && self.area.is_empty()
+            && self.centroid.is_empty()
+    }
+
+    /// Moves the per-robot arrays out into a snapshot of their own (same
+    /// time), leaving `self` with its time and `robots_file` only; see
+    /// [`Snapshot::restore_robots`].
+    pub fn take_robots(&mut self) -> Snapshot {
+        Snapshot {
+            t: self.t,
+            p: std::mem::take(&mut self.p),
+            w: std::mem::take(&mut self.w),
+            h: std::mem::take(&mut self.h),
+            w_minus_h: std::mem::take(&mut self.w_minus_h),
+            mass: std::mem::take(&mut self.mass),
+            area: std::mem::take(&mut self.area),
+            centroid: std::mem::take(&mut self.centroid),
+            robots_file: None,
+        }
+    }
+
+    /// Puts back the arrays [`Snapshot::take_robots`] moved out.
+    pub fn restore_robots(&mut self, robots: Snapshot) {
+        self.p = robots.p;
+        self.w = robots.w;
+        self.h = robots.h;
+        self.w_minus_h = robots.w_minus_h;
+        self.mass = robots.mass;
+        self.area = robots.area;
+        self.centroid = robots.centroid;
+    }
+
+    /// Robot `i`'s row of [`FINAL_STATE_FILE`] (the arrays must hold it).
+    pub fn row(&self, i: usize) -> FinalStateRow {
+        let [x, y] = self.p[i];
+        let c = self.centroid[i];
+        FinalStateRow {
+            robot: i,
+            x,
+            y,
+            w: self.w[i],
+            h: self.h[i],
+            w_minus_h: self.w_minus_h[i],
+            mass: self.mass[i],
+            area: self.area[i],
+            cx: c.map(|c| c[0]),
+            cy: c.map(|c| c[1]),
+        }
+    }
+
+    /// Appends a row of [`FINAL_STATE_FILE`] to the arrays (rows in index
+    /// order rebuild the snapshot a large run's `summary.json` leaves out).
+    pub fn push_row(&mut self, r: &FinalStateRow) {
+        self.p.push([r.x, r.y]);
+        self.w.push(r.w);
+        self.h.push(r.h);
+        self.w_minus_h.push(r.w_minus_h);
+        self.mass.push(r.mass);
+        self.area.push(r.area);
+        self.centroid.push(match (r.cx, r.cy) {
+            (Some(x), Some(y)) => Some([x, y]),
+            _ => None,
+        });
     }
 }
 
@@ -123,8 +251,9 @@ pub struct Summary {
     /// where the shell needs it); empty when not run from the command line.
     #[serde(default)]
     pub command: String,
-    /// Byte length and hash of each data file ([`RUN_DATA_FILES`]) as the
-    /// run wrote it, so that files of different runs are not mixed up.
+    /// Byte length and hash of each data file ([`RUN_DATA_FILES`], and
+    /// [`FINAL_STATE_FILE`] in runs of more than [`SUMMARY_MAX_ROBOTS`]
+    /// robots) as the run wrote it, so that files of different runs are not mixed up.
     /// Empty in folders written before it was recorded (nothing is checked).
     #[serde(default)]
     pub files: BTreeMap<String, FileDigest>,
