@@ -46,7 +46,8 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
                 format!("{kind} (law '{}'), final", law_of(k)),
                 &sc.data.summary.final_state,
                 false,
-                (sc.data.summary.n <= MAX_DETAILED_ROBOTS && sc.data.robots.len() == sc.data.summary.n)
+                (sc.data.summary.n <= MAX_DETAILED_ROBOTS
+                    && sc.data.robots.len() == sc.data.summary.n)
                     .then(|| sc.trails(last, 600)),
             )
         })

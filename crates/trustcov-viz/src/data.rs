@@ -227,7 +227,10 @@ pub fn read_summary(dir: &Path) -> Result<(Summary, ConvexPolygon), VizError> {
                     format!("final.robots_file names {FINAL_STATE_FILE}, but `files` does not record its length and hash"),
                 ));
             }
-            for (name, s) in [("initial", &summary.initial), ("final", &summary.final_state)] {
+            for (name, s) in [
+                ("initial", &summary.initial),
+                ("final", &summary.final_state),
+            ] {
                 if !s.has_no_robots() {
                     return Err(input(
                         &path,
@@ -468,7 +471,15 @@ pub fn read_final_state(path: &Path, n: usize, snapshot: &mut Snapshot) -> Resul
                 ),
             ));
         }
-        let values = [row.x, row.y, row.w, row.h, row.w_minus_h, row.mass, row.area];
+        let values = [
+            row.x,
+            row.y,
+            row.w,
+            row.h,
+            row.w_minus_h,
+            row.mass,
+            row.area,
+        ];
         if values.iter().any(|v| !v.is_finite())
             || [row.cx, row.cy].iter().flatten().any(|v| !v.is_finite())
         {
@@ -525,11 +536,7 @@ pub fn read_run(dir: &Path) -> Result<RunData, VizError> {
         let path = dir.join(file);
         read_final_state(&path, summary.n, &mut summary.final_state)?;
     }
-    let robots = recorded_robots(
-        &dir.join("summary.json"),
-        &summary.scenario_toml,
-        summary.n,
-    )?;
+    let robots = recorded_robots(&dir.join("summary.json"), &summary.scenario_toml, summary.n)?;
     let frames = read_trajectory(&dir.join("trajectory.csv"), summary.n, &robots)?;
     let metrics = read_metrics(&dir.join("metrics.csv"))?;
     Ok(RunData {

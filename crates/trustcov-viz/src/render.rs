@@ -143,7 +143,11 @@ pub fn save_figure<F: Figure>(
 
 /// Renders `fig` to `dir/stem.png` only (figures whose SVG would be too
 /// large, see [`crate::MAX_VECTOR_CELLS`]); returns the path and the bytes.
-pub fn save_png<F: Figure>(fig: &F, dir: &Path, stem: &str) -> Result<(PathBuf, Vec<u8>), VizError> {
+pub fn save_png<F: Figure>(
+    fig: &F,
+    dir: &Path,
+    stem: &str,
+) -> Result<(PathBuf, Vec<u8>), VizError> {
     let render_err = |m: String| VizError::Render(format!("{stem}: {m}"));
     let rgb = render_rgb(fig, PNG_SUPERSAMPLE).map_err(render_err)?;
     let png = encode_png(&rgb, fig.size()).map_err(render_err)?;

@@ -3,7 +3,7 @@
 
 use crate::animation::animate;
 use crate::colormap::ColorScale;
-use crate::curves::{CurveSpec, MAX_DISTINCT_CURVES};
+use crate::curves::{quantile, CurveSpec, MAX_DISTINCT_CURVES};
 use crate::figures::{self, ConfigurationFigure, LineFigure, LinePanel, Series};
 use crate::format::fmt_short;
 use crate::render::{save_figure, save_png, write_atomic};
@@ -178,7 +178,7 @@ fn raster_configuration(
     let shown = zoom.p.len();
     panels.push(whole);
     panels.push(zoom);
-    let scale = ColorScale::spanning(s.initial.w.iter().chain(&s.final_state.w).copied());
+    let scale = central_scale(s.initial.w.iter().chain(&s.final_state.w).copied());
     let fig = ConfigurationFigure {
         env: &scene.data.environment,
         density: scene.density.as_ref(),
@@ -191,7 +191,7 @@ fn raster_configuration(
     let (file, png) = save_png(&fig, dir, "configuration")?;
     written.push(file);
     let mut cap = format!(
-        "Final configuration of the {n} robots, law '{}'{}: each pixel takes the colour of the trust weight w_i of the power cell W_i (eq. 1) holding its centre (a cell smaller than a pixel may not show; the cells are recomputed from the final positions and weights in {}). Right: the {shown} cells of the robots nearest the centre of Q, drawn whole (x in [{}, {}], y in [{}, {}]), with the robots (black) and the cell centroids C_Wi (red crosses). With more than {MAX_VECTOR_CELLS} robots this figure is a PNG only (no SVG, no animation).",
+        "Final configuration of the {n} robots, law '{}'{}: each pixel takes the colour of the trust weight w_i of the power cell W_i (eq. 1) holding its centre (a cell smaller than a pixel may not show; the cells are recomputed from the final positions and weights in {}). Right: the {shown} cells of the robots nearest the centre of Q, drawn whole (x in [{}, {}], y in [{}, {}]), with the robots (black) and the cell centroids C_Wi (red crosses). The colour bar spans the 1-99 % range of the weights (robots beyond it take its end colours), so that a few outliers do not wash the map out. With more than {MAX_VECTOR_CELLS} robots this figure is a PNG only (no SVG, no animation).",
         s.law,
         if with_initial { ", initial on the left" } else { "" },
         if s.final_state.robots_file.is_some() { "final_state.csv" } else { "summary.json" },
@@ -213,6 +213,23 @@ fn raster_configuration(
         bytes: png,
         files: vec!["configuration.png".into()],
     })
+}
+
+/// The colour scale of a large swarm's weights: their 1 % and 99 %
+/// quantiles (the robots beyond take the end colours), or the widened span
+/// of [`ColorScale::spanning`] when those are (nearly) equal.
+fn central_scale(values: impl Iterator<Item = f64>) -> ColorScale {
+    let mut v: Vec<f64> = values.filter(|v| v.is_finite()).collect();
+    if v.is_empty() {
+        return ColorScale::spanning(v);
+    }
+    v.sort_unstable_by(f64::total_cmp);
+    let (lo, hi) = (quantile(&v, 0.01), quantile(&v, 0.99));
+    if hi - lo > 1e-9 * lo.abs().max(hi.abs()).max(1e-300) {
+        ColorScale { lo, hi }
+    } else {
+        ColorScale::spanning(v)
+    }
 }
 
 /// `cost.{svg,png}`: W, S and H over time.

@@ -252,22 +252,26 @@ impl ConfigurationFigure<'_> {
             .map_err(de)?;
 
         if panel.raster {
-            self.paint_raster(&chart.plotting_area().strip_coord_spec(), panel, (x0, x1, y0, y1))?;
+            self.paint_raster(
+                &chart.plotting_area().strip_coord_spec(),
+                panel,
+                (x0, x1, y0, y1),
+            )?;
         } else {
-        // Power cells coloured by w (one <polygon> per non-empty cell).
-        chart
-            .draw_series(
-                panel
-                    .cells
-                    .iter()
-                    .zip(&panel.w)
-                    .filter(|(c, _)| c.len() >= 3)
-                    .map(|(c, &w)| {
-                        let pts: Vec<(f64, f64)> = c.iter().map(|v| (v.x, v.y)).collect();
-                        Polygon::new(pts, self.scale.fill(w).filled())
-                    }),
-            )
-            .map_err(de)?;
+            // Power cells coloured by w (one <polygon> per non-empty cell).
+            chart
+                .draw_series(
+                    panel
+                        .cells
+                        .iter()
+                        .zip(&panel.w)
+                        .filter(|(c, _)| c.len() >= 3)
+                        .map(|(c, &w)| {
+                            let pts: Vec<(f64, f64)> = c.iter().map(|v| (v.x, v.y)).collect();
+                            Polygon::new(pts, self.scale.fill(w).filled())
+                        }),
+                )
+                .map_err(de)?;
         }
         // The density as contour lines over the opaque cells: a white casing
         // under a grey line, darker for higher levels, visible on every
