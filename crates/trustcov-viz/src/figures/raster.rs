@@ -105,8 +105,9 @@ mod tests {
             x1: 3.0,
             y0: 0.0,
             y1: 2.0,
+            // No pixel centre on a cell edge (where either cell is right).
             width: 61,
-            height: 37,
+            height: 38,
         };
         let mut cells = Vec::new();
         for j in 0..2 {
