@@ -213,3 +213,42 @@ fn up_to_the_threshold_summary_holds_every_robot_and_no_state_file() {
     let files: Vec<&String> = s["files"].as_object().unwrap().keys().collect();
     assert_eq!(files, ["metrics.csv", "trajectory.csv"]);
 }
+
+#[test]
+fn a_sampled_small_run_draws_the_curves_of_its_sample() {
+    let tmp = tempfile::tempdir().unwrap();
+    let shown = trustcov()
+        .args(["scenario", "show", "paper-a"])
+        .output()
+        .unwrap();
+    let mut text = String::from_utf8(shown.stdout).unwrap();
+    assert!(!text.contains("[output]"));
+    text.push_str("\n[output]\ntrajectory = { sample = 3 }\n");
+    let file = tmp.path().join("s.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = tmp.path().join("out");
+    let r = trustcov()
+        .arg("run")
+        .arg(&file)
+        .args(["--t-end", "1", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(
+        r.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    // Robots floor(j 10 / 3) = 0, 3, 6: labelled 1, 4, 7 as in the paper.
+    let svg = std::fs::read_to_string(out.join("weights.svg")).unwrap();
+    for k in [1, 4, 7] {
+        assert!(svg.contains(&format!("robot {k}")), "robot {k}");
+    }
+    for k in [2, 3, 5, 6, 8, 9, 10] {
+        assert!(!svg.contains(&format!("robot {k}<")), "robot {k}");
+        assert!(!svg.contains(&format!("robot {k} ")), "robot {k}");
+    }
+    assert!(out.join("configuration.svg").is_file());
+    assert!(!out.join("animation.gif").exists());
+}

@@ -14,6 +14,11 @@
 //! | `animation.gif` | cells and robots over the run, at most [`PlotOptions::max_frames`] frames, each with its own palette |
 //! | `report.html` | scenario, summary tables and every figure, self-contained |
 //!
+//! Past [`MAX_VECTOR_CELLS`] robots the configuration is a PNG only, its
+//! cells painted as pixels beside a zoom on a few hundred of them, and there
+//! is no animation; per-robot curves are of the robots `trajectory.csv`
+//! records (every robot, or a sample: then the bands say so).
+//!
 //! and a comparison folder gets `compare_configuration.{svg,png}` (fixed vs
 //! adaptive final configurations, Figs. 4, 6), `compare_cost.{svg,png}` and
 //! `report.html`, besides each run folder's own figures.
