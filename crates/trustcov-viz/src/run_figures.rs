@@ -168,17 +168,25 @@ fn raster_configuration(
     let s = &scene.data.summary;
     let n = s.n;
     let mut panels = Vec::new();
-    let with_initial = !s.initial.has_no_robots();
-    if with_initial {
-        let title = format!("initial, t = {} s", figures::tick(&s.initial.t));
-        panels.push(scene.raster_panels(&title, &s.initial).0);
+    // The initial state: in the summary (written by older versions), or
+    // rebuilt from the scenario.
+    let initial = if s.initial.has_no_robots() {
+        scene.initial_from_scenario()
+    } else {
+        Some(s.initial.clone())
+    };
+    let with_initial = initial.is_some();
+    if let Some(i0) = &initial {
+        let title = format!("initial, t = {} s", figures::tick(&i0.t));
+        panels.push(scene.raster_panels(&title, i0).0);
     }
     let title = format!("final, t = {} s", figures::tick(&s.final_state.t));
     let (whole, zoom, (lo, hi)) = scene.raster_panels(&title, &s.final_state);
     let shown = zoom.p.len();
     panels.push(whole);
     panels.push(zoom);
-    let scale = central_scale(s.initial.w.iter().chain(&s.final_state.w).copied());
+    let w0: &[f64] = initial.as_ref().map_or(&[], |i| &i.w);
+    let scale = central_scale(w0.iter().chain(&s.final_state.w).copied());
     let fig = ConfigurationFigure {
         env: &scene.data.environment,
         density: scene.density.as_ref(),
@@ -193,7 +201,11 @@ fn raster_configuration(
     let mut cap = format!(
         "Final configuration of the {n} robots, law '{}'{}: each pixel takes the colour of the trust weight w_i of the power cell W_i (eq. 1) holding its centre (a cell smaller than a pixel may not show; the cells are recomputed from the final positions and weights in {}). Right: the {shown} cells of the robots nearest the centre of Q, drawn whole (x in [{}, {}], y in [{}, {}]), with the robots (black) and the cell centroids C_Wi (red crosses). The colour bar spans the 1-99 % range of the weights (robots beyond it take its end colours), so that a few outliers do not wash the map out. With more than {MAX_VECTOR_CELLS} robots this figure is a PNG only (no SVG, no animation).",
         s.law,
-        if with_initial { ", initial on the left" } else { "" },
+        if with_initial {
+            ", initial on the left (rebuilt from the scenario in summary.json when the summary does not hold it)"
+        } else {
+            ""
+        },
         if s.final_state.robots_file.is_some() { "final_state.csv" } else { "summary.json" },
         figures::tick(&lo.x),
         figures::tick(&hi.x),

@@ -7,6 +7,7 @@ use crate::scene::{density_field, power_cells, voronoi_cells};
 use crate::{read_run, RunData, VizError};
 use std::path::Path;
 use trustcov::simulation::records::Snapshot;
+use trustcov::simulation::Scenario;
 use trustcov::Vec2;
 
 /// At most `max` items of `v`, evenly spread, first and last kept.
@@ -123,6 +124,46 @@ impl RunScene {
             view: None,
         };
         (whole, zoom, (zlo, zhi))
+    }
+
+    /// The initial positions and weights of a large run whose summary does
+    /// not hold them, rebuilt from the scenario it records (seeded, so the
+    /// same state), when that scenario prepares here and agrees with the
+    /// recorded robots at t = 0 (`trajectory.csv`); `None` otherwise.
+    pub(crate) fn initial_from_scenario(&self) -> Option<Snapshot> {
+        let s = &self.data.summary;
+        let scenario = Scenario::from_toml_str(
+            &s.scenario_toml,
+            "summary.json scenario_toml",
+            Some(&self.data.dir),
+        )
+        .ok()?;
+        let init = scenario.prepare().ok()?.initial;
+        if init.len() != s.n {
+            return None;
+        }
+        if let Some(f0) = self.data.frames.first() {
+            let agree = self
+                .data
+                .robots
+                .iter()
+                .enumerate()
+                .all(|(k, &i)| init.positions[i] == f0.p[k] && init.weights[i] == f0.w[k]);
+            if f0.t != s.initial.t || !agree {
+                return None;
+            }
+        }
+        Some(Snapshot {
+            t: s.initial.t,
+            p: init.positions.iter().map(|p| p.to_array()).collect(),
+            w: init.weights,
+            h: Vec::new(),
+            w_minus_h: Vec::new(),
+            mass: Vec::new(),
+            area: Vec::new(),
+            centroid: vec![None; s.n],
+            robots_file: None,
+        })
     }
 
     /// The path of each recorded robot ([`RunData::robots`](crate::RunData))
