@@ -157,6 +157,9 @@ fn a_large_run_keeps_summary_small_and_every_final_state_in_its_own_file() {
             "{f}: {w}x{h}"
         );
     }
+    // Three panels: the initial cells (rebuilt from the scenario, which
+    // agrees with trajectory.csv at t = 0), the final ones and the zoom.
+    assert_eq!(png_size(&out.join("configuration.png")), (2300, 860));
     assert!(!out.join("configuration.svg").exists());
     assert!(!out.join("animation.gif").exists());
     let report = std::fs::read_to_string(out.join("report.html")).unwrap();
