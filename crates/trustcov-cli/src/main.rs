@@ -21,6 +21,22 @@ use error::CliError;
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
+/// mimalloc's `mi_option_purge_delay` (the same index in its v2 and v3
+/// headers: `mimalloc.h`, enum `mi_option_e`).
+const MI_OPTION_PURGE_DELAY: libmimalloc_sys::mi_option_t = 15;
+
+/// Keeps freed memory mapped for the rest of the process instead of
+/// returning it to the OS a while after it is freed (mimalloc's default):
+/// a step of a large run frees the previous step's cells and allocates as
+/// many again, and on a VM the kernel's zeroing of the pages mapped anew
+/// was 6-20% of a step (docs/performance.md). The peak memory is the same;
+/// only what a finished step freed stays mapped until the next one reuses it.
+fn keep_freed_memory() {
+    // SAFETY: a plain setter of a global option, called at the start of
+    // `main`, before any thread is started.
+    unsafe { libmimalloc_sys::mi_option_set(MI_OPTION_PURGE_DELAY, -1) }
+}
+
 /// Multi-robot sensor coverage with adaptive inter-robot trust.
 #[derive(Parser, Debug)]
 #[command(name = "trustcov", version, about, long_about = None)]
@@ -66,6 +82,7 @@ fn install_signal_cleanup() {
 }
 
 fn main() {
+    keep_freed_memory();
     let cli = Cli::parse();
     install_signal_cleanup();
     let result: Result<(), CliError> = match cli.command {
@@ -81,5 +98,24 @@ fn main() {
     if let Err(err) = result {
         eprintln!("error: {err}");
         std::process::exit(err.exit_code());
+    }
+}
+
+#[cfg(test)]
+mod allocator_tests {
+    use super::*;
+
+    #[test]
+    fn option_15_is_the_purge_delay() {
+        // Unset, the purge delay has the default of mimalloc v3 (the
+        // version libmimalloc-sys builds: 1000 ms, `src/options.c`) and its
+        // neighbors in the enum have theirs (eager commit delay 1, NUMA
+        // nodes 0), so index 15 is the purge delay.
+        let get = |option| unsafe { libmimalloc_sys::mi_option_get(option) };
+        assert_eq!(get(MI_OPTION_PURGE_DELAY), 1000);
+        assert_eq!(get(MI_OPTION_PURGE_DELAY - 1), 1);
+        assert_eq!(get(MI_OPTION_PURGE_DELAY + 1), 0);
+        keep_freed_memory();
+        assert_eq!(get(MI_OPTION_PURGE_DELAY), -1);
     }
 }
