@@ -16,7 +16,11 @@ mod sites;
 
 use std::path::{Path, PathBuf};
 
-// The allocator the `trustcov` binary and the criterion benches use.
+// The allocator the `trustcov` binary and the criterion benches use,
+// configured as the binary configures it (freed memory stays mapped:
+// `mi_option_purge_delay`, index 15, set to -1; see crates/trustcov-cli's
+// main.rs), so that the best of K runs reuses the pages of the runs
+// before it, as the peers' allocators let them do.
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
@@ -29,6 +33,8 @@ fn arg<T: std::str::FromStr>(args: &[String], i: usize, what: &str) -> Result<T,
 }
 
 fn main_result() -> Result<(), String> {
+    // SAFETY: a plain setter of a global option, before any thread starts.
+    unsafe { libmimalloc_sys::mi_option_set(15, -1) };
     let args: Vec<String> = std::env::args().collect();
     match args.get(1).map(String::as_str) {
         Some("sites") => {
