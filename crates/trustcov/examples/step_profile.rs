@@ -18,7 +18,7 @@ use trustcov::model::cost_h;
 
 // The allocator of the `trustcov` binary, so that the figures are the CLI's.
 mod common;
-use common::cpu_seconds;
+use common::{cpu_seconds, keep_freed_memory};
 
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
@@ -32,6 +32,7 @@ fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, f64) {
 }
 
 fn main() {
+    keep_freed_memory();
     let mut args = std::env::args().skip(1);
     let path = args
         .next()

@@ -46,3 +46,11 @@ pub fn cpu_seconds() -> f64 {
     };
     (ticks(11) + ticks(12)) / 100.0
 }
+
+/// Configures mimalloc as the `trustcov` binary does (freed memory stays
+/// mapped: `mi_option_purge_delay`, index 15, set to -1), so that a step
+/// measured here costs what it costs in `trustcov run`.
+pub fn keep_freed_memory() {
+    // SAFETY: a plain setter of a global option, before any thread starts.
+    unsafe { libmimalloc_sys::mi_option_set(15, -1) }
+}
