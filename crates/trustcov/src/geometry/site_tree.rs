@@ -220,6 +220,25 @@ impl Node {
         box_distance_squared(self.lo, self.hi, q)
     }
 
+    /// The box part of [`lifted_bound`](Self::lifted_bound) alone (the same
+    /// numbers): the plane's bound with `t . (p_j - o)` taken from the box.
+    /// Cheaper than the sector's, and never above the bound
+    /// `lifted_bound` returns after round-off, so a node it rules out is
+    /// ruled out by that one too.
+    #[inline]
+    fn boxed_bound(&self, q: Vec2) -> (f64, f64) {
+        let lift = &self.lift;
+        let u = q - lift.origin;
+        let half = (self.hi - self.lo) * 0.5;
+        let tilt = lift.slope - u * 2.0;
+        let spread = tilt.x.abs() * half.x + tilt.y.abs() * half.y;
+        let base = u.norm_squared() + lift.offset;
+        (
+            base - spread,
+            u.norm_squared() + lift.offset.abs() + spread + lift.scale,
+        )
+    }
+
     /// A lower bound on `|q - p_j|^2 - w_j` over the node's sites from its
     /// [`Lift`], and the size of its round-off: the least of
     /// `t . (p_j - o)` from the box or from the sector, whichever bound is
@@ -228,14 +247,9 @@ impl Node {
     fn lifted_bound(&self, q: Vec2) -> (f64, f64) {
         let lift = &self.lift;
         let u = q - lift.origin;
-        let half = (self.hi - self.lo) * 0.5;
         let tilt = lift.slope - u * 2.0;
-        let spread = tilt.x.abs() * half.x + tilt.y.abs() * half.y;
         let base = u.norm_squared() + lift.offset;
-        let boxed = (
-            base - spread,
-            u.norm_squared() + lift.offset.abs() + spread + lift.scale,
-        );
+        let boxed = self.boxed_bound(q);
         let centre = lift.slope * 0.5;
         let arc = tilt.dot(centre) + lift.sector.least_along(tilt);
         let sector = (
@@ -594,9 +608,21 @@ fn may_cut(scratch: &mut SearchScratch<'_>, tree: &SiteTree, site: Site, node: &
         if node.distance_squared(q) >= own + 1e-9 * own.abs() + tol * tol {
             return false;
         }
-        let (bound, scale) = node.lifted_bound(q);
         let own_power = v.norm_squared() - site.weight;
-        bound - round_off * (scale + own_power.abs()) < own_power - 2.0 * gap * tol_v
+        let threshold = own_power - 2.0 * gap * tol_v;
+        if round_off > 0.0 {
+            // The box bound first: when it rules the node out, so does the
+            // better of the two that `lifted_bound` picks by their value
+            // after round-off (the test below is that value, less
+            // `round_off |own_power|`), and the sector's costs four square
+            // roots.
+            let (bound, scale) = node.boxed_bound(q);
+            if bound - round_off * (scale + own_power.abs()) >= threshold {
+                return false;
+            }
+        }
+        let (bound, scale) = node.lifted_bound(q);
+        bound - round_off * (scale + own_power.abs()) < threshold
     };
     if !clipper.vertices().any(|v| cuts_at(v, tol, ROUND_OFF)) {
         return false;
