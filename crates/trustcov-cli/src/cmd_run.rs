@@ -31,7 +31,8 @@ pub struct RunArgs {
     /// holds an earlier output of the same scenario (see `--force`).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Trust law: point (eq. 14), boundary (eq. 9), fixed or oracle.
+    /// Trust law: point (eq. 14), boundary (eq. 9), fixed, oracle, resilient
+    /// or heavy-ball (eq. 14 with momentum, `control.momentum`).
     #[arg(long)]
     pub law: Option<TrustLaw>,
     /// Options shared with `compare`.

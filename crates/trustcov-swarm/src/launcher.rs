@@ -670,6 +670,7 @@ pub fn assemble(
                 positions: current.iter().map(|c| c.0).collect(),
                 weights: current.iter().map(|c| c.1).collect(),
                 health: init.health.clone(),
+                flow: None,
             },
             alive: (0..n)
                 .map(|i| {

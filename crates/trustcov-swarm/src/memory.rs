@@ -68,6 +68,7 @@ impl MemorySwarm {
             positions: self.robots.iter().map(|r| r.position).collect(),
             weights: self.robots.iter().map(|r| r.weight).collect(),
             health: self.scenario.setup.initial.health.clone(),
+            flow: None,
         }
     }
 

@@ -106,6 +106,7 @@ pub fn evaluate_alive(setup: &Setup, c: &Collected) -> Evaluation {
         positions: ids.iter().map(|&i| c.state.positions[i]).collect(),
         weights: ids.iter().map(|&i| c.state.weights[i]).collect(),
         health: ids.iter().map(|&i| c.state.health[i]).collect(),
+        flow: None,
     };
     let e = sim.evaluate(&sub);
     let n = c.state.len();

@@ -189,6 +189,7 @@ impl StripCase {
             positions: self.x.iter().map(|&x| Vec2::new(x, self.c)).collect(),
             weights: self.w.to_vec(),
             health: self.h.to_vec(),
+            flow: None,
         }
     }
 
@@ -387,6 +388,7 @@ impl Collapse {
                 .collect(),
             weights: (0..4).map(|i| self.weight(i)).collect(),
             health: (0..4).map(|i| self.health(i)).collect(),
+            flow: None,
         }
     }
 

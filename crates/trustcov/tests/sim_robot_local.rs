@@ -50,6 +50,7 @@ fn state_strategy() -> impl Strategy<Value = SwarmState> {
                 positions: p.into_iter().map(|(x, y)| Vec2::new(x, y)).collect(),
                 weights: w,
                 health: h,
+                flow: None,
             })
     })
 }
@@ -66,6 +67,7 @@ fn simulator(law: TrustLaw, alpha: f64, k_w: f64) -> Simulator {
             law,
             mass_floor: true,
             resilient_f: 1,
+            momentum: 0.9,
         },
         method: Method::Euler,
         dt: 0.01,

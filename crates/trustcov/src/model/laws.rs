@@ -1,5 +1,6 @@
 //! The control laws: the position law (eq. 8) and the trust-weight laws
-//! (eqs. 9 and 14, and the two reference laws `fixed` and `oracle`).
+//! (eqs. 9 and 14, their variants `resilient` and `heavy-ball`, and the two
+//! reference laws `fixed` and `oracle`).
 
 use crate::geometry::Vec2;
 use serde::{Deserialize, Serialize};
@@ -24,16 +25,25 @@ pub enum TrustLaw {
     /// up to `F` of its largest positive and `F` of its most negative neighbor
     /// differences before summing ([`crate::model::resilient`]).
     Resilient,
+    /// Eq. (14) with Polyak (heavy-ball) momentum carried in each robot's
+    /// mass-weighted flow `z_i = M_i dw_i`:
+    /// `z_i <- beta z_i + dt M_i w_dot_i`, `w_i += z_i / M_i`
+    /// (`beta` = [`ControlParams::momentum`]). Euler only; see
+    /// [`crate::simulation::engine::Simulator::advance`] and docs/equations.md.
+    #[serde(rename = "heavy-ball")]
+    HeavyBall,
 }
 
 impl TrustLaw {
-    /// Every law, in the order `point`, `boundary`, `fixed`, `oracle`.
-    pub const ALL: [TrustLaw; 5] = [
+    /// Every law, in the order `point`, `boundary`, `fixed`, `oracle`,
+    /// `resilient`, `heavy-ball`.
+    pub const ALL: [TrustLaw; 6] = [
         TrustLaw::Point,
         TrustLaw::Boundary,
         TrustLaw::Fixed,
         TrustLaw::Oracle,
         TrustLaw::Resilient,
+        TrustLaw::HeavyBall,
     ];
 
     /// The law's name as written in files.
@@ -44,15 +54,16 @@ impl TrustLaw {
             TrustLaw::Fixed => "fixed",
             TrustLaw::Oracle => "oracle",
             TrustLaw::Resilient => "resilient",
+            TrustLaw::HeavyBall => "heavy-ball",
         }
     }
 
     /// True for the laws that change the weights (`point`, `boundary`,
-    /// `resilient`).
+    /// `resilient`, `heavy-ball`).
     pub fn is_adaptive(self) -> bool {
         matches!(
             self,
-            TrustLaw::Point | TrustLaw::Boundary | TrustLaw::Resilient
+            TrustLaw::Point | TrustLaw::Boundary | TrustLaw::Resilient | TrustLaw::HeavyBall
         )
     }
 }
@@ -63,9 +74,9 @@ impl std::fmt::Display for TrustLaw {
     }
 }
 
-/// A law name that is not one of `point`, `boundary`, `fixed`, `oracle`.
+/// A law name that is not one of [`TrustLaw::ALL`].
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("unknown trust law `{0}`: expected point, boundary, fixed, oracle or resilient")]
+#[error("unknown trust law `{0}`: expected point, boundary, fixed, oracle, resilient or heavy-ball")]
 pub struct UnknownLaw(pub String);
 
 impl std::str::FromStr for TrustLaw {
@@ -97,7 +108,16 @@ pub struct ControlParams {
     /// `resilient` only: how many of the largest and of the smallest neighbor
     /// differences each robot may drop (W-MSR's F; default 1).
     pub resilient_f: usize,
+    /// `heavy-ball` only: the momentum beta, `0 <= beta < 1` (default
+    /// [`DEFAULT_MOMENTUM`]); `beta = 0` is the point law. Ignored by the
+    /// other laws.
+    pub momentum: f64,
 }
+
+/// The default momentum of the `heavy-ball` law: Polyak's critical damping
+/// `(1 - sqrt(tau lambda_2))^2` of paper-a's slowest weight mode at its own
+/// gain, rounded down (docs/performance.md, "A faster law?").
+pub const DEFAULT_MOMENTUM: f64 = 0.9;
 
 impl Default for ControlParams {
     fn default() -> Self {
@@ -108,6 +128,7 @@ impl Default for ControlParams {
             law: TrustLaw::Point,
             mass_floor: true,
             resilient_f: 1,
+            momentum: DEFAULT_MOMENTUM,
         }
     }
 }

@@ -16,6 +16,6 @@ pub mod sensor;
 pub mod sensors;
 
 pub use cost::{cost_h, cost_w, sensing_cost};
-pub use laws::{position_rate, ControlParams, TrustLaw, UnknownLaw};
+pub use laws::{position_rate, ControlParams, TrustLaw, UnknownLaw, DEFAULT_MOMENTUM};
 pub use robot::{robot_update, Neighborhood, RobotUpdate};
 pub use sensor::{Quadratic, SensorContext, SensorModel};

@@ -121,7 +121,9 @@ pub fn robot_update(
 
     // Sum over neighbors of the reading differences, and the limiter's S_i.
     let (disagreement, stencil) = match params.law {
-        TrustLaw::Point => {
+        // The heavy-ball law's rate is eq. (14)'s; its momentum is applied by
+        // the integrator (`Simulator::advance`), which carries the flow.
+        TrustLaw::Point | TrustLaw::HeavyBall => {
             let mut sum = 0.0;
             for e in &cell.neighbors {
                 let q = e.midpoint();

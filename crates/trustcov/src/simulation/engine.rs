@@ -7,7 +7,7 @@ use crate::geometry::{
     power_diagram, power_diagram_warm, project_into, ConvexPolygon, PowerDiagram, Site, Vec2,
 };
 use crate::model::{
-    robot_update, ControlParams, Neighborhood, RobotUpdate, SensorContext, SensorModel,
+    robot_update, ControlParams, Neighborhood, RobotUpdate, SensorContext, SensorModel, TrustLaw,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -70,6 +70,11 @@ pub struct SwarmState {
     /// Sensor health h_i: read by the sensor model and by the reports, never by
     /// the controller.
     pub health: Vec<f64>,
+    /// `heavy-ball` only: each robot's flow `z_i = M_i dw_i` of the last step
+    /// (`M_i` the cell's effective mass), the momentum it carries into the
+    /// next. `None` before the first step (zero flow) and always for the
+    /// other laws.
+    pub flow: Option<Vec<f64>>,
 }
 
 impl SwarmState {
@@ -266,11 +271,16 @@ impl Simulator {
 
     /// Advances `state` by one step of length `dt`, with `base` the evaluation
     /// at `state` (the first stage of every method); `state.t` grows by `dt`
-    /// and `state.step` by one. Positions that an
+    /// and `state.step` by one. With the `heavy-ball` law the Euler step
+    /// carries the momentum ([`heavy_ball_step`]); the scenario refuses
+    /// that law with Heun and RK4 (which would apply plain eq. 14 here). Positions that an
     /// intermediate or final stage would put outside Q (possible only with the
     /// higher-order methods or round-off) are projected back onto Q.
     pub fn advance(&self, state: &mut SwarmState, base: &Evaluation, dt: f64) {
         match self.method {
+            Method::Euler if self.control.law == TrustLaw::HeavyBall => {
+                heavy_ball_step(state, base, self.control.momentum, dt, &self.environment);
+            }
             Method::Euler => {
                 apply(state, &rates(base), dt, &self.environment);
             }
@@ -334,6 +344,41 @@ fn combine(parts: &[(&Rates, f64)]) -> Rates {
             (v, w)
         })
         .collect()
+}
+
+/// One Euler step of the `heavy-ball` law: positions as in eq. (8), and each
+/// robot's weight moved by its flow `z_i = M_i dw_i`,
+///
+/// `dw_i = dt w_dot_i + beta z_i,prev / M_i`, i.e. `z_i = beta z_i,prev + dt M_i w_dot_i`,
+///
+/// with `M_i` the effective mass of eq. (14)'s `1 / M_i` factor at this
+/// step. Since `dt M_i w_dot_i = dt k_w / 2 sum_j (gamma_i - gamma_j)` is
+/// antisymmetric across each shared edge, `sum_i z_i = 0` on every step by
+/// induction (while no adversary adds to a rate), and so does
+/// `sum_i M_i dw_i`: W, concave in w, does not increase through the weights.
+/// A robot with an empty cell keeps its weight and drops its flow. With
+/// `beta = 0`, `dw_i = dt w_dot_i + 0`: the point law's step, bit for bit.
+pub fn heavy_ball_step(
+    state: &mut SwarmState,
+    base: &Evaluation,
+    beta: f64,
+    dt: f64,
+    env: &ConvexPolygon,
+) {
+    let n = state.len();
+    let previous = state.flow.take().unwrap_or_else(|| vec![0.0; n]);
+    let mut flow = vec![0.0; n];
+    for (i, u) in base.updates.iter().enumerate() {
+        let p = state.positions[i] + u.p_dot * dt;
+        state.positions[i] = project_into(env, p);
+        let m = u.effective_mass;
+        if m > 0.0 {
+            let dw = u.w_dot * dt + beta * previous[i] / m;
+            state.weights[i] += dw;
+            flow[i] = m * dw;
+        }
+    }
+    state.flow = Some(flow);
 }
 
 fn apply(state: &mut SwarmState, k: &Rates, dt: f64, env: &ConvexPolygon) {

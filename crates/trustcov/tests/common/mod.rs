@@ -36,6 +36,7 @@ pub fn swarm_at_start(positions: &[[f64; 2]], weights: &[f64], health: &[f64]) -
         positions: positions.iter().map(|&[x, y]| Vec2::new(x, y)).collect(),
         weights: weights.to_vec(),
         health: health.to_vec(),
+        flow: None,
     }
 }
 

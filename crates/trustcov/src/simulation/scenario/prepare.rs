@@ -94,6 +94,7 @@ pub(super) fn prepare(s: &Scenario) -> Result<Setup, ScenarioError> {
         positions: c.positions,
         weights,
         health: c.h,
+        flow: None,
     };
     let i = &s.integration;
     let simulator = Simulator {

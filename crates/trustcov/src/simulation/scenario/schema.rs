@@ -75,6 +75,14 @@ pub struct ControlSpec {
     /// `law = "resilient"`: W-MSR's F, how many of the largest and of the
     /// smallest neighbor differences each robot may drop (default 1).
     pub resilient_f: usize,
+    /// `law = "heavy-ball"`: the momentum beta, `0 <= beta < 1` (default
+    /// [`crate::model::DEFAULT_MOMENTUM`]); written out only when changed.
+    #[serde(skip_serializing_if = "is_default_momentum")]
+    pub momentum: f64,
+}
+
+fn is_default_momentum(beta: &f64) -> bool {
+    *beta == crate::model::DEFAULT_MOMENTUM
 }
 
 impl Default for ControlSpec {
@@ -88,6 +96,7 @@ impl Default for ControlSpec {
             max_speed: c.max_speed,
             mass_floor: c.mass_floor,
             resilient_f: c.resilient_f,
+            momentum: c.momentum,
         }
     }
 }
@@ -102,6 +111,7 @@ impl ControlSpec {
             law: self.law,
             mass_floor: self.mass_floor,
             resilient_f: self.resilient_f,
+            momentum: self.momentum,
         }
     }
 }

@@ -10,6 +10,8 @@ use super::schema::Scenario;
 use super::values::{self, Values};
 use crate::density::{Density, DensityError, DensitySpec};
 use crate::geometry::{ConvexPolygon, Vec2};
+use crate::model::TrustLaw;
+use crate::simulation::engine::Method;
 use std::sync::Arc;
 
 /// A scenario that passed every check, with everything built on the way.
@@ -236,7 +238,29 @@ fn control_and_integration(ctx: &Ctx, s: &Scenario) -> Result<(), ScenarioError>
     if let Some(v) = c.max_speed {
         ctx.number("control", "max_speed", v, Positive, f64::MAX)?;
     }
+    if !(c.momentum >= 0.0 && c.momentum < 1.0) {
+        return Err(ctx.invalid(
+            "control",
+            "momentum",
+            format!(
+                "is {}: the heavy-ball momentum must satisfy 0 <= momentum < 1 \
+                 (0 is the point law; at 1 the flow never decays)",
+                fmt_num(c.momentum)
+            ),
+        ));
+    }
     let i = &s.integration;
+    if c.law == TrustLaw::HeavyBall && i.method != Method::Euler {
+        return Err(ctx.invalid(
+            "integration",
+            "method",
+            format!(
+                "is `{}`: law = \"heavy-ball\" carries its momentum from one Euler step to \
+                 the next and runs only with method = \"euler\"",
+                i.method.name()
+            ),
+        ));
+    }
     for (key, x) in [
         ("dt", i.dt),
         ("t_end", i.t_end),

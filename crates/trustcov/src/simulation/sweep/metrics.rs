@@ -42,6 +42,7 @@ pub fn run_metrics(setup: &Setup) -> RunMetrics {
         positions: f.p.iter().map(|&p| Vec2::from(p)).collect(),
         weights: f.w.clone(),
         health: f.h.clone(),
+        flow: None,
     };
     let eval = sim.evaluate(&state);
     let honest = |i: &usize| !sim.adversaries.contains(*i);
