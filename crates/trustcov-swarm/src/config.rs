@@ -28,6 +28,7 @@
 
 use crate::{input, SwarmError};
 use serde::{Deserialize, Serialize};
+use trustcov::model::TrustLaw;
 use trustcov::simulation::{Method, Scenario, Setup};
 
 /// Sync (lock-step rounds) or async (each robot on its own clock).
@@ -261,6 +262,12 @@ impl SwarmScenario {
                 "integration.method = \"{}\": the swarm integrates with \"euler\" only (one evaluation per step)",
                 scenario.integration.method.name()
             )));
+        }
+        if scenario.control.law == TrustLaw::HeavyBall {
+            return Err(input(
+                "control.law = \"heavy-ball\": not supported by the swarm (each robot would have \
+                 to carry its momentum z_i from round to round); run it with `trustcov run`",
+            ));
         }
         let setup = scenario.prepare().map_err(|e| input(e.to_string()))?;
         Ok(SwarmScenario {

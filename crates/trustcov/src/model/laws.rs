@@ -114,9 +114,11 @@ pub struct ControlParams {
     pub momentum: f64,
 }
 
-/// The default momentum of the `heavy-ball` law: Polyak's critical damping
-/// `(1 - sqrt(tau lambda_2))^2` of paper-a's slowest weight mode at its own
-/// gain, rounded down (docs/performance.md, "A faster law?").
+/// The default momentum of the `heavy-ball` law. On paper-a (its own gain,
+/// `k_w dt = 0.01`) the spread of `w - h` falls below 1e-3 in 910 steps with
+/// it, against 9,610 for the point law; 0.95 takes 350 and 0.97 420 (past
+/// critical damping the slow modes ring). A lower beta only slows the law
+/// down; docs/performance.md, "A faster law?", tells how to tune it.
 pub const DEFAULT_MOMENTUM: f64 = 0.9;
 
 impl Default for ControlParams {

@@ -160,6 +160,7 @@ impl Plan {
                     s.control.law = v.parse().map_err(|e| err(k, format!("{e}")))?;
                 }
                 "t_end" => s.integration.t_end = number(k, v)?,
+                "momentum" => s.control.momentum = number(k, v)?,
                 "resilient_f" => {
                     s.control.resilient_f = v
                         .parse()

@@ -16,7 +16,8 @@
 //! Parameters: `scenario` (a built-in name or file: replaces `base`), `law`,
 //! `sensor` (`quadratic`, `noisy:SIGMA`, `power:EXPONENT`, `drift`), `sigma`
 //! (the same as `noisy:SIGMA`), `adversary` (`none`, `inflate`, `constant`,
-//! `weight-grab`: robot 3, see [`super::plan`]), `t_end`, `resilient_f`.
+//! `weight-grab`: robot 3, see [`super::plan`]), `t_end`, `resilient_f`,
+//! `momentum` (the `heavy-ball` law's beta).
 
 use super::SweepError;
 use crate::simulation::scenario::lines::find_line;
@@ -69,7 +70,7 @@ pub struct SweepSpec {
 }
 
 /// The parameter names a sweep may vary.
-pub const PARAMETERS: [&str; 7] = [
+pub const PARAMETERS: [&str; 8] = [
     "scenario",
     "law",
     "sensor",
@@ -77,6 +78,7 @@ pub const PARAMETERS: [&str; 7] = [
     "adversary",
     "t_end",
     "resilient_f",
+    "momentum",
 ];
 
 /// A parsed sweep file and where it was read from.
