@@ -20,7 +20,8 @@
 //! robot = 1                         # (the paper's "robot 2"); or robots = [1, 5],
 //! h = 0.2                           # or robots = { first = 10, last = 19 }
 //! [control]
-//! law = "point"                     # point | boundary | fixed | oracle
+//! law = "point"                     # point | boundary | fixed | oracle | resilient | heavy-ball
+//! # momentum = 0.9                  # heavy-ball only: 0 <= beta < 1; Euler only
 //! k_p = 1.0
 //! k_w = 1.0
 //! alpha = 1.0                       # the quadratic sensor model's alpha (eq. 7)
