@@ -33,7 +33,12 @@ fn refused(args: &[&std::ffi::OsStr], needles: &[&str]) {
 fn other_integrators_and_bad_momentum_exit_2_naming_the_field() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out");
-    let rk4 = paper_a_with(tmp.path(), "rk4.toml", "method = \"euler\"", "method = \"rk4\"");
+    let rk4 = paper_a_with(
+        tmp.path(),
+        "rk4.toml",
+        "method = \"euler\"",
+        "method = \"rk4\"",
+    );
     refused(
         &[
             "run".as_ref(),
@@ -53,7 +58,12 @@ fn other_integrators_and_bad_momentum_exit_2_naming_the_field() {
             &format!("law = \"heavy-ball\"\nmomentum = {bad}"),
         );
         refused(
-            &["run".as_ref(), f.as_os_str(), "--out".as_ref(), out.as_os_str()],
+            &[
+                "run".as_ref(),
+                f.as_os_str(),
+                "--out".as_ref(),
+                out.as_os_str(),
+            ],
             &["control.momentum", "line 26"],
         );
     }
@@ -64,7 +74,12 @@ fn other_integrators_and_bad_momentum_exit_2_naming_the_field() {
     )
     .unwrap();
     refused(
-        &["sweep".as_ref(), spec.as_os_str(), "--out".as_ref(), out.as_os_str()],
+        &[
+            "sweep".as_ref(),
+            spec.as_os_str(),
+            "--out".as_ref(),
+            out.as_os_str(),
+        ],
         &["momentum", "line 5"],
     );
     assert!(!out.exists(), "nothing is written");
@@ -75,7 +90,14 @@ fn compare_and_sweep_take_the_law_and_its_momentum() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("cmp");
     let o = trustcov()
-        .args(["compare", "paper-a", "--laws", "point,heavy-ball", "--t-end", "1"])
+        .args([
+            "compare",
+            "paper-a",
+            "--laws",
+            "point,heavy-ball",
+            "--t-end",
+            "1",
+        ])
         .args(["--no-plots", "--quiet", "--out"])
         .arg(&out)
         .output()
@@ -98,6 +120,9 @@ fn compare_and_sweep_take_the_law_and_its_momentum() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let results = std::fs::read_to_string(sweep.join("results.csv")).unwrap();
-    assert!(results.lines().next().unwrap().contains("momentum"), "{results}");
+    assert!(
+        results.lines().next().unwrap().contains("momentum"),
+        "{results}"
+    );
     assert_eq!(results.lines().count(), 3, "{results}");
 }

@@ -18,7 +18,7 @@ use trustcov::Vec2;
 /// Euler with dt = 0.01, the heavy-ball law at gain `k_w` and momentum
 /// `beta`; the positions are first relaxed by 30 Lloyd iterations so that
 /// no cell starts tiny (the limiter then stays off at these gains).
-fn swarm(n: usize, seed: u64, k_w: f64, beta: f64) -> (Simulator, SwarmState) {
+fn swarm(n: usize, seed: u64, k_w: f64, beta: f64) -> Run {
     let l = (10.0 * n as f64).sqrt();
     let s = box_scenario(
         "hb",
@@ -42,8 +42,11 @@ fn swarm(n: usize, seed: u64, k_w: f64, beta: f64) -> (Simulator, SwarmState) {
     (setup.simulator, state)
 }
 
+/// A simulator and its initial state.
+type Run = (Simulator, SwarmState);
+
 /// The built-in scenario `name` with `law` and `momentum = beta`.
-fn builtin(name: &str, law: TrustLaw, beta: f64) -> (Simulator, SwarmState) {
+fn builtin(name: &str, law: TrustLaw, beta: f64) -> Run {
     let mut s = Scenario::builtin(name).unwrap();
     s.control.law = law;
     s.control.momentum = beta;
@@ -79,7 +82,7 @@ fn mass_weighted_sum(e: &Evaluation, before: &SwarmState, after: &SwarmState) ->
 
 #[test]
 fn momentum_zero_is_the_point_law_bit_for_bit() {
-    let cases: Vec<(&str, (Simulator, SwarmState), (Simulator, SwarmState))> = vec![
+    let cases: Vec<(&str, Run, Run)> = vec![
         (
             "paper-a",
             builtin("paper-a", TrustLaw::Point, 0.0),
@@ -95,11 +98,15 @@ fn momentum_zero_is_the_point_law_bit_for_bit() {
             builtin("paper-c", TrustLaw::Point, 0.0),
             builtin("paper-c", TrustLaw::HeavyBall, 0.0),
         ),
-        ("n = 100, k_w = 20", {
-            let (mut sim, s) = swarm(100, 7, 20.0, 0.0);
-            sim.control.law = TrustLaw::Point;
-            (sim, s)
-        }, swarm(100, 7, 20.0, 0.0)),
+        (
+            "n = 100, k_w = 20",
+            {
+                let (mut sim, s) = swarm(100, 7, 20.0, 0.0);
+                sim.control.law = TrustLaw::Point;
+                (sim, s)
+            },
+            swarm(100, 7, 20.0, 0.0),
+        ),
     ];
     for (name, (point, mut a), (heavy, mut b)) in cases {
         assert_eq!(heavy.control.law, TrustLaw::HeavyBall);
@@ -115,11 +122,18 @@ fn momentum_zero_is_the_point_law_bit_for_bit() {
                     .chain(s.weights.iter().map(|w| w.to_bits()))
                     .collect()
             };
-            assert_eq!(bits(&a), bits(&b), "{name}: states differ after step {step}");
+            assert_eq!(
+                bits(&a),
+                bits(&b),
+                "{name}: states differ after step {step}"
+            );
             assert_eq!((a.t.to_bits(), a.step), (b.t.to_bits(), b.step));
         }
         assert!(a.flow.is_none(), "{name}: the point law carries no flow");
-        assert!(b.flow.is_some(), "{name}: the heavy-ball law carries its flow");
+        assert!(
+            b.flow.is_some(),
+            "{name}: the heavy-ball law carries its flow"
+        );
     }
 }
 
@@ -186,7 +200,10 @@ fn the_flow_keeps_sum_m_dw_zero_and_reaches_the_point_laws_fixed_point() {
                 "n {n} step {}: sum M dw = {sum} (scale {largest})",
                 state.step
             );
-            let z = state.flow.as_ref().expect("the heavy-ball law carries its flow");
+            let z = state
+                .flow
+                .as_ref()
+                .expect("the heavy-ball law carries its flow");
             let z_sum: f64 = z.iter().sum();
             let z_abs: f64 = z.iter().map(|v| v.abs()).sum();
             largest_z = largest_z.max(z_abs);
@@ -205,9 +222,15 @@ fn the_flow_keeps_sum_m_dw_zero_and_reaches_the_point_laws_fixed_point() {
         let mean = x.iter().sum::<f64>() / n as f64;
         assert!(x.iter().all(|v| (v - mean).abs() <= 1e-6));
         let rates = e.updates.iter().map(|u| u.w_dot.abs()).fold(0.0, f64::max);
-        assert!(rates < 1e-4 * k_w, "n {n}: the weights still move ({rates})");
+        assert!(
+            rates < 1e-4 * k_w,
+            "n {n}: the weights still move ({rates})"
+        );
         // Momentum may leave the initial range (docs/equations.md), but boundedly.
-        assert!(max_spread < 3.0 * s0, "n {n}: spread grew to {max_spread} from {s0}");
+        assert!(
+            max_spread < 3.0 * s0,
+            "n {n}: spread grew to {max_spread} from {s0}"
+        );
     }
 }
 
@@ -237,10 +260,15 @@ fn fewer_steps_than_the_point_law_at_the_same_gain() {
 #[test]
 fn bad_momentum_and_other_integrators_are_refused_naming_the_field() {
     for bad in ["1.0", "-0.1", "nan", "inf", "1.5"] {
-        let text = Scenario::builtin_toml("paper-a")
+        let text = Scenario::builtin_toml("paper-a").unwrap().replace(
+            "law = \"point\"",
+            &format!("law = \"heavy-ball\"\nmomentum = {bad}"),
+        );
+        let at = text
+            .lines()
+            .position(|l| l.starts_with("momentum"))
             .unwrap()
-            .replace("law = \"point\"", &format!("law = \"heavy-ball\"\nmomentum = {bad}"));
-        let at = text.lines().position(|l| l.starts_with("momentum")).unwrap() + 1;
+            + 1;
         let (field, line, message) =
             invalid_parts(Scenario::from_toml_str(&text, "hb.toml", None).unwrap_err());
         assert_eq!(

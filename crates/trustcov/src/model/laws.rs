@@ -76,7 +76,9 @@ impl std::fmt::Display for TrustLaw {
 
 /// A law name that is not one of [`TrustLaw::ALL`].
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("unknown trust law `{0}`: expected point, boundary, fixed, oracle, resilient or heavy-ball")]
+#[error(
+    "unknown trust law `{0}`: expected point, boundary, fixed, oracle, resilient or heavy-ball"
+)]
 pub struct UnknownLaw(pub String);
 
 impl std::str::FromStr for TrustLaw {
