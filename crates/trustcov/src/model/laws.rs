@@ -118,7 +118,7 @@ pub struct ControlParams {
 
 /// The default momentum of the `heavy-ball` law. On paper-a (its own gain,
 /// `k_w dt = 0.01`) the spread of `w - h` falls below 1e-3 in 908 steps with
-/// it, against 9,606 for the point law; 0.95 takes 348 and 0.97 420 (past
+/// it, against 9,606 for the point law; 0.95 takes 348 and 0.97 about 420 (past
 /// critical damping the slow modes ring). A lower beta only slows the law
 /// down; docs/performance.md, "A faster law?", tells how to tune it.
 pub const DEFAULT_MOMENTUM: f64 = 0.9;
