@@ -93,15 +93,6 @@ fn main() {
         let sites = common::random_sites(n, clustered, weighted, &mut rng);
         report(name, &sites, &unit);
     }
-    let side = (n as f64).sqrt().ceil() as usize;
-    let lattice: Vec<Site> = (0..side * side)
-        .map(|k| {
-            let (a, b) = ((k % side) as f64, (k / side) as f64);
-            Site::new(
-                Vec2::new((a + 0.5) / side as f64, (b + 0.5) / side as f64),
-                0.0,
-            )
-        })
-        .collect();
+    let lattice = common::lattice_sites((n as f64).sqrt().ceil() as usize);
     report("lattice", &lattice, &unit);
 }

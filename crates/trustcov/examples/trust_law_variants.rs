@@ -196,40 +196,44 @@ fn spectrum(adj: &[Vec<(usize, f64)>], m: &[Moments]) -> (f64, f64) {
     };
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let start: Vec<f64> = (0..n).map(|_| rng.gen::<f64>() - 0.5).collect();
-    let mut x = start.clone();
-    deflate(&mut x);
-    norm(&mut x);
-    let mut l_max = 0.0;
-    for _ in 0..5_000 {
-        let mut y = s(&x);
-        let r = dot(&x, &y);
-        deflate(&mut y);
-        norm(&mut y);
-        x = y;
-        if (r - l_max).abs() <= 1e-12 * r {
-            l_max = r;
-            break;
-        }
-        l_max = r;
-    }
+    // Power iteration from `start` (the null vector deflated): `step(x)` is
+    // the next, unnormalized vector and the Rayleigh quotient to report;
+    // it stops once the quotient moves by at most `tolerance(r)` (`first`:
+    // its value before the first iteration).
+    type Step<'a> = &'a dyn Fn(&[f64]) -> (Vec<f64>, f64);
+    let dominant =
+        |step: Step<'_>, first: f64, iterations: usize, tolerance: &dyn Fn(f64) -> f64| {
+            let mut x = start.clone();
+            deflate(&mut x);
+            norm(&mut x);
+            let mut quotient = first;
+            for _ in 0..iterations {
+                let (mut y, r) = step(&x);
+                deflate(&mut y);
+                norm(&mut y);
+                x = y;
+                if (r - quotient).abs() <= tolerance(r) {
+                    return r;
+                }
+                quotient = r;
+            }
+            quotient
+        };
+    let on_s = |x: &[f64]| {
+        let y = s(x);
+        let r = dot(x, &y);
+        (y, r)
+    };
+    let l_max = dominant(&on_s, 0.0, 5_000, &|r| 1e-12 * r);
+    // lambda_2: iterate on `c I - S` (its top eigenvector, with the null
+    // vector deflated, is S's second), reporting S's own quotient.
     let shift = 1.05 * l_max;
-    let mut x = start;
-    deflate(&mut x);
-    norm(&mut x);
-    let mut l_2 = l_max;
-    for _ in 0..400_000 {
-        let sx = s(&x);
-        let r = dot(&x, &sx);
-        let mut y: Vec<f64> = x.iter().zip(&sx).map(|(a, b)| shift * a - b).collect();
-        deflate(&mut y);
-        norm(&mut y);
-        x = y;
-        if (r - l_2).abs() <= 1e-13 * l_max {
-            l_2 = r;
-            break;
-        }
-        l_2 = r;
-    }
+    let on_shifted = |x: &[f64]| {
+        let sx = s(x);
+        let r = dot(x, &sx);
+        (x.iter().zip(&sx).map(|(a, b)| shift * a - b).collect(), r)
+    };
+    let l_2 = dominant(&on_shifted, l_max, 400_000, &|_| 1e-13 * l_max);
     (l_2, l_max)
 }
 

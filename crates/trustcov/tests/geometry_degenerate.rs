@@ -6,8 +6,10 @@
 //! expensive search (docs/geometry.md, "Degenerate layouts"): they match
 //! brute force to that tolerance, and non-degenerate inputs never take it.
 
+mod common;
+
 use proptest::prelude::*;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use trustcov::geometry::{
     convex_contains, power_cell, power_diagram, power_diagram_with_stats, PowerDiagram, Site,
@@ -242,24 +244,7 @@ fn non_degenerate_inputs_are_never_relaxed() {
     for n in [2_000, 20_000, 100_000] {
         for (clustered, weighted) in [(false, false), (false, true), (true, false), (true, true)] {
             let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
-            let sites: Vec<Site> = (0..n)
-                .map(|k| {
-                    let p = if clustered && k % 10 != 0 {
-                        // A blob of sigma about 0.02 around (0.3, 0.6).
-                        let (u, v): (f64, f64) = (rng.gen::<f64>().max(1e-300), rng.gen());
-                        let r = 0.02 * (-2.0 * u.ln()).sqrt();
-                        let a = std::f64::consts::TAU * v;
-                        Vec2::new(
-                            (0.3 + r * a.cos()).clamp(0.0, 1.0),
-                            (0.6 + r * a.sin()).clamp(0.0, 1.0),
-                        )
-                    } else {
-                        Vec2::new(rng.gen(), rng.gen())
-                    };
-                    let w = rng.gen::<f64>() * 0.5 / n as f64;
-                    Site::new(p, if weighted { w } else { 0.0 })
-                })
-                .collect();
+            let sites = common::random_sites(n, clustered, weighted, &mut rng);
             let (_, stats) = power_diagram_with_stats(&sites, &unit);
             assert_eq!(
                 stats.relaxed_cells, 0,
@@ -267,15 +252,7 @@ fn non_degenerate_inputs_are_never_relaxed() {
             );
         }
         let side = (n as f64).sqrt() as usize;
-        let lattice: Vec<Site> = (0..side * side)
-            .map(|k| {
-                let (a, b) = ((k % side) as f64, (k / side) as f64);
-                Site::new(
-                    Vec2::new((a + 0.5) / side as f64, (b + 0.5) / side as f64),
-                    0.0,
-                )
-            })
-            .collect();
+        let lattice = common::lattice_sites(side);
         let (_, stats) = power_diagram_with_stats(&lattice, &unit);
         assert_eq!(stats.relaxed_cells, 0, "lattice of {side}^2: {stats:?}");
     }

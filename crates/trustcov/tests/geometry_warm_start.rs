@@ -14,6 +14,8 @@
 //! missed a cutting site or kept a wrong one would show as a different
 //! neighbor list.
 
+mod common;
+
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use trustcov::density::{Density, Uniform};
@@ -36,31 +38,21 @@ fn environment() -> ConvexPolygon {
 enum Layout {
     /// Uniform in Q (the bucket grid's case).
     Uniform,
-    /// 90% in a Gaussian blob of sigma 0.2 (the k-d tree's case).
+    /// 90% in a Gaussian blob of sigma 0.2 about (3, 6) (the k-d tree's case).
     Clustered,
 }
 
 /// `n` sites of `layout` with weights uniform in `[0, spread)` times the
-/// mean cell area.
+/// mean cell area: the benchmarks' sites (`common::random_sites`, a blob of
+/// sigma 0.02 in the unit square) scaled to Q = [0, 10]^2.
 fn sites(layout: Layout, n: usize, spread: f64, seed: u64) -> Vec<Site> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let area = 100.0 / n as f64;
-    (0..n)
-        .map(|k| {
-            let p = match layout {
-                Layout::Clustered if k % 10 != 0 => {
-                    let (u, v): (f64, f64) = (rng.gen::<f64>().max(1e-300), rng.gen());
-                    let r = 0.2 * (-2.0 * u.ln()).sqrt();
-                    let a = std::f64::consts::TAU * v;
-                    Vec2::new(
-                        (3.0 + r * a.cos()).clamp(0.0, 10.0),
-                        (6.0 + r * a.sin()).clamp(0.0, 10.0),
-                    )
-                }
-                _ => Vec2::new(rng.gen::<f64>() * 10.0, rng.gen::<f64>() * 10.0),
-            };
-            Site::new(p, rng.gen::<f64>() * spread * area)
-        })
+    let clustered = matches!(layout, Layout::Clustered);
+    // random_sites draws weights in [0, 0.5 / n); the mean cell area is 100 / n.
+    let weight_scale = spread * 100.0 / 0.5;
+    common::random_sites(n, clustered, true, &mut rng)
+        .into_iter()
+        .map(|s| Site::new(s.position * 10.0, s.weight * weight_scale))
         .collect()
 }
 

@@ -7,7 +7,7 @@ use trustcov::simulation::scenario::{Scenario, ScenarioError};
 use trustcov::simulation::sweep::{run_metrics, RunMetrics};
 
 mod common;
-use common::{builtin_with, invalid, invalid_parts};
+use common::{builtin_with, controller_refusal, invalid, invalid_parts};
 
 fn metrics(base: &str, extra: &str, law: TrustLaw, seed: u64) -> RunMetrics {
     let mut s = builtin_with(base, extra).unwrap();
@@ -109,20 +109,14 @@ fn the_adversary_table_is_strict() {
 
 #[test]
 fn resilient_f_too_large_is_an_error_naming_the_line() {
-    let text = Scenario::builtin_toml("paper-a")
-        .unwrap()
-        .replace("law = \"point\"", "law = \"resilient\"\nresilient_f = 3");
-    let line = text
-        .lines()
-        .position(|l| l.starts_with("resilient_f"))
-        .unwrap()
-        + 1;
-    let (field, at, message) =
-        invalid_parts(Scenario::from_toml_str(&text, "f.toml", None).unwrap_err());
+    let ((field, at, message), line) =
+        controller_refusal("law = \"resilient\"\nresilient_f = 3", "resilient_f");
     assert_eq!(field, "control.resilient_f");
     assert_eq!(at, Some(line));
     assert!(message.contains("2F + 1"), "{message}");
-    let ok = text.replace("resilient_f = 3", "resilient_f = 2");
+    let ok = Scenario::builtin_toml("paper-a")
+        .unwrap()
+        .replace("law = \"point\"", "law = \"resilient\"\nresilient_f = 2");
     assert!(Scenario::from_toml_str(&ok, "f.toml", None).is_ok());
     // 4 robots cannot give anyone 2F + 1 = 3 neighbors besides... n - 1 = 3 is enough
     let small = ok

@@ -49,12 +49,7 @@ fn trace_scenario(scenario: Scenario) -> Trace {
     let setup = scenario.prepare().unwrap();
     let sim = &setup.simulator;
     let mut state = setup.initial.clone();
-    let x0: Vec<f64> = state
-        .weights
-        .iter()
-        .zip(&state.health)
-        .map(|(w, h)| w - h)
-        .collect();
+    let x0 = common::w_minus_h(&state);
     let mut t = Trace {
         x0_range: (
             x0.iter().copied().fold(f64::INFINITY, f64::min),

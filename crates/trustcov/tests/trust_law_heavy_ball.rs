@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{box_scenario, invalid_parts};
+use common::{box_scenario, controller_refusal, invalid_parts, w_minus_h};
 use trustcov::model::TrustLaw;
 use trustcov::simulation::{Evaluation, Scenario, Simulator, SwarmState};
 use trustcov::Vec2;
@@ -213,12 +213,7 @@ fn the_flow_keeps_sum_m_dw_zero_and_reaches_the_point_laws_fixed_point() {
         }
         // At rest w - h is one constant: with the quadratic sensor every
         // reading difference at a shared midpoint is alpha (x_j - x_i) = 0.
-        let x: Vec<f64> = state
-            .weights
-            .iter()
-            .zip(&state.health)
-            .map(|(w, h)| w - h)
-            .collect();
+        let x = w_minus_h(&state);
         let mean = x.iter().sum::<f64>() / n as f64;
         assert!(x.iter().all(|v| (v - mean).abs() <= 1e-6));
         let rates = e.updates.iter().map(|u| u.w_dot.abs()).fold(0.0, f64::max);
@@ -260,17 +255,8 @@ fn fewer_steps_than_the_point_law_at_the_same_gain() {
 #[test]
 fn bad_momentum_and_other_integrators_are_refused_naming_the_field() {
     for bad in ["1.0", "-0.1", "nan", "inf", "1.5"] {
-        let text = Scenario::builtin_toml("paper-a").unwrap().replace(
-            "law = \"point\"",
-            &format!("law = \"heavy-ball\"\nmomentum = {bad}"),
-        );
-        let at = text
-            .lines()
-            .position(|l| l.starts_with("momentum"))
-            .unwrap()
-            + 1;
-        let (field, line, message) =
-            invalid_parts(Scenario::from_toml_str(&text, "hb.toml", None).unwrap_err());
+        let controller = format!("law = \"heavy-ball\"\nmomentum = {bad}");
+        let ((field, line, message), at) = controller_refusal(&controller, "momentum");
         assert_eq!(
             (field.as_str(), line),
             ("control.momentum", Some(at)),

@@ -2,6 +2,10 @@
 //! geometric helpers and scenario builders. (Each test binary uses a part.)
 #![allow(dead_code)]
 
+mod sites;
+#[allow(unused_imports)] // each example or test uses part of it
+pub use sites::{lattice_sites, random_sites};
+
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
 use trustcov::simulation::{Scenario, ScenarioError, SwarmState};
 use trustcov::{ConvexPolygon, Vec2};
@@ -81,6 +85,34 @@ pub fn invalid(base: &str, extra: &str) -> (String, Option<usize>, String) {
         Err(e) => invalid_parts(e),
         Ok(_) => panic!("accepted:\n{extra}"),
     }
+}
+
+/// paper-a with its `law = "point"` line replaced by `controller` (a law
+/// and its parameters, one per line), and how it is refused: `(field, line,
+/// message)` and the 1-based line on which `key` stands in that text.
+pub fn controller_refusal(controller: &str, key: &str) -> ((String, Option<usize>, String), usize) {
+    let text = Scenario::builtin_toml("paper-a")
+        .unwrap()
+        .replace("law = \"point\"", controller);
+    let at = text
+        .lines()
+        .position(|l| l.starts_with(key))
+        .expect("the key is in the text")
+        + 1;
+    let refused = Scenario::from_toml_str(&text, "controller.toml", None)
+        .map(|_| ())
+        .expect_err("the controller is refused");
+    (invalid_parts(refused), at)
+}
+
+/// `w_i - h_i` of every robot of `state`.
+pub fn w_minus_h(state: &SwarmState) -> Vec<f64> {
+    state
+        .weights
+        .iter()
+        .zip(&state.health)
+        .map(|(w, h)| w - h)
+        .collect()
 }
 
 /// The message with which the scenario file `text` is refused (panics when
