@@ -13,6 +13,10 @@ mod memory;
 mod pipeline;
 mod riemann_study;
 mod sites;
+// The benchmarks' site generator, shared with the core's tests and examples.
+#[path = "../../../../crates/trustcov/tests/common/sites.rs"]
+#[allow(dead_code)] // the lattice is for the tests
+mod shared_sites;
 
 use std::path::{Path, PathBuf};
 

@@ -7,7 +7,7 @@
 //! bit-identical), and `NAME.csv` (`x,y,w`, shortest round-trip decimals) for
 //! the `trustcov diagram` command line.
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::io::{BufWriter, Read, Write};
 use std::path::Path;
@@ -38,27 +38,12 @@ impl Distribution {
 
 /// n sites in the unit square with weights uniform in [0, 0.5 / n] (half the
 /// mean cell area), drawn exactly as `crates/trustcov/examples/random_diagram.rs`
-/// draws them (same seed, same order of draws), so that the uniform set is
-/// also the one of the `pipeline` bench.
+/// draws them (the same function, `crates/trustcov/tests/common/sites.rs`,
+/// same seed), so that the uniform set is also the one of the `pipeline` bench.
 pub fn generate(n: usize, distribution: Distribution, seed: u64) -> Vec<Site> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    (0..n)
-        .map(|k| {
-            let position = if distribution == Distribution::Clustered && k % 10 != 0 {
-                // Box-Muller around (0.3, 0.6), sigma 0.02, clamped into Q.
-                let (u, v): (f64, f64) = (rng.gen::<f64>().max(1e-300), rng.gen());
-                let r = 0.02 * (-2.0 * u.ln()).sqrt();
-                let a = std::f64::consts::TAU * v;
-                Vec2::new(
-                    (0.3 + r * a.cos()).clamp(0.0, 1.0),
-                    (0.6 + r * a.sin()).clamp(0.0, 1.0),
-                )
-            } else {
-                Vec2::new(rng.gen(), rng.gen())
-            };
-            Site::new(position, rng.gen::<f64>() * 0.5 / n as f64)
-        })
-        .collect()
+    let clustered = distribution == Distribution::Clustered;
+    crate::shared_sites::random_sites(n, clustered, true, &mut rng)
 }
 
 /// Writes `sites` as little-endian f64 triples.

@@ -1,6 +1,7 @@
 //! The test sites of the diagram benchmarks, shared by the examples
 //! (`examples/common`) and the integration tests (`tests/common`), which
-//! include this file by path.
+//! include this file by path, as does the peer benchmark
+//! (`bench/peers/trustcov-peer`).
 
 use rand::Rng;
 use trustcov::geometry::Site;
