@@ -70,7 +70,10 @@ pub fn run(
     scenario.environment.bbox = Some([0.0, 0.0, l, l]);
     scenario.robots.n = n;
     scenario.robots.w0 = vec![1.0; n].into();
-    scenario.robots.h = (0..n).map(|_| 0.2 + 0.8 * rng.gen::<f64>()).collect::<Vec<f64>>().into();
+    scenario.robots.h = (0..n)
+        .map(|_| 0.2 + 0.8 * rng.gen::<f64>())
+        .collect::<Vec<f64>>()
+        .into();
     scenario.integration.t_end = sim_cap_s;
     let setup = scenario.prepare().expect("valid scenario");
     let sim = &setup.simulator;
