@@ -18,7 +18,9 @@ cd "$here"
 
 sizes=(1000 10000 100000 1000000)
 if [[ "${1:-}" == "--quick" ]]; then sizes=(1000 10000 100000); fi
-repeats_for() { if (( $1 >= 1000000 )); then echo 2; elif (( $1 >= 100000 )); then echo 3; else echo 5; fi; }
+# Best of K runs, K large enough at small n that a run of a millisecond is
+# timed with the threads awake and the pages mapped (as criterion would).
+repeats_for() { if (( $1 >= 1000000 )); then echo 3; elif (( $1 >= 100000 )); then echo 5; elif (( $1 >= 10000 )); then echo 30; else echo 200; fi; }
 
 # --- peers -------------------------------------------------------------
 if ! .venv/bin/python -c "import CGAL.CGAL_Triangulation_2, scipy.spatial, numpy" 2>/dev/null; then

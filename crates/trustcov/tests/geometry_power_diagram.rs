@@ -453,6 +453,58 @@ fn coincident_sites_follow_the_documented_rule() {
     assert!(!d.cells[2].is_empty());
 }
 
+/// Many coincident pairs among enough sites for the parallel passes: every
+/// edge names the owner of its cell (the lower index of an equal-weight
+/// pair), never the empty twin, and the relation stays symmetric; with
+/// equal weights (the grid search) and with weights spread widely enough
+/// for the k-d tree, whose order of candidates can offer a twin first.
+#[test]
+fn coincident_pairs_in_a_large_diagram_point_to_their_owners() {
+    for spread in [0.0, 3.0] {
+        coincident_pairs_point_to_their_owners(spread);
+    }
+}
+
+fn coincident_pairs_point_to_their_owners(spread: f64) {
+    let q = unit_box(10.0);
+    let mut sites: Vec<Site> = (0..400)
+        .map(|k| {
+            let t = k as f64;
+            Site::new(
+                Vec2::new(
+                    (t * 0.754_877).fract() * 10.0,
+                    (t * 0.569_84).fract() * 10.0,
+                ),
+                spread * (t * 2.3).sin(),
+            )
+        })
+        .collect();
+    // Without the twins: an exact copy of a site changes no cell.
+    let alone = power_diagram(&sites, &q);
+    // Sites 400.. repeat every fifth site exactly.
+    let twins: Vec<Site> = sites.iter().step_by(5).copied().collect();
+    sites.extend(twins);
+    let d = power_diagram(&sites, &q);
+    check_diagram(&sites, &q, &d);
+    for twin in 400..sites.len() {
+        assert!(d.cells[twin].is_empty(), "twin {twin} owns area");
+    }
+    for (with, without) in d.cells.iter().zip(&alone.cells) {
+        assert!(
+            (with.area() - without.area()).abs() <= 1e-12 * q.area(),
+            "cell {} changed with the twins",
+            with.site
+        );
+    }
+    for cell in &d.cells {
+        assert!(
+            cell.neighbors.iter().all(|e| e.site < 400),
+            "cell {} has an edge to an empty twin",
+            cell.site
+        );
+    }
+}
+
 #[test]
 fn one_site_owns_the_whole_environment() {
     let q = unit_box(3.0);

@@ -3,29 +3,22 @@
 //! the uniform density, timed on sites already in memory.
 
 use crate::memory::{cpu_s, vm_mib};
-use rayon::prelude::*;
 use std::time::Instant;
 use trustcov::density::{Density, Uniform};
-use trustcov::geometry::{power_diagram, PowerDiagram, Site};
+use trustcov::geometry::{power_diagram_with_values, PowerDiagram, Site};
 use trustcov::{ConvexPolygon, Vec2};
 
-/// The diagram and, per cell, its mass and centroid (None for an empty cell).
+/// The diagram and, per cell, its mass and centroid (None for an empty
+/// cell), each computed right after its cell (`power_diagram_with_values`).
 pub fn diagram_and_moments(
     sites: &[Site],
     q: &ConvexPolygon,
 ) -> (PowerDiagram, Vec<(f64, Option<Vec2>)>) {
     let density = Uniform::default();
-    let diagram = power_diagram(sites, q);
-    let moments = diagram
-        .cells
-        .par_iter()
-        .zip(sites.par_iter())
-        .map(|(cell, site)| {
-            let m = density.moments(&cell.vertices, site.position);
-            (m.mass, m.centroid(site.position))
-        })
-        .collect();
-    (diagram, moments)
+    power_diagram_with_values(sites, q, |i, vertices| {
+        let m = density.moments(vertices, sites[i].position);
+        (m.mass, m.centroid(sites[i].position))
+    })
 }
 
 /// Times [`diagram_and_moments`] `repeats` times on the unit square and

@@ -242,67 +242,65 @@ pub fn power_diagram_with_stats(
     sites: &[Site],
     environment: &ConvexPolygon,
 ) -> (PowerDiagram, DiagramStats) {
-    let computed = match SiteIndex::choose(sites) {
-        SiteIndex::Grid(search) => compute_cells(&search, environment, true),
-        SiteIndex::Tree(search) => compute_cells(&search, environment, true),
+    let (computed, stats) = match SiteIndex::choose(sites) {
+        SiteIndex::Grid(search) => compute_cells(&search, environment, &|_, _| ()),
+        SiteIndex::Tree(search) => compute_cells(&search, environment, &|_, _| ()),
+    };
+    (assemble(computed, sites, environment).0, stats)
+}
+
+/// [`power_diagram`] and `f(i, vertices of cell i)` for every cell, in
+/// index order: `f` runs on the thread that computed the cell, right after
+/// it, while its vertices are still in cache (for the masses and centroids
+/// of every cell, a second pass over a million cells costs a tenth of the
+/// diagram). The diagram is exactly (bit for bit) that of
+/// [`power_diagram`], and the vertices `f` sees are those of its cells.
+pub fn power_diagram_with_values<T: Send>(
+    sites: &[Site],
+    environment: &ConvexPolygon,
+    f: impl Fn(usize, &[Vec2]) -> T + Sync,
+) -> (PowerDiagram, Vec<T>) {
+    let value = |i: usize, cell: &PowerCell| f(i, &cell.vertices);
+    let (computed, _) = match SiteIndex::choose(sites) {
+        SiteIndex::Grid(search) => compute_cells(&search, environment, &value),
+        SiteIndex::Tree(search) => compute_cells(&search, environment, &value),
     };
     assemble(computed, sites, environment)
 }
 
-/// The diagram from its cells in slot order: each cell put at its site's
-/// index, then the passes that make the neighbor relation consistent.
-fn assemble(
-    computed: Vec<(PowerCell, DiagramStats)>,
+/// The diagram from its cells in slot order, each with a value: each cell
+/// (and value) put at its site's index, then the passes that make the
+/// neighbor relation consistent.
+fn assemble<V: Send>(
+    computed: Vec<(PowerCell, V)>,
     sites: &[Site],
     environment: &ConvexPolygon,
-) -> (PowerDiagram, DiagramStats) {
-    let total = |a: DiagramStats, b: DiagramStats| DiagramStats {
-        candidates_examined: a.candidates_examined + b.candidates_examined,
-        max_candidates_per_cell: a.max_candidates_per_cell.max(b.max_candidates_per_cell),
-        regions_examined: a.regions_examined + b.regions_examined,
-        relaxed_cells: a.relaxed_cells + b.relaxed_cells,
-    };
-    let of_cell = |(_, work): &(PowerCell, DiagramStats)| DiagramStats {
-        max_candidates_per_cell: work.candidates_examined,
-        ..*work
-    };
-    let stats = if computed.len() >= PARALLEL_MIN_SITES {
-        computed
-            .par_iter()
-            .map(of_cell)
-            .reduce(DiagramStats::default, total)
-    } else {
-        computed
-            .iter()
-            .map(of_cell)
-            .fold(DiagramStats::default(), total)
-    };
-    let mut cells = into_index_order(computed, |(cell, _)| cell.site, |(cell, _)| cell);
+) -> (PowerDiagram, Vec<V>) {
+    let (mut cells, values) = into_index_order(computed, |(cell, _)| cell.site, |pair| pair);
     let empty: Vec<bool> = if cells.len() >= PARALLEL_MIN_SITES {
         cells.par_iter().map(PowerCell::is_empty).collect()
     } else {
         cells.iter().map(PowerCell::is_empty).collect()
     };
-    relabel_coincident(&mut cells, &empty, sites);
-    symmetrize_neighbors(&mut cells, 1e-12 * environment.diameter());
-    (PowerDiagram { cells }, stats)
+    make_neighbors_consistent(&mut cells, &empty, sites, 1e-12 * environment.diameter());
+    (PowerDiagram { cells }, values)
 }
 
 /// `values`, which hold one entry for each index `0..n` (`index_of`) in
-/// any order, rearranged into index order and mapped by `into`; in
-/// parallel from [`PARALLEL_MIN_SITES`] entries on (the cells come in the
-/// search's bucket order, and moving a million of them into robot order
-/// one by one was a serial tenth of the diagram's time).
+/// any order, rearranged into index order and split by `split` into two
+/// vectors; in parallel from [`PARALLEL_MIN_SITES`] entries on (the cells
+/// come in the search's bucket order, and moving a million of them into
+/// robot order one by one was a serial tenth of the diagram's time).
 ///
 /// # Panics
 ///
 /// When the indices are not a permutation of `0..n` (a bug of the search),
 /// before anything is moved.
-fn into_index_order<T: Send, U: Send>(
+fn into_index_order<T: Send, A: Send, B: Send>(
     values: Vec<T>,
     index_of: impl Fn(&T) -> usize + Sync,
-    into: impl Fn(T) -> U + Sync + Send,
-) -> Vec<U> {
+    split: impl Fn(T) -> (A, B) + Sync + Send,
+) -> (Vec<A>, Vec<B>) {
     let n = values.len();
     let mut position_of = vec![usize::MAX; n];
     for (k, value) in values.iter().enumerate() {
@@ -317,8 +315,8 @@ fn into_index_order<T: Send, U: Send>(
         let mut slots: Vec<Option<T>> = values.into_iter().map(Some).collect();
         return position_of
             .iter()
-            .map(|&k| into(slots[k].take().expect("a permutation")))
-            .collect();
+            .map(|&k| split(slots[k].take().expect("a permutation")))
+            .unzip();
     }
     /// The values' buffer, read from several threads at distinct positions.
     struct Source<T>(*const T);
@@ -338,10 +336,10 @@ fn into_index_order<T: Send, U: Send>(
     // then freed without dropping its (moved) entries. Should anything
     // panic in between, the entries not yet moved leak, none is dropped
     // twice.
-    let ordered: Vec<U> = position_of
+    let ordered: (Vec<A>, Vec<B>) = position_of
         .par_iter()
-        .map(|&k| into(unsafe { source.take(k) }))
-        .collect();
+        .map(|&k| split(unsafe { source.take(k) }))
+        .unzip();
     unsafe {
         values.set_len(0);
         std::mem::ManuallyDrop::drop(&mut values);
@@ -353,9 +351,24 @@ fn into_index_order<T: Send, U: Send>(
 fn work_of(scratch: &SearchScratch<'_>) -> DiagramStats {
     DiagramStats {
         candidates_examined: scratch.examined,
-        max_candidates_per_cell: 0,
+        max_candidates_per_cell: scratch.examined,
         regions_examined: scratch.regions,
         relaxed_cells: usize::from(scratch.relaxed),
+    }
+}
+
+impl DiagramStats {
+    /// The counts of two sets of cells together (sums, and the larger
+    /// maximum: the same whatever the order of adding).
+    fn add(self, other: DiagramStats) -> DiagramStats {
+        DiagramStats {
+            candidates_examined: self.candidates_examined + other.candidates_examined,
+            max_candidates_per_cell: self
+                .max_candidates_per_cell
+                .max(other.max_candidates_per_cell),
+            regions_examined: self.regions_examined + other.regions_examined,
+            relaxed_cells: self.relaxed_cells + other.relaxed_cells,
+        }
     }
 }
 
@@ -394,10 +407,9 @@ pub fn power_diagram_warm_with_stats(
     previous: &PowerDiagram,
 ) -> (PowerDiagram, DiagramStats) {
     let warm = |search: &dyn CellSearch, scratch: &mut SearchScratch<'_>, slot: usize| {
-        let cell = search.warm_cell(slot, sites, &previous.cells, scratch);
-        (cell, work_of(scratch))
+        (search.warm_cell(slot, sites, &previous.cells, scratch), ())
     };
-    let computed = match SiteIndex::choose(sites) {
+    let (computed, stats) = match SiteIndex::choose(sites) {
         SiteIndex::Grid(search) => for_each_slot(search.len(), environment, true, |sc, slot| {
             warm(&search, sc, slot)
         }),
@@ -405,7 +417,7 @@ pub fn power_diagram_warm_with_stats(
             warm(&search, sc, slot)
         }),
     };
-    assemble(computed, sites, environment)
+    (assemble(computed, sites, environment).0, stats)
 }
 
 /// [`power_cell_values`] with every cell warm-started from `previous` as in
@@ -421,7 +433,7 @@ pub fn power_cell_values_warm<T: Send>(
         let cell = search.warm_cell(slot, sites, &previous.cells, scratch);
         (cell.site, f(cell.site, &cell.vertices))
     };
-    let computed = match SiteIndex::choose(sites) {
+    let (computed, _) = match SiteIndex::choose(sites) {
         SiteIndex::Grid(search) => for_each_slot(search.len(), environment, false, |sc, slot| {
             one(&search, sc, slot)
         }),
@@ -434,7 +446,7 @@ pub fn power_cell_values_warm<T: Send>(
 
 /// The values `(i, value)` placed at their index `i`.
 fn in_index_order<T: Send>(computed: Vec<(usize, T)>) -> Vec<T> {
-    into_index_order(computed, |(i, _)| *i, |(_, value)| value)
+    into_index_order(computed, |(i, _)| *i, |(_, value)| (value, ())).0
 }
 
 /// `f(i, vertices of cell i)` for every cell of the [`power_diagram`] of
@@ -499,19 +511,18 @@ const GRID_MAX_WEIGHT_SPAN: f64 = 4.0;
 /// Below this many sites the choice of index does not matter.
 const LEAF_ONLY: usize = 16;
 
-/// Every cell of `search`, in slot order (neighbors sit together in
-/// memory), with the work it took (`max_candidates_per_cell` unused);
-/// without neighbor edges unless `neighbor_edges`.
-fn compute_cells(
+/// Every cell of `search` with its neighbor edges and `value(i, cell)`, in
+/// slot order (neighbors sit together in memory), and the work counts.
+fn compute_cells<V: Send>(
     search: &impl CellSearch,
     environment: &ConvexPolygon,
-    neighbor_edges: bool,
-) -> Vec<(PowerCell, DiagramStats)> {
-    let one = |scratch: &mut SearchScratch<'_>, slot: usize| {
+    value: &(impl Fn(usize, &PowerCell) -> V + Sync),
+) -> (Vec<(PowerCell, V)>, DiagramStats) {
+    for_each_slot(search.len(), environment, true, |scratch, slot| {
         let cell = search.cell(slot, scratch);
-        (cell, work_of(scratch))
-    };
-    for_each_slot(search.len(), environment, neighbor_edges, one)
+        let v = value(cell.site, &cell);
+        (cell, v)
+    })
 }
 
 /// `(i, f(i, vertices))` for the cell of every slot of `search`, in slot
@@ -525,28 +536,114 @@ fn map_cells<T: Send>(
         let cell = search.cell(slot, scratch);
         (cell.site, f(cell.site, &cell.vertices))
     })
+    .0
 }
 
 /// `one(scratch, slot)` for every slot `0..len`, in slot order, each
-/// thread with its own scratch. Below a few dozen sites, handing cells to
-/// other threads costs more than computing them; the cells are the same
-/// either way.
+/// thread with its own scratch, and the work counts of all the cells (each
+/// thread tallies its own, the tallies are added at the end: sums and
+/// maxima, the same whatever the split). Below a few dozen sites, handing
+/// cells to other threads costs more than computing them; the cells are
+/// the same either way.
 fn for_each_slot<T: Send>(
     len: usize,
     environment: &ConvexPolygon,
     neighbor_edges: bool,
     one: impl Fn(&mut SearchScratch<'_>, usize) -> T + Sync + Send,
-) -> Vec<T> {
-    let scratch = || {
-        let mut s = SearchScratch::new(environment);
-        s.clipper.set_neighbor_edges(neighbor_edges);
-        s
+) -> (Vec<T>, DiagramStats) {
+    let total = std::sync::Mutex::new(DiagramStats::default());
+    let worker = || {
+        let mut scratch = SearchScratch::new(environment);
+        scratch.clipper.set_neighbor_edges(neighbor_edges);
+        Worker {
+            scratch,
+            tally: DiagramStats::default(),
+            total: &total,
+        }
     };
-    if len >= PARALLEL_MIN_SITES {
-        (0..len).into_par_iter().map_init(scratch, one).collect()
+    let run = |w: &mut Worker<'_, '_>, slot: usize| {
+        let result = one(&mut w.scratch, slot);
+        w.tally = w.tally.add(work_of(&w.scratch));
+        result
+    };
+    let results = if len >= PARALLEL_MIN_SITES {
+        (0..len).into_par_iter().map_init(worker, run).collect()
     } else {
-        let mut s = scratch();
-        (0..len).map(|slot| one(&mut s, slot)).collect()
+        let mut w = worker();
+        (0..len).map(|slot| run(&mut w, slot)).collect()
+    };
+    let stats = *total
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    (results, stats)
+}
+
+/// One thread's buffers in [`for_each_slot`] and the work counts of the
+/// cells it computed, added to the shared total when it is done.
+struct Worker<'e, 't> {
+    scratch: SearchScratch<'e>,
+    tally: DiagramStats,
+    total: &'t std::sync::Mutex<DiagramStats>,
+}
+
+impl Drop for Worker<'_, '_> {
+    fn drop(&mut self) {
+        let mut total = self
+            .total
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        *total = total.add(self.tally);
+    }
+}
+
+/// Makes the neighbor relation consistent: edges to a coincident site that
+/// does not own the common cell get the owner's label
+/// ([`relabel_coincident`]), and an edge that the cell on its other side did
+/// not find is dropped ([`one_sided_edges`]). Both checks read every edge,
+/// so they share one pass over the cells; only when some edge leads to an
+/// empty cell (coincident sites, rare) are the labels changed and the edges
+/// checked again.
+///
+/// `empty[i]` tells whether cell i is empty (a table that stays in cache,
+/// where looking at `cells[j]` for every edge would not); `tolerance` is the
+/// clipping tolerance.
+fn make_neighbors_consistent(
+    cells: &mut [PowerCell],
+    empty: &[bool],
+    sites: &[Site],
+    tolerance: f64,
+) {
+    let to_empty = |cell: &PowerCell| {
+        cell.neighbors
+            .iter()
+            .any(|e| empty.get(e.site).copied().unwrap_or(false))
+    };
+    let scan = |cells: &[PowerCell], with_empty: bool| -> (bool, Vec<(usize, usize)>) {
+        let one = |cell: &PowerCell| {
+            let drops = one_sided_edges(cells, cell, tolerance);
+            (with_empty && to_empty(cell), drops)
+        };
+        let join = |(a, mut x): (bool, Vec<_>), (b, y): (bool, Vec<_>)| {
+            x.extend(y);
+            (a || b, x)
+        };
+        if cells.len() >= PARALLEL_MIN_SITES {
+            cells
+                .par_iter()
+                .map(one)
+                .reduce(|| (false, Vec::new()), join)
+        } else {
+            cells.iter().map(one).fold((false, Vec::new()), join)
+        }
+    };
+    let (any_to_empty, mut drops) = scan(cells, true);
+    if any_to_empty {
+        relabel_coincident(cells, sites);
+        drops = scan(cells, false).1;
+    }
+    // Removing the pairs in any order gives the same cells.
+    for (i, j) in drops {
+        cells[i].neighbors.retain(|e| e.site != j);
     }
 }
 
@@ -555,23 +652,7 @@ fn for_each_slot<T: Send>(
 /// that one's label on the shared edge, whichever owns the common cell (the
 /// lowest index, see [`power_cell`](super::power_cell)); this gives such
 /// edges the owner's label. Only such ties make an edge to an empty cell.
-///
-/// `empty[i]` tells whether cell i is empty (a table that stays in cache,
-/// where looking at `cells[j]` for every edge would not).
-fn relabel_coincident(cells: &mut [PowerCell], empty: &[bool], sites: &[Site]) {
-    let to_empty = |cell: &PowerCell| {
-        cell.neighbors
-            .iter()
-            .any(|e| empty.get(e.site).copied().unwrap_or(false))
-    };
-    let any_to_empty = if cells.len() >= PARALLEL_MIN_SITES {
-        cells.par_iter().any(to_empty)
-    } else {
-        cells.iter().any(to_empty)
-    };
-    if !any_to_empty {
-        return;
-    }
+fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) {
     let key = |s: &Site| {
         (
             s.position.x.to_bits(),
@@ -592,10 +673,10 @@ fn relabel_coincident(cells: &mut [PowerCell], empty: &[bool], sites: &[Site]) {
     }
 }
 
-/// Drops every shared edge that the cell on its other side did not find
-/// (an edge at the clipping tolerance can be seen from one side only);
-/// `tolerance` is the clipping tolerance.
-fn symmetrize_neighbors(cells: &mut [PowerCell], tolerance: f64) {
+/// The edges `(cell.site, j)` of `cell` that cell j did not find (an edge at
+/// the clipping tolerance can be seen from one side only); `tolerance` is
+/// the clipping tolerance. Almost always none.
+fn one_sided_edges(cells: &[PowerCell], cell: &PowerCell, tolerance: f64) -> Vec<(usize, usize)> {
     // Both cells compute a shared edge from the same bisector and the same
     // neighboring bisectors, so their endpoints agree to within a few
     // clipping tolerances: an edge much longer than that is certainly seen
@@ -603,27 +684,16 @@ fn symmetrize_neighbors(cells: &mut [PowerCell], tolerance: f64) {
     // (Compared squared: only an edge within an ulp of `sure` could be
     // classed otherwise, and such an edge is seen from both sides anyway.)
     let sure_squared = (1e4 * tolerance).powi(2);
-    let one_sided = |cell: &PowerCell| -> Vec<(usize, usize)> {
-        cell.neighbors
-            .iter()
-            .filter(|edge| {
-                (edge.end - edge.start).norm_squared() < sure_squared
-                    && !cells
-                        .get(edge.site)
-                        .is_some_and(|other| other.neighbors.iter().any(|e| e.site == cell.site))
-            })
-            .map(|edge| (cell.site, edge.site))
-            .collect()
-    };
-    // Almost always empty: collect the exceptions, then remove them.
-    let drop: Vec<(usize, usize)> = if cells.len() >= PARALLEL_MIN_SITES {
-        cells.par_iter().flat_map_iter(one_sided).collect()
-    } else {
-        cells.iter().flat_map(one_sided).collect()
-    };
-    for (i, j) in drop {
-        cells[i].neighbors.retain(|e| e.site != j);
-    }
+    cell.neighbors
+        .iter()
+        .filter(|edge| {
+            (edge.end - edge.start).norm_squared() < sure_squared
+                && !cells
+                    .get(edge.site)
+                    .is_some_and(|other| other.neighbors.iter().any(|e| e.site == cell.site))
+        })
+        .map(|edge| (cell.site, edge.site))
+        .collect()
 }
 
 #[cfg(test)]
@@ -645,8 +715,8 @@ mod tests {
             })
     }
 
-    fn by_site(cells: Vec<(PowerCell, DiagramStats)>) -> Vec<PowerCell> {
-        let mut cells: Vec<PowerCell> = cells.into_iter().map(|c| c.0).collect();
+    fn by_site(cells: (Vec<(PowerCell, ())>, DiagramStats)) -> Vec<PowerCell> {
+        let mut cells: Vec<PowerCell> = cells.0.into_iter().map(|c| c.0).collect();
         cells.sort_by_key(|c| c.site);
         cells
     }
@@ -669,12 +739,12 @@ mod tests {
             let grid = by_site(compute_cells(
                 &GridSearch::new(SiteGrid::new(&positions), &sites),
                 &q,
-                true,
+                &|_, _| (),
             ));
             let tree = by_site(compute_cells(
                 &TreeSearch::new(SiteTree::new(&sites)),
                 &q,
-                true,
+                &|_, _| (),
             ));
             assert!(same_cells(&grid, &tree), "n = {n}, spread = {spread}");
         }
