@@ -52,11 +52,12 @@ fn main() {
         "metrics: cost H, cold",
         "metrics: cost H, warm-started",
         "metrics: the others",
+        "diagram + updates, fused (evaluate_warm)",
     ];
     // The phases of one step as `trustcov run` takes it (warm-started).
     let in_step = [0, 2, 3, 4, 5, 7, 8];
-    let mut cpu = [0.0f64; 9];
-    let mut wall = [0.0f64; 9];
+    let mut cpu = [0.0f64; 10];
+    let mut wall = [0.0f64; 10];
     let mut add = |k: usize, c: f64, w: f64| {
         cpu[k] += c;
         wall[k] += w;
@@ -83,6 +84,12 @@ fn main() {
         assert!(cold == shape(&diagram), "warm and cold cells differ");
         let (updates, c, w) = timed(|| sim.updates(&state, &diagram));
         add(3, c, w);
+        let (fused, c, w) = timed(|| sim.evaluate_warm(&state, &eval));
+        add(9, c, w);
+        assert!(
+            fused.updates == updates,
+            "fused and separate updates differ"
+        );
         eval = trustcov::simulation::Evaluation { diagram, updates };
         let (_, c, w) = timed(|| eval.cost_w(&state.weights));
         add(4, c, w);
@@ -115,11 +122,21 @@ fn main() {
             wall[k] / steps as f64
         );
     }
-    let total = |phases: &[usize], v: &[f64; 9]| phases.iter().map(|&k| v[k]).sum::<f64>();
+    let total = |phases: &[usize], v: &[f64; 10]| phases.iter().map(|&k| v[k]).sum::<f64>();
     let cold_step = [0, 1, 3, 4, 5, 6, 8];
-    for (what, phases) in [("cold", &cold_step), ("warm-started", &in_step)] {
+    let fused_step = [0, 9, 4, 5, 7, 8];
+    let unrecorded = [0, 9, 4, 5];
+    for (what, phases) in [
+        ("recorded step, cold", &cold_step[..]),
+        ("recorded step, warm-started", &in_step[..]),
+        ("recorded step, warm-started and fused", &fused_step[..]),
+        (
+            "unrecorded step (no metrics), warm-started and fused",
+            &unrecorded[..],
+        ),
+    ] {
         println!(
-            "| recorded step, {what} | {:.3} | {:.3} |",
+            "| {what} | {:.3} | {:.3} |",
             total(phases, &cpu) / steps as f64,
             total(phases, &wall) / steps as f64
         );

@@ -9,7 +9,10 @@
 mod common;
 
 use proptest::prelude::*;
-use trustcov::geometry::{power_cell, power_diagram, PowerCell, PowerDiagram, Site};
+use trustcov::geometry::{
+    power_cell, power_diagram, power_diagram_warm, power_diagram_warm_with_cells,
+    power_diagram_with_cells, PowerCell, PowerDiagram, Site,
+};
 use trustcov::{ConvexPolygon, Vec2};
 
 fn unit_box(side: f64) -> ConvexPolygon {
@@ -463,6 +466,61 @@ fn coincident_pairs_in_a_large_diagram_point_to_their_owners() {
     for spread in [0.0, 3.0] {
         coincident_pairs_point_to_their_owners(spread);
     }
+}
+
+/// The values computed right after each cell (`power_diagram_with_cells`,
+/// cold and warm-started) are those of mapping the function over the
+/// finished diagram, for a function of the neighbor edges too: the cells
+/// the consistency passes change (here: edges relabelled from empty twins
+/// to their owners, with the k-d tree's order) are evaluated again.
+#[test]
+fn values_computed_with_the_cells_equal_a_map_over_the_diagram() {
+    let q = unit_box(10.0);
+    let mut sites: Vec<Site> = (0..400)
+        .map(|k| {
+            let t = k as f64;
+            Site::new(
+                Vec2::new(
+                    (t * 0.754_877).fract() * 10.0,
+                    (t * 0.569_84).fract() * 10.0,
+                ),
+                3.0 * (t * 2.3).sin(),
+            )
+        })
+        .collect();
+    let twins: Vec<Site> = sites.iter().step_by(5).copied().collect();
+    sites.extend(twins);
+    let f = |cell: &PowerCell| -> (usize, Vec<usize>, u64) {
+        let labels = cell.neighbors.iter().map(|e| e.site).collect();
+        (cell.site, labels, cell.area().to_bits())
+    };
+    let (diagram, values) = power_diagram_with_cells(&sites, &q, f);
+    assert_eq!(diagram, power_diagram(&sites, &q));
+    let mapped: Vec<_> = diagram.cells.iter().map(f).collect();
+    assert_eq!(values, mapped);
+    // The k-d tree offered some twin before its owner, so the relabelling
+    // (and the second evaluation) did happen.
+    let (_, first_values) = power_diagram_with_cells(&sites, &q, |cell| {
+        cell.neighbors.iter().any(|e| e.site >= 400)
+    });
+    assert!(
+        first_values.iter().all(|&to_twin| !to_twin),
+        "values kept from before the relabelling"
+    );
+    // Warm-started from a shifted layout.
+    let moved: Vec<Site> = sites
+        .iter()
+        .map(|s| Site::new(q_clamp(s.position + Vec2::new(0.01, -0.02)), s.weight))
+        .collect();
+    let (warm, warm_values) = power_diagram_warm_with_cells(&moved, &q, &diagram, f);
+    assert_eq!(warm, power_diagram_warm(&moved, &q, &diagram));
+    let mapped: Vec<_> = warm.cells.iter().map(f).collect();
+    assert_eq!(warm_values, mapped);
+}
+
+/// `p` moved into the box [0, 10]^2.
+fn q_clamp(p: Vec2) -> Vec2 {
+    Vec2::new(p.x.clamp(0.0, 10.0), p.y.clamp(0.0, 10.0))
 }
 
 fn coincident_pairs_point_to_their_owners(spread: f64) {

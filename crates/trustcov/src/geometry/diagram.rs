@@ -260,30 +260,81 @@ pub fn power_diagram_with_values<T: Send>(
     environment: &ConvexPolygon,
     f: impl Fn(usize, &[Vec2]) -> T + Sync,
 ) -> (PowerDiagram, Vec<T>) {
-    let value = |i: usize, cell: &PowerCell| f(i, &cell.vertices);
+    power_diagram_with_cells(sites, environment, |cell| f(cell.site, &cell.vertices))
+}
+
+/// [`power_diagram`] and `f(cell)` for every cell, in index order, each
+/// computed right after its cell on the thread that computed it. `f` sees
+/// the diagram's final cell, neighbor edges included: the few cells whose
+/// edges the passes after the search change (an edge seen from one side
+/// only, coincident sites) are given to `f` again once changed, and that
+/// value is kept. So the values are those of mapping `f` over
+/// `power_diagram(sites, environment).cells`, bit for bit.
+pub fn power_diagram_with_cells<T: Send>(
+    sites: &[Site],
+    environment: &ConvexPolygon,
+    f: impl Fn(&PowerCell) -> T + Sync,
+) -> (PowerDiagram, Vec<T>) {
+    let value = |_: usize, cell: &PowerCell| f(cell);
     let (computed, _) = match SiteIndex::choose(sites) {
         SiteIndex::Grid(search) => compute_cells(&search, environment, &value),
         SiteIndex::Tree(search) => compute_cells(&search, environment, &value),
     };
-    assemble(computed, sites, environment)
+    let (diagram, mut values, changed) = assemble(computed, sites, environment);
+    for i in changed {
+        values[i] = f(&diagram.cells[i]);
+    }
+    (diagram, values)
+}
+
+/// [`power_diagram_warm`] and `f(cell)` for every cell, as
+/// [`power_diagram_with_cells`] gives them for the cold diagram (the
+/// values are those of mapping `f` over `power_diagram_warm(sites,
+/// environment, previous).cells`).
+pub fn power_diagram_warm_with_cells<T: Send>(
+    sites: &[Site],
+    environment: &ConvexPolygon,
+    previous: &PowerDiagram,
+    f: impl Fn(&PowerCell) -> T + Sync,
+) -> (PowerDiagram, Vec<T>) {
+    let warm = |search: &dyn CellSearch, scratch: &mut SearchScratch<'_>, slot: usize| {
+        let cell = search.warm_cell(slot, sites, &previous.cells, scratch);
+        let value = f(&cell);
+        (cell, value)
+    };
+    let (computed, _) = match SiteIndex::choose(sites) {
+        SiteIndex::Grid(search) => for_each_slot(search.len(), environment, true, |sc, slot| {
+            warm(&search, sc, slot)
+        }),
+        SiteIndex::Tree(search) => for_each_slot(search.len(), environment, true, |sc, slot| {
+            warm(&search, sc, slot)
+        }),
+    };
+    let (diagram, mut values, changed) = assemble(computed, sites, environment);
+    for i in changed {
+        values[i] = f(&diagram.cells[i]);
+    }
+    (diagram, values)
 }
 
 /// The diagram from its cells in slot order, each with a value: each cell
 /// (and value) put at its site's index, then the passes that make the
-/// neighbor relation consistent.
+/// neighbor relation consistent, which also return the indices of the
+/// cells whose edges they changed.
 fn assemble<V: Send>(
     computed: Vec<(PowerCell, V)>,
     sites: &[Site],
     environment: &ConvexPolygon,
-) -> (PowerDiagram, Vec<V>) {
+) -> (PowerDiagram, Vec<V>, Vec<usize>) {
     let (mut cells, values) = into_index_order(computed, |(cell, _)| cell.site, |pair| pair);
     let empty: Vec<bool> = if cells.len() >= PARALLEL_MIN_SITES {
         cells.par_iter().map(PowerCell::is_empty).collect()
     } else {
         cells.iter().map(PowerCell::is_empty).collect()
     };
-    make_neighbors_consistent(&mut cells, &empty, sites, 1e-12 * environment.diameter());
-    (PowerDiagram { cells }, values)
+    let changed =
+        make_neighbors_consistent(&mut cells, &empty, sites, 1e-12 * environment.diameter());
+    (PowerDiagram { cells }, values, changed)
 }
 
 /// `values`, which hold one entry for each index `0..n` (`index_of`) in
@@ -606,13 +657,14 @@ impl Drop for Worker<'_, '_> {
 ///
 /// `empty[i]` tells whether cell i is empty (a table that stays in cache,
 /// where looking at `cells[j]` for every edge would not); `tolerance` is the
-/// clipping tolerance.
+/// clipping tolerance. Returns the indices of the cells it changed, in
+/// increasing order.
 fn make_neighbors_consistent(
     cells: &mut [PowerCell],
     empty: &[bool],
     sites: &[Site],
     tolerance: f64,
-) {
+) -> Vec<usize> {
     let to_empty = |cell: &PowerCell| {
         cell.neighbors
             .iter()
@@ -637,14 +689,19 @@ fn make_neighbors_consistent(
         }
     };
     let (any_to_empty, mut drops) = scan(cells, true);
+    let mut changed = Vec::new();
     if any_to_empty {
-        relabel_coincident(cells, sites);
+        changed = relabel_coincident(cells, sites);
         drops = scan(cells, false).1;
     }
     // Removing the pairs in any order gives the same cells.
-    for (i, j) in drops {
+    for &(i, j) in &drops {
         cells[i].neighbors.retain(|e| e.site != j);
     }
+    changed.extend(drops.iter().map(|&(i, _)| i));
+    changed.sort_unstable();
+    changed.dedup();
+    changed
 }
 
 /// Coincident sites with equal weights have the same bisector with every
@@ -652,7 +709,8 @@ fn make_neighbors_consistent(
 /// that one's label on the shared edge, whichever owns the common cell (the
 /// lowest index, see [`power_cell`](super::power_cell)); this gives such
 /// edges the owner's label. Only such ties make an edge to an empty cell.
-fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) {
+/// Returns the indices of the cells with a label changed.
+fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) -> Vec<usize> {
     let key = |s: &Site| {
         (
             s.position.x.to_bits(),
@@ -664,13 +722,21 @@ fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) {
     for (i, site) in sites.iter().enumerate() {
         owner.entry(key(site)).or_insert(i);
     }
+    let mut changed = Vec::new();
     for cell in cells.iter_mut() {
+        let mut relabelled = false;
         for edge in &mut cell.neighbors {
             if let Some(site) = sites.get(edge.site) {
-                edge.site = owner[&key(site)];
+                let own = owner[&key(site)];
+                relabelled |= own != edge.site;
+                edge.site = own;
             }
         }
+        if relabelled {
+            changed.push(cell.site);
+        }
     }
+    changed
 }
 
 /// The edges `(cell.site, j)` of `cell` that cell j did not find (an edge at

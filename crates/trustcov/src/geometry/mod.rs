@@ -15,8 +15,9 @@ pub use certified::{certified_power_cell, CertifiedCell};
 pub use clip::{clip_convex, EdgeLabel, HalfPlane};
 pub use diagram::{
     power_cell_values, power_cell_values_warm, power_diagram, power_diagram_warm,
-    power_diagram_warm_with_stats, power_diagram_with_stats, power_diagram_with_values,
-    validate_sites, DiagramStats, PowerDiagram, SiteError,
+    power_diagram_warm_with_cells, power_diagram_warm_with_stats, power_diagram_with_cells,
+    power_diagram_with_stats, power_diagram_with_values, validate_sites, DiagramStats,
+    PowerDiagram, SiteError,
 };
 pub use polygon::{
     bounding_box, convex_contains, polygon_signed_area, project_into, ConvexPolygon,

@@ -4,7 +4,8 @@
 use super::adversary::Adversaries;
 use crate::density::{Density, Moments};
 use crate::geometry::{
-    power_diagram, power_diagram_warm, project_into, ConvexPolygon, PowerDiagram, Site, Vec2,
+    power_diagram_warm_with_cells, power_diagram_with_cells, project_into, ConvexPolygon,
+    PowerCell, PowerDiagram, Site, Vec2,
 };
 use crate::model::{
     robot_update, ControlParams, Neighborhood, RobotUpdate, SensorContext, SensorModel, TrustLaw,
@@ -213,18 +214,22 @@ pub struct Simulator {
 
 impl Simulator {
     /// Evaluates every robot's controller at `state`: the power diagram, then
-    /// [`robot_update`] for each robot (in parallel for large swarms; the
-    /// results do not depend on the number of threads).
+    /// [`robot_update`] for each robot, computed right after its cell on the
+    /// thread that computed it ([`power_diagram_with_cells`]; the results
+    /// are those of [`updates`](Self::updates) on the diagram, and do not
+    /// depend on the number of threads).
     pub fn evaluate(&self, state: &SwarmState) -> Evaluation {
         let sites = state.sites();
-        let diagram = power_diagram(&sites, &self.environment);
-        let updates = self.updates(state, &diagram);
-        Evaluation { diagram, updates }
+        let hood = self.neighborhood(state);
+        let (diagram, updates) = power_diagram_with_cells(&sites, &self.environment, |cell| {
+            self.robot_update(state, &hood, cell)
+        });
+        self.finish(state, diagram, updates)
     }
 
     /// [`evaluate`](Self::evaluate) with the power diagram warm-started from
     /// `previous` (an evaluation of the same robots, typically one step
-    /// earlier: [`power_diagram_warm`]) when there are at least
+    /// earlier: [`power_diagram_warm`](crate::geometry::power_diagram_warm)) when there are at least
     /// [`WARM_START_MIN_ROBOTS`] robots; below that, exactly `evaluate`.
     /// The cells are the cold ones (vertices to round-off).
     pub fn evaluate_warm(&self, state: &SwarmState, previous: &Evaluation) -> Evaluation {
@@ -232,41 +237,74 @@ impl Simulator {
             return self.evaluate(state);
         }
         let sites = state.sites();
-        let diagram = power_diagram_warm(&sites, &self.environment, &previous.diagram);
-        let updates = self.updates(state, &diagram);
-        Evaluation { diagram, updates }
+        let hood = self.neighborhood(state);
+        let (diagram, updates) =
+            power_diagram_warm_with_cells(&sites, &self.environment, &previous.diagram, |cell| {
+                self.robot_update(state, &hood, cell)
+            });
+        self.finish(state, diagram, updates)
     }
 
     /// Every robot's update on a given diagram of the state's sites.
     pub fn updates(&self, state: &SwarmState, diagram: &PowerDiagram) -> Vec<RobotUpdate> {
-        let hood = SwarmNeighborhood {
-            state,
-            sensor: self.sensor.as_ref(),
-            adversaries: &self.adversaries,
-        };
-        let one = |i: usize| {
-            robot_update(
-                &state.sensor_context(i),
-                &diagram.cells[i],
-                self.density.as_ref(),
-                self.sensor.as_ref(),
-                &hood,
-                &self.control,
-                self.dt,
-            )
-        };
+        let hood = self.neighborhood(state);
+        let one = |i: usize| self.robot_update(state, &hood, &diagram.cells[i]);
         let n = state.len();
         let mut updates: Vec<RobotUpdate> = if n >= PARALLEL_THRESHOLD {
             (0..n).into_par_iter().map(one).collect()
         } else {
             (0..n).map(one).collect()
         };
+        self.add_weight_grabs(state, &mut updates);
+        updates
+    }
+
+    /// How robot i's neighbors report to it in this simulator.
+    fn neighborhood<'a>(&'a self, state: &'a SwarmState) -> SwarmNeighborhood<'a> {
+        SwarmNeighborhood {
+            state,
+            sensor: self.sensor.as_ref(),
+            adversaries: &self.adversaries,
+        }
+    }
+
+    /// [`robot_update`] of the robot owning `cell`.
+    fn robot_update(
+        &self,
+        state: &SwarmState,
+        hood: &SwarmNeighborhood<'_>,
+        cell: &PowerCell,
+    ) -> RobotUpdate {
+        robot_update(
+            &state.sensor_context(cell.site),
+            cell,
+            self.density.as_ref(),
+            self.sensor.as_ref(),
+            hood,
+            &self.control,
+            self.dt,
+        )
+    }
+
+    /// The evaluation from a diagram and the robots' own updates, with the
+    /// adversaries' weight grabs added.
+    fn finish(
+        &self,
+        state: &SwarmState,
+        diagram: PowerDiagram,
+        mut updates: Vec<RobotUpdate>,
+    ) -> Evaluation {
+        self.add_weight_grabs(state, &mut updates);
+        Evaluation { diagram, updates }
+    }
+
+    /// Adds each weight-grabbing adversary's extra rate to its update.
+    fn add_weight_grabs(&self, state: &SwarmState, updates: &mut [RobotUpdate]) {
         for a in &self.adversaries.0 {
             if let Some(u) = updates.get_mut(a.robot) {
                 u.w_dot += self.adversaries.weight_grab(a.robot, state.t);
             }
         }
-        updates
     }
 
     /// Advances `state` by one step of length `dt`, with `base` the evaluation
