@@ -6,7 +6,11 @@
 //! diagram), measured in process CPU seconds (all threads summed, from
 //! `/proc/self/stat`, 10 ms ticks), so that the figures mean something on a
 //! shared machine. Each step is first taken (not timed), then its state is
-//! evaluated both ways; the warm and cold cells are checked equal.
+//! evaluated both ways; the warm and cold cells are checked equal, and the
+//! evaluation `trustcov run` makes (the diagram with each robot's update
+//! computed right after its cell) is timed too, its updates checked equal to
+//! the separate ones. One untimed step comes first (it maps the memory the
+//! later steps reuse).
 //!
 //! ```text
 //! cargo run --release -p trustcov --example step_profile -- scenarios/swarm-1e5.toml [STEPS]
@@ -58,13 +62,20 @@ fn main() {
     let in_step = [0, 2, 3, 4, 5, 7, 8];
     let mut cpu = [0.0f64; 10];
     let mut wall = [0.0f64; 10];
+    let counting = std::cell::Cell::new(false);
     let mut add = |k: usize, c: f64, w: f64| {
-        cpu[k] += c;
-        wall[k] += w;
+        if counting.get() {
+            cpu[k] += c;
+            wall[k] += w;
+        }
     };
     let mut eval = sim.evaluate(&state);
     let (env, density) = (&sim.environment, sim.density.as_ref());
-    for _ in 0..steps {
+    // One step more than timed: the first maps (and the kernel zeroes) the
+    // pages every later step reuses, and would charge that to whichever
+    // phase first needs more memory.
+    for step in 0..=steps {
+        counting.set(step > 0);
         let (_, c, w) = timed(|| sim.advance(&mut state, &eval, sim.dt));
         add(5, c, w);
         let (sites, c, w) = timed(|| state.sites());
