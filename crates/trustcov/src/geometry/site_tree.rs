@@ -37,6 +37,10 @@ const LEAF_SIZE: usize = 8;
 /// so the node also keeps the sector about c that holds its sites (an axis,
 /// the half-angle, the least and largest distance from c), over which that
 /// least value is exact for sites on a circle.
+///
+/// Only nodes whose sites lie in a thin ring about c keep a sector (see
+/// [`SECTOR_THICKNESS`]); the others bound `t . (p_j - o)` from the box
+/// alone, which is just as true a bound (below).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Lift {
     pub(crate) origin: Vec2,
@@ -44,9 +48,38 @@ pub(crate) struct Lift {
     pub(crate) offset: f64,
     /// The largest `|z_j| + |slope . (p_j - o)|` (the round-off scale).
     pub(crate) scale: f64,
-    /// The sector about `c` (`o + slope / 2`) holding the sites.
-    pub(crate) sector: Sector,
+    /// The sector about `c` (`o + slope / 2`) holding the sites, or `None`
+    /// where it could not be much tighter than the box (the sites' distances
+    /// from c spread over more than [`SECTOR_THICKNESS`] times the node's
+    /// extent): then the node's bound is the box's.
+    pub(crate) sector: Option<Sector>,
 }
+
+/// A node keeps the sector of its sites about c (o + slope / 2) only when
+/// their distances from c spread over at most this fraction of the node's
+/// extent (the largest `|p_j - o|`): `rho_max - rho_min <= SECTOR_THICKNESS
+/// * extent`.
+///
+/// Why: for `t . (p - c)` the sector's bound is loose by up to `|t|
+/// (rho_max - rho_min)` (it takes the outer or the inner radius for every
+/// direction), the box's by up to `|t|` times the box's size, so a thick
+/// ring cannot be much tighter than the box, while fitting the sector costs
+/// two more passes over the sites with a square root and a division each
+/// (it made the tree's build 2.5 times as expensive). For sites on a circle
+/// (a ring of thickness zero, up to round-off) and arcs with small jitter
+/// every node keeps it; for random sites few do (at n = 20,000 clustered,
+/// 3 % of the nodes) and the candidates per cell barely change (29.0 ->
+/// 29.1). The thickness comes from the squared distances `|p_j - c|^2`,
+/// computed in the pass that lowers the plane: no square root per site.
+/// For unweighted sites it is the spread of the plane's residuals `z_j -
+/// slope . (p_j - o) - offset = |p_j - c|^2 - const` over `rho_max +
+/// rho_min`; weights move the residuals but not the sector, whose tightness
+/// depends on the positions alone.
+///
+/// Dropping the sector never makes a decision unsafe: it only removes the
+/// second of two lower bounds that [`Node::lifted_bound`] takes the better
+/// of, so the node's bound is the box's, a true lower bound on its own.
+const SECTOR_THICKNESS: f64 = 0.1;
 
 /// The sites' directions from a centre `c` lie within the half-angle h of
 /// `axis` (cosine `cos_half`, sine `sin_half`, rounded so the sector only
@@ -147,7 +180,9 @@ impl Sector {
 
 impl Lift {
     /// The least-squares plane through the lifted `sites` (slope zero when
-    /// their positions are collinear), lowered to lie below every one.
+    /// their positions are collinear), lowered to lie below every one, and
+    /// the sector of the sites about its centre where their ring is thin
+    /// ([`SECTOR_THICKNESS`]).
     fn fit(sites: &[(usize, Site)], origin: Vec2) -> Self {
         let n = sites.len() as f64;
         let lifted = |s: &Site| {
@@ -178,17 +213,28 @@ impl Lift {
         } else {
             Vec2::ZERO
         };
+        let centre = slope * 0.5;
         let (mut offset, mut scale) = (f64::INFINITY, 0.0f64);
+        // The squared distances from c (least, largest) and from o (largest).
+        let (mut ring_min, mut ring_max, mut extent) = (f64::INFINITY, 0.0f64, 0.0f64);
         for (_, s) in sites {
             let (r, z) = lifted(s);
             let along = slope.dot(r);
             offset = offset.min(z - along);
             scale = scale.max(z.abs() + along.abs());
+            let rho2 = (r - centre).norm_squared();
+            ring_min = ring_min.min(rho2);
+            ring_max = ring_max.max(rho2);
+            extent = extent.max(r.norm_squared());
         }
-        let sector = Sector::around(
-            slope * 0.5,
-            sites.iter().map(move |(_, s)| s.position - origin),
-        );
+        // A NaN thickness (overflowing slope) fails the test: no sector.
+        let thickness = ring_max.sqrt() - ring_min.sqrt();
+        let sector = (thickness <= SECTOR_THICKNESS * extent.sqrt()).then(|| {
+            Sector::around(
+                centre,
+                sites.iter().map(move |(_, s)| s.position - origin),
+            )
+        });
         Lift {
             origin,
             slope,
@@ -224,7 +270,17 @@ impl Node {
     /// numbers): the plane's bound with `t . (p_j - o)` taken from the box.
     /// Cheaper than the sector's, and never above the bound
     /// `lifted_bound` returns after round-off, so a node it rules out is
-    /// ruled out by that one too.
+    /// ruled out by that one too; for a node without a sector it is
+    /// `lifted_bound`.
+    ///
+    /// It holds for every node, sector or not: with `u = q - o` and `r_j =
+    /// p_j - o`, `|q - p_j|^2 - w_j = |u|^2 - 2 u . r_j + z_j >= |u|^2 +
+    /// offset + (slope - 2 u) . r_j` (the plane lies below every lifted
+    /// site), and `r_j` lies in the box (half-sides `half` about o), so
+    /// `(slope - 2 u) . r_j >= -spread`. The round-off of the plane's
+    /// offset and of this sum is a few units in the last place of `scale`
+    /// and the other terms, inside the allowance `ROUND_OFF` times the
+    /// second number.
     #[inline]
     fn boxed_bound(&self, q: Vec2) -> (f64, f64) {
         let lift = &self.lift;
@@ -242,19 +298,23 @@ impl Node {
     /// A lower bound on `|q - p_j|^2 - w_j` over the node's sites from its
     /// [`Lift`], and the size of its round-off: the least of
     /// `t . (p_j - o)` from the box or from the sector, whichever bound is
-    /// higher after its round-off (`ROUND_OFF` times its scale).
+    /// higher after its round-off (`ROUND_OFF` times its scale); the box's
+    /// for a node without a sector.
     #[inline]
     fn lifted_bound(&self, q: Vec2) -> (f64, f64) {
         let lift = &self.lift;
+        let boxed = self.boxed_bound(q);
+        let Some(ring) = &lift.sector else {
+            return boxed;
+        };
         let u = q - lift.origin;
         let tilt = lift.slope - u * 2.0;
         let base = u.norm_squared() + lift.offset;
-        let boxed = self.boxed_bound(q);
         let centre = lift.slope * 0.5;
-        let arc = tilt.dot(centre) + lift.sector.least_along(tilt);
+        let arc = tilt.dot(centre) + ring.least_along(tilt);
         let sector = (
             base + arc,
-            boxed.1 + tilt.norm() * (centre.norm() + lift.sector.rho_max),
+            boxed.1 + tilt.norm() * (centre.norm() + ring.rho_max),
         );
         let sure = |(bound, scale): (f64, f64)| bound - ROUND_OFF * scale;
         if sure(sector) > sure(boxed) {
@@ -294,7 +354,7 @@ impl SiteTree {
                 slope: Vec2::ZERO,
                 offset: 0.0,
                 scale: 0.0,
-                sector: Sector::FULL,
+                sector: None,
             },
             start: 0,
             end: 0,
@@ -617,8 +677,10 @@ fn may_cut(scratch: &mut SearchScratch<'_>, tree: &SiteTree, site: Site, node: &
             // `round_off |own_power|`), and the sector's costs four square
             // roots.
             let (bound, scale) = node.boxed_bound(q);
-            if bound - round_off * (scale + own_power.abs()) >= threshold {
-                return false;
+            let cuts = bound - round_off * (scale + own_power.abs()) < threshold;
+            if !cuts || node.lift.sector.is_none() {
+                // Without a sector `lifted_bound` is this bound.
+                return cuts;
             }
         }
         let (bound, scale) = node.lifted_bound(q);
