@@ -960,4 +960,173 @@ mod tests {
         let empty = SiteTree::new(&[]);
         assert_eq!(empty.len(), 0);
     }
+
+    /// Layouts for the brute-force checks of the bounds, from one seeded
+    /// generator: clustered, weighted, an exact circle, arcs with radial
+    /// jitter from far below to far above the sector's gate, a flat arc of
+    /// a large far-away circle, and weighted sites on a thick ring whose
+    /// lifts are coplanar (a "power circle": `|p - C|^2 - w` constant).
+    fn bound_layouts() -> Vec<(&'static str, Vec<Site>, Option<Vec2>)> {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let n = 1500;
+        let centres: Vec<Vec2> = (0..6)
+            .map(|_| Vec2::new(rng.gen::<f64>(), rng.gen::<f64>()))
+            .collect();
+        let blob = |rng: &mut rand_chacha::ChaCha8Rng, weighted: bool| {
+            let c = centres[rng.gen_range(0..centres.len())];
+            // A bell of width 0.02 (sum of uniforms).
+            let mut bell = || (0..4).map(|_| rng.gen::<f64>() - 0.5).sum::<f64>() * 0.02;
+            let p = c + Vec2::new(bell(), bell());
+            let w = if weighted { 1e-4 * bell() / 0.02 } else { 0.0 };
+            Site::new(p, w)
+        };
+        let clustered: Vec<Site> = (0..n).map(|_| blob(&mut rng, false)).collect();
+        let clustered_weighted: Vec<Site> = (0..n).map(|_| blob(&mut rng, true)).collect();
+        let weighted: Vec<Site> = (0..n)
+            .map(|_| {
+                let p = Vec2::new(rng.gen::<f64>(), rng.gen::<f64>());
+                Site::new(p, rng.gen_range(-0.05..0.05))
+            })
+            .collect();
+        let centre = Vec2::new(5.0, 5.0);
+        let mut layouts = vec![
+            ("clustered", clustered, None),
+            ("clustered weighted", clustered_weighted, None),
+            ("weighted", weighted, None),
+            ("circle", circle(n), Some(centre)),
+        ];
+        for (name, jitter) in [
+            ("arc, jitter 1e-12", 1e-12),
+            ("arc, jitter 1e-7", 1e-7),
+            ("arc, jitter 1e-4", 1e-4),
+            ("arc, jitter 1e-2", 1e-2),
+        ] {
+            let arc = (0..n)
+                .map(|k| {
+                    let a = 0.3 + 1.7 * k as f64 / n as f64;
+                    let rho = 4.0 * (1.0 + jitter * rng.gen_range(-1.0..1.0));
+                    Site::new(centre + Vec2::new(a.cos(), a.sin()) * rho, 0.0)
+                })
+                .collect();
+            layouts.push((name, arc, Some(centre)));
+        }
+        let far = Vec2::new(-300.0, 200.0);
+        let flat = (0..n)
+            .map(|k| {
+                let a = -0.6 + 0.002 * k as f64 / n as f64;
+                Site::new(far + Vec2::new(a.cos(), a.sin()) * 400.0, 0.0)
+            })
+            .collect();
+        layouts.push(("flat arc", flat, Some(far)));
+        let ring = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                let rho = 4.0 + rng.gen_range(0.0..0.5);
+                let p = centre + Vec2::new(a.cos(), a.sin()) * rho;
+                Site::new(p, (p - centre).norm_squared() - 16.0)
+            })
+            .collect();
+        layouts.push(("power circle", ring, Some(centre)));
+        layouts
+    }
+
+    #[test]
+    fn both_bounds_lie_below_the_least_power_distance_with_or_without_a_sector() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        let mut with_sector = 0;
+        let mut without = 0;
+        for (name, s, centre) in bound_layouts() {
+            let tree = SiteTree::new(&s);
+            let root = &tree.nodes[0];
+            let (lo, hi) = (root.lo, root.hi);
+            let size = (hi - lo).norm();
+            for (m, node) in tree.nodes.iter().enumerate() {
+                match node.lift.sector {
+                    Some(_) => with_sector += 1,
+                    None => without += 1,
+                }
+                let c = node.lift.origin + node.lift.slope * 0.5;
+                let mut queries = Vec::new();
+                for _ in 0..4 {
+                    // Anywhere around the sites.
+                    let (x, y) = (rng.gen_range(-0.5..1.5), rng.gen_range(-0.5..1.5));
+                    queries.push(lo + Vec2::new((hi.x - lo.x) * x, (hi.y - lo.y) * y));
+                }
+                for k in [1, 3, 6, 9] {
+                    // Near the node's centre c and the layout's centre,
+                    // where the sector bound is the tighter one.
+                    let a = rng.gen_range(0.0..std::f64::consts::TAU);
+                    let step = Vec2::new(a.cos(), a.sin()) * (size * 10f64.powi(-k));
+                    queries.push(c + step);
+                    if let Some(centre) = centre {
+                        queries.push(centre + step);
+                    }
+                }
+                for q in queries {
+                    let least = tree.slots[node.start..node.end]
+                        .iter()
+                        .map(|(_, site)| site.power_distance(q))
+                        .fold(f64::INFINITY, f64::min);
+                    for (which, (bound, scale)) in
+                        [("boxed", node.boxed_bound(q)), ("lifted", node.lifted_bound(q))]
+                    {
+                        assert!(
+                            bound - ROUND_OFF * (scale + least.abs()) <= least,
+                            "{name}, node {m}, q {q:?}: {which} bound {bound} above {least}"
+                        );
+                    }
+                }
+            }
+        }
+        // Both kinds of nodes were checked.
+        assert!(with_sector > 1000 && without > 1000, "{with_sector} {without}");
+    }
+
+    #[test]
+    fn nodes_keep_their_sector_exactly_where_their_ring_is_thin() {
+        // The ring's thickness about the node's centre c and its extent,
+        // from the distances themselves (not their squares); near the gate
+        // (within a factor 2) either decision is fine.
+        let mut fitted = std::collections::HashMap::new();
+        for (name, s, _) in bound_layouts() {
+            let tree = SiteTree::new(&s);
+            let mut count = (0, 0);
+            for (m, node) in tree.nodes.iter().enumerate() {
+                let lift = &node.lift;
+                let c = lift.origin + lift.slope * 0.5;
+                let sites = &tree.slots[node.start..node.end];
+                let rho = sites.iter().map(|(_, p)| p.position.distance(c));
+                let thickness = rho.clone().fold(0.0, f64::max) - rho.fold(f64::INFINITY, f64::min);
+                let extent = sites
+                    .iter()
+                    .map(|(_, p)| p.position.distance(lift.origin))
+                    .fold(0.0, f64::max);
+                let thin = thickness <= 0.5 * SECTOR_THICKNESS * extent;
+                let thick = thickness >= 2.0 * SECTOR_THICKNESS * extent;
+                assert!(
+                    !(thin && lift.sector.is_none()) && !(thick && lift.sector.is_some()),
+                    "{name}, node {m}: thickness {thickness}, extent {extent}, sector {:?}",
+                    lift.sector
+                );
+                count.1 += 1;
+                if lift.sector.is_some() {
+                    count.0 += 1;
+                }
+            }
+            fitted.insert(name, count);
+        }
+        // Every node of the circle and the nearly exact arcs keeps its
+        // sector (the search on a circle needs it), few of the random
+        // layouts' do (the build stays cheap).
+        for name in ["circle", "arc, jitter 1e-12", "arc, jitter 1e-7", "flat arc"] {
+            let (with, all) = fitted[name];
+            assert_eq!(with, all, "{name}");
+        }
+        for name in ["clustered", "clustered weighted", "weighted", "power circle"] {
+            let (with, all) = fitted[name];
+            assert!(with * 5 < all, "{name}: {with} of {all}");
+        }
+    }
 }
