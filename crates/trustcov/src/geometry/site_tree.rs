@@ -229,12 +229,8 @@ impl Lift {
         }
         // A NaN thickness (overflowing slope) fails the test: no sector.
         let thickness = ring_max.sqrt() - ring_min.sqrt();
-        let sector = (thickness <= SECTOR_THICKNESS * extent.sqrt()).then(|| {
-            Sector::around(
-                centre,
-                sites.iter().map(move |(_, s)| s.position - origin),
-            )
-        });
+        let sector = (thickness <= SECTOR_THICKNESS * extent.sqrt())
+            .then(|| Sector::around(centre, sites.iter().map(move |(_, s)| s.position - origin)));
         Lift {
             origin,
             slope,
@@ -1069,9 +1065,10 @@ mod tests {
                         .iter()
                         .map(|(_, site)| site.power_distance(q))
                         .fold(f64::INFINITY, f64::min);
-                    for (which, (bound, scale)) in
-                        [("boxed", node.boxed_bound(q)), ("lifted", node.lifted_bound(q))]
-                    {
+                    for (which, (bound, scale)) in [
+                        ("boxed", node.boxed_bound(q)),
+                        ("lifted", node.lifted_bound(q)),
+                    ] {
                         assert!(
                             bound - ROUND_OFF * (scale + least.abs()) <= least,
                             "{name}, node {m}, q {q:?}: {which} bound {bound} above {least}"
@@ -1081,7 +1078,10 @@ mod tests {
             }
         }
         // Both kinds of nodes were checked.
-        assert!(with_sector > 1000 && without > 1000, "{with_sector} {without}");
+        assert!(
+            with_sector > 1000 && without > 1000,
+            "{with_sector} {without}"
+        );
     }
 
     #[test]
@@ -1106,7 +1106,7 @@ mod tests {
                 let thin = thickness <= 0.5 * SECTOR_THICKNESS * extent;
                 let thick = thickness >= 2.0 * SECTOR_THICKNESS * extent;
                 assert!(
-                    !(thin && lift.sector.is_none()) && !(thick && lift.sector.is_some()),
+                    (lift.sector.is_some() || !thin) && (lift.sector.is_none() || !thick),
                     "{name}, node {m}: thickness {thickness}, extent {extent}, sector {:?}",
                     lift.sector
                 );
@@ -1120,11 +1120,21 @@ mod tests {
         // Every node of the circle and the nearly exact arcs keeps its
         // sector (the search on a circle needs it), few of the random
         // layouts' do (the build stays cheap).
-        for name in ["circle", "arc, jitter 1e-12", "arc, jitter 1e-7", "flat arc"] {
+        for name in [
+            "circle",
+            "arc, jitter 1e-12",
+            "arc, jitter 1e-7",
+            "flat arc",
+        ] {
             let (with, all) = fitted[name];
             assert_eq!(with, all, "{name}");
         }
-        for name in ["clustered", "clustered weighted", "weighted", "power circle"] {
+        for name in [
+            "clustered",
+            "clustered weighted",
+            "weighted",
+            "power circle",
+        ] {
             let (with, all) = fitted[name];
             assert!(with * 5 < all, "{name}: {with} of {all}");
         }
