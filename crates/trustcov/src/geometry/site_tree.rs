@@ -57,8 +57,8 @@ pub(crate) struct Lift {
 
 /// A node keeps the sector of its sites about c (o + slope / 2) only when
 /// their distances from c spread over at most this fraction of the node's
-/// extent (the largest `|p_j - o|`): `rho_max - rho_min <= SECTOR_THICKNESS
-/// * extent`.
+/// extent (half its box's diagonal): `rho_max - rho_min <=
+/// SECTOR_THICKNESS * extent`.
 ///
 /// Why: for `t . (p - c)` the sector's bound is loose by up to `|t|
 /// (rho_max - rho_min)` (it takes the outer or the inner radius for every
@@ -69,16 +69,21 @@ pub(crate) struct Lift {
 /// (a ring of thickness zero, up to round-off) and arcs with small jitter
 /// every node keeps it; for random sites few do (at n = 20,000 clustered,
 /// 3 % of the nodes) and the candidates per cell barely change (29.0 ->
-/// 29.1). The thickness comes from the squared distances `|p_j - c|^2`,
-/// computed in the pass that lowers the plane: no square root per site.
-/// For unweighted sites it is the spread of the plane's residuals `z_j -
-/// slope . (p_j - o) - offset = |p_j - c|^2 - const` over `rho_max +
-/// rho_min`; weights move the residuals but not the sector, whose tightness
-/// depends on the positions alone.
+/// 29.1, from nodes whose thick ring still beat the box in some direction).
+/// The thickness comes from the squared distances `|p_j - c|^2`, computed
+/// in the pass that lowers the plane: no square root per site. For
+/// unweighted sites it is the spread of the plane's residuals `z_j - slope
+/// . (p_j - o) - offset = |p_j - c|^2 - const`, over `rho_max + rho_min`;
+/// weights move the residuals but not the sector, whose tightness depends
+/// on the positions alone (weighted sites on a thick ring can have
+/// coplanar lifts, and their sector is no tighter than their box).
 ///
 /// Dropping the sector never makes a decision unsafe: it only removes the
 /// second of two lower bounds that [`Node::lifted_bound`] takes the better
-/// of, so the node's bound is the box's, a true lower bound on its own.
+/// of, so the node's bound is the box's, a true lower bound on its own (see
+/// [`Node::boxed_bound`]). It can only open more nodes (more candidates,
+/// each of which the clipper checks exactly), never skip one that cuts. A
+/// NaN thickness (an overflowing slope) fails the test: no sector.
 const SECTOR_THICKNESS: f64 = 0.1;
 
 /// The sites' directions from a centre `c` lie within the half-angle h of
@@ -183,7 +188,8 @@ impl Lift {
     /// their positions are collinear), lowered to lie below every one, and
     /// the sector of the sites about its centre where their ring is thin
     /// ([`SECTOR_THICKNESS`]).
-    fn fit(sites: &[(usize, Site)], origin: Vec2) -> Self {
+    fn fit(sites: &[(usize, Site)], lo: Vec2, hi: Vec2) -> Self {
+        let origin = lo.lerp(hi, 0.5);
         let n = sites.len() as f64;
         let lifted = |s: &Site| {
             let r = s.position - origin;
@@ -215,21 +221,26 @@ impl Lift {
         };
         let centre = slope * 0.5;
         let (mut offset, mut scale) = (f64::INFINITY, 0.0f64);
-        // The squared distances from c (least, largest) and from o (largest).
-        let (mut ring_min, mut ring_max, mut extent) = (f64::INFINITY, 0.0f64, 0.0f64);
+        // The least and largest squared distance from c (comparisons, not
+        // `f64::min`: the positions are finite, and this loop is the build's
+        // inner one).
+        let (mut ring_min, mut ring_max) = (f64::INFINITY, 0.0f64);
         for (_, s) in sites {
             let (r, z) = lifted(s);
             let along = slope.dot(r);
             offset = offset.min(z - along);
             scale = scale.max(z.abs() + along.abs());
             let rho2 = (r - centre).norm_squared();
-            ring_min = ring_min.min(rho2);
-            ring_max = ring_max.max(rho2);
-            extent = extent.max(r.norm_squared());
+            if rho2 < ring_min {
+                ring_min = rho2;
+            }
+            if rho2 > ring_max {
+                ring_max = rho2;
+            }
         }
-        // A NaN thickness (overflowing slope) fails the test: no sector.
         let thickness = ring_max.sqrt() - ring_min.sqrt();
-        let sector = (thickness <= SECTOR_THICKNESS * extent.sqrt())
+        let extent = (hi - lo).norm() * 0.5;
+        let sector = (thickness <= SECTOR_THICKNESS * extent)
             .then(|| Sector::around(centre, sites.iter().map(move |(_, s)| s.position - origin)));
         Lift {
             origin,
@@ -484,7 +495,7 @@ fn build(
         hi.y = hi.y.max(s.position.y);
         max_weight = max_weight.max(s.weight);
     }
-    let lift = Lift::fit(slots, lo.lerp(hi, 0.5));
+    let lift = Lift::fit(slots, lo, hi);
     let (this, rest) = nodes.split_at_mut(1);
     this[0] = Node {
         lo,
@@ -1086,8 +1097,8 @@ mod tests {
 
     #[test]
     fn nodes_keep_their_sector_exactly_where_their_ring_is_thin() {
-        // The ring's thickness about the node's centre c and its extent,
-        // from the distances themselves (not their squares); near the gate
+        // The ring's thickness about the node's centre c, from the distances
+        // themselves (not their squares), and the node's extent; near the gate
         // (within a factor 2) either decision is fine.
         let mut fitted = std::collections::HashMap::new();
         for (name, s, _) in bound_layouts() {
@@ -1099,10 +1110,13 @@ mod tests {
                 let sites = &tree.slots[node.start..node.end];
                 let rho = sites.iter().map(|(_, p)| p.position.distance(c));
                 let thickness = rho.clone().fold(0.0, f64::max) - rho.fold(f64::INFINITY, f64::min);
-                let extent = sites
-                    .iter()
-                    .map(|(_, p)| p.position.distance(lift.origin))
-                    .fold(0.0, f64::max);
+                // Half the diagonal of the sites' bounding box.
+                let coordinate = |f: fn(Vec2) -> f64| {
+                    let values = sites.iter().map(move |(_, p)| f(p.position));
+                    values.clone().fold(f64::NEG_INFINITY, f64::max)
+                        - values.fold(f64::INFINITY, f64::min)
+                };
+                let extent = 0.5 * coordinate(|p| p.x).hypot(coordinate(|p| p.y));
                 let thin = thickness <= 0.5 * SECTOR_THICKNESS * extent;
                 let thick = thickness >= 2.0 * SECTOR_THICKNESS * extent;
                 assert!(
