@@ -37,6 +37,10 @@ const LEAF_SIZE: usize = 8;
 /// so the node also keeps the sector about c that holds its sites (an axis,
 /// the half-angle, the least and largest distance from c), over which that
 /// least value is exact for sites on a circle.
+///
+/// Only nodes whose sites lie in a thin ring about c keep a sector (see
+/// [`SECTOR_THICKNESS`]); the others bound `t . (p_j - o)` from the box
+/// alone, which is just as true a bound (below).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Lift {
     pub(crate) origin: Vec2,
@@ -44,9 +48,43 @@ pub(crate) struct Lift {
     pub(crate) offset: f64,
     /// The largest `|z_j| + |slope . (p_j - o)|` (the round-off scale).
     pub(crate) scale: f64,
-    /// The sector about `c` (`o + slope / 2`) holding the sites.
-    pub(crate) sector: Sector,
+    /// The sector about `c` (`o + slope / 2`) holding the sites, or `None`
+    /// where it could not be much tighter than the box (the sites' distances
+    /// from c spread over more than [`SECTOR_THICKNESS`] times the node's
+    /// extent): then the node's bound is the box's.
+    pub(crate) sector: Option<Sector>,
 }
+
+/// A node keeps the sector of its sites about c (o + slope / 2) only when
+/// their distances from c spread over at most this fraction of the node's
+/// extent (half its box's diagonal): `rho_max - rho_min <=
+/// SECTOR_THICKNESS * extent`.
+///
+/// Why: for `t . (p - c)` the sector's bound is loose by up to `|t|
+/// (rho_max - rho_min)` (it takes the outer or the inner radius for every
+/// direction), the box's by up to `|t|` times the box's size, so a thick
+/// ring cannot be much tighter than the box, while fitting the sector costs
+/// two more passes over the sites with a square root and a division each
+/// (it made the tree's build 2.5 times as expensive). For sites on a circle
+/// (a ring of thickness zero, up to round-off) and arcs with small jitter
+/// every node keeps it; for random sites few do (at n = 20,000 clustered,
+/// 3 % of the nodes) and the candidates per cell barely change (29.0 ->
+/// 29.1, from nodes whose thick ring still beat the box in some direction).
+/// The thickness comes from the squared distances `|p_j - c|^2`, computed
+/// in the pass that lowers the plane: no square root per site. For
+/// unweighted sites it is the spread of the plane's residuals `z_j - slope
+/// . (p_j - o) - offset = |p_j - c|^2 - const`, over `rho_max + rho_min`;
+/// weights move the residuals but not the sector, whose tightness depends
+/// on the positions alone (weighted sites on a thick ring can have
+/// coplanar lifts, and their sector is no tighter than their box).
+///
+/// Dropping the sector never makes a decision unsafe: it only removes the
+/// second of two lower bounds that [`Node::lifted_bound`] takes the better
+/// of, so the node's bound is the box's, a true lower bound on its own (see
+/// [`Node::boxed_bound`]). It can only open more nodes (more candidates,
+/// each of which the clipper checks exactly), never skip one that cuts. A
+/// NaN thickness (an overflowing slope) fails the test: no sector.
+const SECTOR_THICKNESS: f64 = 0.1;
 
 /// The sites' directions from a centre `c` lie within the half-angle h of
 /// `axis` (cosine `cos_half`, sine `sin_half`, rounded so the sector only
@@ -147,8 +185,11 @@ impl Sector {
 
 impl Lift {
     /// The least-squares plane through the lifted `sites` (slope zero when
-    /// their positions are collinear), lowered to lie below every one.
-    fn fit(sites: &[(usize, Site)], origin: Vec2) -> Self {
+    /// their positions are collinear), lowered to lie below every one, and
+    /// the sector of the sites about its centre where their ring is thin
+    /// ([`SECTOR_THICKNESS`]).
+    fn fit(sites: &[(usize, Site)], lo: Vec2, hi: Vec2) -> Self {
+        let origin = lo.lerp(hi, 0.5);
         let n = sites.len() as f64;
         let lifted = |s: &Site| {
             let r = s.position - origin;
@@ -178,17 +219,29 @@ impl Lift {
         } else {
             Vec2::ZERO
         };
+        let centre = slope * 0.5;
         let (mut offset, mut scale) = (f64::INFINITY, 0.0f64);
+        // The least and largest squared distance from c (comparisons, not
+        // `f64::min`: the positions are finite, and this loop is the build's
+        // inner one).
+        let (mut ring_min, mut ring_max) = (f64::INFINITY, 0.0f64);
         for (_, s) in sites {
             let (r, z) = lifted(s);
             let along = slope.dot(r);
             offset = offset.min(z - along);
             scale = scale.max(z.abs() + along.abs());
+            let rho2 = (r - centre).norm_squared();
+            if rho2 < ring_min {
+                ring_min = rho2;
+            }
+            if rho2 > ring_max {
+                ring_max = rho2;
+            }
         }
-        let sector = Sector::around(
-            slope * 0.5,
-            sites.iter().map(move |(_, s)| s.position - origin),
-        );
+        let thickness = ring_max.sqrt() - ring_min.sqrt();
+        let extent = (hi - lo).norm() * 0.5;
+        let sector = (thickness <= SECTOR_THICKNESS * extent)
+            .then(|| Sector::around(centre, sites.iter().map(move |(_, s)| s.position - origin)));
         Lift {
             origin,
             slope,
@@ -224,7 +277,17 @@ impl Node {
     /// numbers): the plane's bound with `t . (p_j - o)` taken from the box.
     /// Cheaper than the sector's, and never above the bound
     /// `lifted_bound` returns after round-off, so a node it rules out is
-    /// ruled out by that one too.
+    /// ruled out by that one too; for a node without a sector it is
+    /// `lifted_bound`.
+    ///
+    /// It holds for every node, sector or not: with `u = q - o` and `r_j =
+    /// p_j - o`, `|q - p_j|^2 - w_j = |u|^2 - 2 u . r_j + z_j >= |u|^2 +
+    /// offset + (slope - 2 u) . r_j` (the plane lies below every lifted
+    /// site), and `r_j` lies in the box (half-sides `half` about o), so
+    /// `(slope - 2 u) . r_j >= -spread`. The round-off of the plane's
+    /// offset and of this sum is a few units in the last place of `scale`
+    /// and the other terms, inside the allowance `ROUND_OFF` times the
+    /// second number.
     #[inline]
     fn boxed_bound(&self, q: Vec2) -> (f64, f64) {
         let lift = &self.lift;
@@ -242,19 +305,23 @@ impl Node {
     /// A lower bound on `|q - p_j|^2 - w_j` over the node's sites from its
     /// [`Lift`], and the size of its round-off: the least of
     /// `t . (p_j - o)` from the box or from the sector, whichever bound is
-    /// higher after its round-off (`ROUND_OFF` times its scale).
+    /// higher after its round-off (`ROUND_OFF` times its scale); the box's
+    /// for a node without a sector.
     #[inline]
     fn lifted_bound(&self, q: Vec2) -> (f64, f64) {
         let lift = &self.lift;
+        let boxed = self.boxed_bound(q);
+        let Some(ring) = &lift.sector else {
+            return boxed;
+        };
         let u = q - lift.origin;
         let tilt = lift.slope - u * 2.0;
         let base = u.norm_squared() + lift.offset;
-        let boxed = self.boxed_bound(q);
         let centre = lift.slope * 0.5;
-        let arc = tilt.dot(centre) + lift.sector.least_along(tilt);
+        let arc = tilt.dot(centre) + ring.least_along(tilt);
         let sector = (
             base + arc,
-            boxed.1 + tilt.norm() * (centre.norm() + lift.sector.rho_max),
+            boxed.1 + tilt.norm() * (centre.norm() + ring.rho_max),
         );
         let sure = |(bound, scale): (f64, f64)| bound - ROUND_OFF * scale;
         if sure(sector) > sure(boxed) {
@@ -294,7 +361,7 @@ impl SiteTree {
                 slope: Vec2::ZERO,
                 offset: 0.0,
                 scale: 0.0,
-                sector: Sector::FULL,
+                sector: None,
             },
             start: 0,
             end: 0,
@@ -428,7 +495,7 @@ fn build(
         hi.y = hi.y.max(s.position.y);
         max_weight = max_weight.max(s.weight);
     }
-    let lift = Lift::fit(slots, lo.lerp(hi, 0.5));
+    let lift = Lift::fit(slots, lo, hi);
     let (this, rest) = nodes.split_at_mut(1);
     this[0] = Node {
         lo,
@@ -617,8 +684,10 @@ fn may_cut(scratch: &mut SearchScratch<'_>, tree: &SiteTree, site: Site, node: &
             // `round_off |own_power|`), and the sector's costs four square
             // roots.
             let (bound, scale) = node.boxed_bound(q);
-            if bound - round_off * (scale + own_power.abs()) >= threshold {
-                return false;
+            let cuts = bound - round_off * (scale + own_power.abs()) < threshold;
+            if !cuts || node.lift.sector.is_none() {
+                // Without a sector `lifted_bound` is this bound.
+                return cuts;
             }
         }
         let (bound, scale) = node.lifted_bound(q);
@@ -897,5 +966,191 @@ mod tests {
         }
         let empty = SiteTree::new(&[]);
         assert_eq!(empty.len(), 0);
+    }
+
+    /// Layouts for the brute-force checks of the bounds, from one seeded
+    /// generator: clustered, weighted, an exact circle, arcs with radial
+    /// jitter from far below to far above the sector's gate, a flat arc of
+    /// a large far-away circle, and weighted sites on a thick ring whose
+    /// lifts are coplanar (a "power circle": `|p - C|^2 - w` constant).
+    fn bound_layouts() -> Vec<(&'static str, Vec<Site>, Option<Vec2>)> {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let n = 1500;
+        let centres: Vec<Vec2> = (0..6)
+            .map(|_| Vec2::new(rng.gen::<f64>(), rng.gen::<f64>()))
+            .collect();
+        let blob = |rng: &mut rand_chacha::ChaCha8Rng, weighted: bool| {
+            let c = centres[rng.gen_range(0..centres.len())];
+            // A bell of width 0.02 (sum of uniforms).
+            let mut bell = || (0..4).map(|_| rng.gen::<f64>() - 0.5).sum::<f64>() * 0.02;
+            let p = c + Vec2::new(bell(), bell());
+            let w = if weighted { 1e-4 * bell() / 0.02 } else { 0.0 };
+            Site::new(p, w)
+        };
+        let clustered: Vec<Site> = (0..n).map(|_| blob(&mut rng, false)).collect();
+        let clustered_weighted: Vec<Site> = (0..n).map(|_| blob(&mut rng, true)).collect();
+        let weighted: Vec<Site> = (0..n)
+            .map(|_| {
+                let p = Vec2::new(rng.gen::<f64>(), rng.gen::<f64>());
+                Site::new(p, rng.gen_range(-0.05..0.05))
+            })
+            .collect();
+        let centre = Vec2::new(5.0, 5.0);
+        let mut layouts = vec![
+            ("clustered", clustered, None),
+            ("clustered weighted", clustered_weighted, None),
+            ("weighted", weighted, None),
+            ("circle", circle(n), Some(centre)),
+        ];
+        for (name, jitter) in [
+            ("arc, jitter 1e-12", 1e-12),
+            ("arc, jitter 1e-7", 1e-7),
+            ("arc, jitter 1e-4", 1e-4),
+            ("arc, jitter 1e-2", 1e-2),
+        ] {
+            let arc = (0..n)
+                .map(|k| {
+                    let a = 0.3 + 1.7 * k as f64 / n as f64;
+                    let rho = 4.0 * (1.0 + jitter * rng.gen_range(-1.0..1.0));
+                    Site::new(centre + Vec2::new(a.cos(), a.sin()) * rho, 0.0)
+                })
+                .collect();
+            layouts.push((name, arc, Some(centre)));
+        }
+        let far = Vec2::new(-300.0, 200.0);
+        let flat = (0..n)
+            .map(|k| {
+                let a = -0.6 + 0.002 * k as f64 / n as f64;
+                Site::new(far + Vec2::new(a.cos(), a.sin()) * 400.0, 0.0)
+            })
+            .collect();
+        layouts.push(("flat arc", flat, Some(far)));
+        let ring = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                let rho = 4.0 + rng.gen_range(0.0..0.5);
+                let p = centre + Vec2::new(a.cos(), a.sin()) * rho;
+                Site::new(p, (p - centre).norm_squared() - 16.0)
+            })
+            .collect();
+        layouts.push(("power circle", ring, Some(centre)));
+        layouts
+    }
+
+    #[test]
+    fn both_bounds_lie_below_the_least_power_distance_with_or_without_a_sector() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        let mut with_sector = 0;
+        let mut without = 0;
+        for (name, s, centre) in bound_layouts() {
+            let tree = SiteTree::new(&s);
+            let root = &tree.nodes[0];
+            let (lo, hi) = (root.lo, root.hi);
+            let size = (hi - lo).norm();
+            for (m, node) in tree.nodes.iter().enumerate() {
+                match node.lift.sector {
+                    Some(_) => with_sector += 1,
+                    None => without += 1,
+                }
+                let c = node.lift.origin + node.lift.slope * 0.5;
+                let mut queries = Vec::new();
+                for _ in 0..4 {
+                    // Anywhere around the sites.
+                    let (x, y) = (rng.gen_range(-0.5..1.5), rng.gen_range(-0.5..1.5));
+                    queries.push(lo + Vec2::new((hi.x - lo.x) * x, (hi.y - lo.y) * y));
+                }
+                for k in [1, 3, 6, 9] {
+                    // Near the node's centre c and the layout's centre,
+                    // where the sector bound is the tighter one.
+                    let a = rng.gen_range(0.0..std::f64::consts::TAU);
+                    let step = Vec2::new(a.cos(), a.sin()) * (size * 10f64.powi(-k));
+                    queries.push(c + step);
+                    if let Some(centre) = centre {
+                        queries.push(centre + step);
+                    }
+                }
+                for q in queries {
+                    let least = tree.slots[node.start..node.end]
+                        .iter()
+                        .map(|(_, site)| site.power_distance(q))
+                        .fold(f64::INFINITY, f64::min);
+                    for (which, (bound, scale)) in [
+                        ("boxed", node.boxed_bound(q)),
+                        ("lifted", node.lifted_bound(q)),
+                    ] {
+                        assert!(
+                            bound - ROUND_OFF * (scale + least.abs()) <= least,
+                            "{name}, node {m}, q {q:?}: {which} bound {bound} above {least}"
+                        );
+                    }
+                }
+            }
+        }
+        // Both kinds of nodes were checked.
+        assert!(
+            with_sector > 1000 && without > 1000,
+            "{with_sector} {without}"
+        );
+    }
+
+    #[test]
+    fn nodes_keep_their_sector_exactly_where_their_ring_is_thin() {
+        // The ring's thickness about the node's centre c, from the distances
+        // themselves (not their squares), and the node's extent; near the gate
+        // (within a factor 2) either decision is fine.
+        let mut fitted = std::collections::HashMap::new();
+        for (name, s, _) in bound_layouts() {
+            let tree = SiteTree::new(&s);
+            let mut count = (0, 0);
+            for (m, node) in tree.nodes.iter().enumerate() {
+                let lift = &node.lift;
+                let c = lift.origin + lift.slope * 0.5;
+                let sites = &tree.slots[node.start..node.end];
+                let rho = sites.iter().map(|(_, p)| p.position.distance(c));
+                let thickness = rho.clone().fold(0.0, f64::max) - rho.fold(f64::INFINITY, f64::min);
+                // Half the diagonal of the sites' bounding box.
+                let coordinate = |f: fn(Vec2) -> f64| {
+                    let values = sites.iter().map(move |(_, p)| f(p.position));
+                    values.clone().fold(f64::NEG_INFINITY, f64::max)
+                        - values.fold(f64::INFINITY, f64::min)
+                };
+                let extent = 0.5 * coordinate(|p| p.x).hypot(coordinate(|p| p.y));
+                let thin = thickness <= 0.5 * SECTOR_THICKNESS * extent;
+                let thick = thickness >= 2.0 * SECTOR_THICKNESS * extent;
+                assert!(
+                    (lift.sector.is_some() || !thin) && (lift.sector.is_none() || !thick),
+                    "{name}, node {m}: thickness {thickness}, extent {extent}, sector {:?}",
+                    lift.sector
+                );
+                count.1 += 1;
+                if lift.sector.is_some() {
+                    count.0 += 1;
+                }
+            }
+            fitted.insert(name, count);
+        }
+        // Every node of the circle and the nearly exact arcs keeps its
+        // sector (the search on a circle needs it), few of the random
+        // layouts' do (the build stays cheap).
+        for name in [
+            "circle",
+            "arc, jitter 1e-12",
+            "arc, jitter 1e-7",
+            "flat arc",
+        ] {
+            let (with, all) = fitted[name];
+            assert_eq!(with, all, "{name}");
+        }
+        for name in [
+            "clustered",
+            "clustered weighted",
+            "weighted",
+            "power circle",
+        ] {
+            let (with, all) = fitted[name];
+            assert!(with * 5 < all, "{name}: {with} of {all}");
+        }
     }
 }
