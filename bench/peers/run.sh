@@ -7,6 +7,7 @@
 #
 #   bench/peers/run.sh            # n = 1e3 .. 1e6, uniform and clustered, + `trustcov diagram` memory at 1e6
 #   bench/peers/run.sh --quick    # n = 1e3 .. 1e5 only
+#   PEER_ROUNDS=1 bench/peers/run.sh   # one process per peer (default 3 for trustcov and CGAL)
 #
 # Writes bench/peers/results.md (and the raw JSON lines to
 # bench/peers/data/results.jsonl). Peers go into bench/peers/.venv (PyPI:
@@ -20,6 +21,7 @@ sizes=(1000 10000 100000 1000000)
 if [[ "${1:-}" == "--quick" ]]; then sizes=(1000 10000 100000); fi
 # Best of K runs, K large enough at small n that a run of a millisecond is
 # timed with the threads awake and the pages mapped (as criterion would).
+rounds="${PEER_ROUNDS:-3}"   # processes per peer for trustcov and CGAL
 repeats_for() { if (( $1 >= 1000000 )); then echo 3; elif (( $1 >= 100000 )); then echo 5; elif (( $1 >= 10000 )); then echo 30; else echo 200; fi; }
 
 # --- peers -------------------------------------------------------------
@@ -56,9 +58,14 @@ for dist in uniform clustered; do
     echo "== $dist n=$n (best of $k)"
     # One process per peer, run one after the other on the same file.
     run() { local label=$1; shift; "$@" | python3 -c "import json,sys; r=json.loads(sys.stdin.read()); r['dist']='$dist'; r['label']='$label'; print(json.dumps(r))" >> "$out"; tail -1 "$out" | cut -c1-160; }
-    run trustcov "$peer" time "$bin" "$k"
-    RAYON_NUM_THREADS=1 run trustcov-1t "$peer" time "$bin" "$k"
-    run cgal .venv/bin/python peers.py cgal "$bin" "$k"
+    # trustcov and CGAL, whose ratio the targets are: $rounds processes each,
+    # interleaved (a process's speed on this VM varies by up to 20% from one
+    # process to the next; table.py keeps the best of each).
+    for _ in $(seq "$rounds"); do
+      run trustcov "$peer" time "$bin" "$k"
+      RAYON_NUM_THREADS=1 run trustcov-1t "$peer" time "$bin" "$k"
+      run cgal .venv/bin/python peers.py cgal "$bin" "$k"
+    done
     run qhull .venv/bin/python peers.py qhull "$bin" "$k"
     if [[ -n "$voro" ]]; then run voro++ "$voro" "$bin" "$k"; fi
   done

@@ -7,8 +7,26 @@ import subprocess
 import sys
 
 
+def best_per_peer(rows):
+    """One row per (sites, n, peer): the best wall and the best CPU seconds
+    over that peer's processes, the largest peak memory, and how many
+    processes there were."""
+    merged = {}
+    for r in rows:
+        k = (r["dist"], r["n"], r["label"])
+        if k not in merged:
+            merged[k] = dict(r, processes=1)
+            continue
+        m = merged[k]
+        m["best_s"] = min(m["best_s"], r["best_s"])
+        m["best_cpu_s"] = min(m["best_cpu_s"], r["best_cpu_s"])
+        m["peak_mib"] = max(m["peak_mib"], r["peak_mib"])
+        m["processes"] += 1
+    return list(merged.values())
+
+
 def main():
-    rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+    rows = best_per_peer([json.loads(l) for l in open(sys.argv[1]) if l.strip()])
     cli_note = sys.argv[2] if len(sys.argv) > 2 else ""
     lscpu = subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines()
     model = next((l.split(":", 1)[1].strip() for l in lscpu if l.startswith("Model name")), "?")
@@ -21,11 +39,12 @@ def main():
     print("trustcov: diagram + neighbor edges + mass and centroid of every cell (2 threads, and 1). "
           "CGAL: `Regular_triangulation_2` range insertion only. Qhull: `scipy.spatial.ConvexHull` "
           "of (x, y, x^2 + y^2 - w) only. voro++: container + insertion + every cell with "
-          "neighbors, volume, centroid (3-D slab). Best of K runs; file loading excluded. "
+          "neighbors, volume, centroid (3-D slab). Best of K runs in each of P processes "
+          "(P: the `proc` column; the processes of trustcov and CGAL interleaved); file loading excluded. "
           "`ratio` = trustcov / peer (below 1: trustcov faster): wall ratio with trustcov on 2 threads, "
           "CPU ratio with trustcov on 1 thread.\n")
-    print("| sites | n | peer | threads | wall s | CPU s | µs/cell (wall) | peak MiB | ratio wall | ratio CPU | non-empty cells |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| sites | n | peer | threads | proc | wall s | CPU s | µs/cell (wall) | peak MiB | ratio wall | ratio CPU | non-empty cells |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     key = lambda r: (r["dist"], r["n"])
     for dist, n in sorted({key(r) for r in rows}, key=lambda k: (k[0] != "uniform", k[1])):
         group = [r for r in rows if key(r) == (dist, n)]
@@ -35,7 +54,7 @@ def main():
             lab = r["label"]
             rw = "" if lab.startswith("trustcov") or not tc else f"{tc['best_s'] / r['best_s']:.2f}"
             rc = "" if lab.startswith("trustcov") or not tc1 else f"{tc1['best_cpu_s'] / r['best_cpu_s']:.2f}"
-            print(f"| {dist} | {n:,} | {lab} | {r['threads']} | {r['best_s']:.4f} | {r['best_cpu_s']:.4f} | "
+            print(f"| {dist} | {n:,} | {lab} | {r['threads']} | {r['processes']} | {r['best_s']:.4f} | {r['best_cpu_s']:.4f} | "
                   f"{r['best_s'] / n * 1e6:.2f} | {r['peak_mib']:.0f} | {rw} | {rc} | {r['nonempty_cells']:,} |")
     if cli_note:
         print(f"\n{cli_note}")
