@@ -280,11 +280,7 @@ pub fn power_diagram_with_cells<T: Send>(
         SiteIndex::Grid(search) => compute_cells(&search, environment, &value),
         SiteIndex::Tree(search) => compute_cells(&search, environment, &value),
     };
-    let (diagram, mut values, changed) = assemble(computed, sites, environment);
-    for i in changed {
-        values[i] = f(&diagram.cells[i]);
-    }
-    (diagram, values)
+    assemble_evaluated(computed, sites, environment, &f)
 }
 
 /// [`power_diagram_warm`] and `f(cell)` for every cell, as
@@ -297,19 +293,18 @@ pub fn power_diagram_warm_with_cells<T: Send>(
     previous: &PowerDiagram,
     f: impl Fn(&PowerCell) -> T + Sync,
 ) -> (PowerDiagram, Vec<T>) {
-    let warm = |search: &dyn CellSearch, scratch: &mut SearchScratch<'_>, slot: usize| {
-        let cell = search.warm_cell(slot, sites, &previous.cells, scratch);
-        let value = f(&cell);
-        (cell, value)
-    };
-    let (computed, _) = match SiteIndex::choose(sites) {
-        SiteIndex::Grid(search) => for_each_slot(search.len(), environment, true, |sc, slot| {
-            warm(&search, sc, slot)
-        }),
-        SiteIndex::Tree(search) => for_each_slot(search.len(), environment, true, |sc, slot| {
-            warm(&search, sc, slot)
-        }),
-    };
+    let (computed, _) = warm_cells(sites, environment, previous, &f);
+    assemble_evaluated(computed, sites, environment, &f)
+}
+
+/// [`assemble`], then `f` again on the cells whose edges its passes
+/// changed, so that every value is `f` of the finished cell.
+fn assemble_evaluated<T: Send>(
+    computed: Vec<(PowerCell, T)>,
+    sites: &[Site],
+    environment: &ConvexPolygon,
+    f: &impl Fn(&PowerCell) -> T,
+) -> (PowerDiagram, Vec<T>) {
     let (diagram, mut values, changed) = assemble(computed, sites, environment);
     for i in changed {
         values[i] = f(&diagram.cells[i]);
@@ -457,18 +452,31 @@ pub fn power_diagram_warm_with_stats(
     environment: &ConvexPolygon,
     previous: &PowerDiagram,
 ) -> (PowerDiagram, DiagramStats) {
+    let (computed, stats) = warm_cells(sites, environment, previous, &|_| ());
+    (assemble(computed, sites, environment).0, stats)
+}
+
+/// Every cell of the diagram of `sites` warm-started from `previous`, in
+/// slot order, each with `value(cell)`, and the work counts.
+fn warm_cells<V: Send>(
+    sites: &[Site],
+    environment: &ConvexPolygon,
+    previous: &PowerDiagram,
+    value: &(impl Fn(&PowerCell) -> V + Sync),
+) -> (Vec<(PowerCell, V)>, DiagramStats) {
     let warm = |search: &dyn CellSearch, scratch: &mut SearchScratch<'_>, slot: usize| {
-        (search.warm_cell(slot, sites, &previous.cells, scratch), ())
+        let cell = search.warm_cell(slot, sites, &previous.cells, scratch);
+        let v = value(&cell);
+        (cell, v)
     };
-    let (computed, stats) = match SiteIndex::choose(sites) {
+    match SiteIndex::choose(sites) {
         SiteIndex::Grid(search) => for_each_slot(search.len(), environment, true, |sc, slot| {
             warm(&search, sc, slot)
         }),
         SiteIndex::Tree(search) => for_each_slot(search.len(), environment, true, |sc, slot| {
             warm(&search, sc, slot)
         }),
-    };
-    (assemble(computed, sites, environment).0, stats)
+    }
 }
 
 /// [`power_cell_values`] with every cell warm-started from `previous` as in
