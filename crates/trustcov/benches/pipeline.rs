@@ -17,7 +17,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use trustcov::density::{Density, GaussianComponent, GaussianMixture, Raster, Uniform};
-use trustcov::geometry::{power_diagram, power_diagram_warm, PowerDiagram, Site};
+use trustcov::geometry::{
+    power_diagram, power_diagram_warm, power_diagram_with_values, PowerDiagram, Site,
+};
 use trustcov::model::cost::cost_h_warm;
 use trustcov::model::cost_h;
 use trustcov::{ConvexPolygon, Vec2};
@@ -60,6 +62,19 @@ fn pipeline(c: &mut Criterion) {
                         .map(|(cell, site)| density.moments(&cell.vertices, site.position))
                         .collect();
                     (diagram, moments)
+                })
+            },
+        );
+        // The same job with each cell's moments computed right after the
+        // cell, on its thread (what the peer benchmark times).
+        group.bench_with_input(
+            BenchmarkId::new("diagram+moments-fused", n),
+            &sites,
+            |b, sites| {
+                b.iter(|| {
+                    power_diagram_with_values(sites, &q, |i, vertices| {
+                        density.moments(vertices, sites[i].position)
+                    })
                 })
             },
         );
