@@ -476,20 +476,7 @@ fn coincident_pairs_in_a_large_diagram_point_to_their_owners() {
 #[test]
 fn values_computed_with_the_cells_equal_a_map_over_the_diagram() {
     let q = unit_box(10.0);
-    let mut sites: Vec<Site> = (0..400)
-        .map(|k| {
-            let t = k as f64;
-            Site::new(
-                Vec2::new(
-                    (t * 0.754_877).fract() * 10.0,
-                    (t * 0.569_84).fract() * 10.0,
-                ),
-                3.0 * (t * 2.3).sin(),
-            )
-        })
-        .collect();
-    let twins: Vec<Site> = sites.iter().step_by(5).copied().collect();
-    sites.extend(twins);
+    let sites = with_twins(spread_sites(3.0));
     let f = |cell: &PowerCell| -> (usize, Vec<usize>, u64) {
         let labels = cell.neighbors.iter().map(|e| e.site).collect();
         (cell.site, labels, cell.area().to_bits())
@@ -518,14 +505,10 @@ fn values_computed_with_the_cells_equal_a_map_over_the_diagram() {
     assert_eq!(warm_values, mapped);
 }
 
-/// `p` moved into the box [0, 10]^2.
-fn q_clamp(p: Vec2) -> Vec2 {
-    Vec2::new(p.x.clamp(0.0, 10.0), p.y.clamp(0.0, 10.0))
-}
-
-fn coincident_pairs_point_to_their_owners(spread: f64) {
-    let q = unit_box(10.0);
-    let mut sites: Vec<Site> = (0..400)
+/// 400 sites spread evenly over [0, 10]^2 (a low-discrepancy sequence),
+/// with weights `spread sin(2.3 k)`.
+fn spread_sites(spread: f64) -> Vec<Site> {
+    (0..400)
         .map(|k| {
             let t = k as f64;
             Site::new(
@@ -536,12 +519,27 @@ fn coincident_pairs_point_to_their_owners(spread: f64) {
                 spread * (t * 2.3).sin(),
             )
         })
-        .collect();
-    // Without the twins: an exact copy of a site changes no cell.
-    let alone = power_diagram(&sites, &q);
-    // Sites 400.. repeat every fifth site exactly.
+        .collect()
+}
+
+/// `sites` followed by an exact copy of every fifth one (sites 400..).
+fn with_twins(mut sites: Vec<Site>) -> Vec<Site> {
     let twins: Vec<Site> = sites.iter().step_by(5).copied().collect();
     sites.extend(twins);
+    sites
+}
+
+/// `p` moved into the box [0, 10]^2.
+fn q_clamp(p: Vec2) -> Vec2 {
+    Vec2::new(p.x.clamp(0.0, 10.0), p.y.clamp(0.0, 10.0))
+}
+
+fn coincident_pairs_point_to_their_owners(spread: f64) {
+    let q = unit_box(10.0);
+    let sites = spread_sites(spread);
+    // Without the twins: an exact copy of a site changes no cell.
+    let alone = power_diagram(&sites, &q);
+    let sites = with_twins(sites);
     let d = power_diagram(&sites, &q);
     check_diagram(&sites, &q, &d);
     for twin in 400..sites.len() {

@@ -229,8 +229,9 @@ impl Simulator {
 
     /// [`evaluate`](Self::evaluate) with the power diagram warm-started from
     /// `previous` (an evaluation of the same robots, typically one step
-    /// earlier: [`power_diagram_warm`](crate::geometry::power_diagram_warm)) when there are at least
-    /// [`WARM_START_MIN_ROBOTS`] robots; below that, exactly `evaluate`.
+    /// earlier: [`power_diagram_warm`](crate::geometry::power_diagram_warm))
+    /// when there are at least [`WARM_START_MIN_ROBOTS`] robots; below that,
+    /// exactly `evaluate`.
     /// The cells are the cold ones (vertices to round-off).
     pub fn evaluate_warm(&self, state: &SwarmState, previous: &Evaluation) -> Evaluation {
         if state.len() < WARM_START_MIN_ROBOTS {
