@@ -1,8 +1,11 @@
 //! Initial positions: random (and its bounded work on slivers), grid,
 //! cluster, CSV.
 
-use trustcov::simulation::scenario::placement::{uniform_in, REJECTION_MIN_FILL};
-use trustcov::simulation::scenario::values::stream_rng;
+use trustcov::geometry::{hilbert_index, HILBERT_ORDER};
+use trustcov::simulation::scenario::placement::{
+    uniform_in, REJECTION_MIN_FILL, SPATIAL_NUMBERING_MIN_ROBOTS,
+};
+use trustcov::simulation::scenario::values::{stream_rng, STREAM_POSITIONS};
 use trustcov::simulation::scenario::Positions;
 use trustcov::simulation::Scenario;
 use trustcov::{ConvexPolygon, Vec2};
@@ -267,4 +270,53 @@ fn positions_from_a_csv_file_next_to_the_scenario() {
         std::error::Error::source(&e).is_some(),
         "the io::Error is kept"
     );
+}
+
+/// The length of the path through `points` in their order.
+fn path_length(points: &[Vec2]) -> f64 {
+    points.windows(2).map(|w| w[0].distance(w[1])).sum()
+}
+
+#[test]
+fn from_ten_thousand_robots_the_drawn_points_are_numbered_along_a_hilbert_curve() {
+    let n = SPATIAL_NUMBERING_MIN_ROBOTS;
+    let q = ConvexPolygon::rectangle(0.0, 0.0, 4.0, 2.0).unwrap();
+    let drawn = uniform_in(&q, n, &mut stream_rng(3, STREAM_POSITIONS)).points;
+    let numbered = positions(&scenario(n, "\"random\"", BOX));
+    // The same points...
+    let sorted = |mut p: Vec<Vec2>| {
+        p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        p
+    };
+    assert_eq!(sorted(drawn.clone()), sorted(numbered.clone()));
+    // ... in the order of their squares along the curve, which walks from
+    // one point to a nearby one: the path through them in robot order is
+    // about sqrt(n area) long, against about n times the mean distance
+    // between two random points (~1.5) in the order drawn.
+    let keys: Vec<u64> = numbered
+        .iter()
+        .map(|p| {
+            let cells = f64::from((1u32 << HILBERT_ORDER) - 1);
+            let (lo, hi) = trustcov::geometry::bounding_box(&numbered);
+            hilbert_index(
+                HILBERT_ORDER,
+                ((p.x - lo.x) / (hi.x - lo.x) * cells) as u32,
+                ((p.y - lo.y) / (hi.y - lo.y) * cells) as u32,
+            )
+        })
+        .collect();
+    assert!(keys.windows(2).all(|w| w[0] <= w[1]));
+    assert!(path_length(&drawn) > 0.5 * n as f64);
+    assert!(path_length(&numbered) < 3.0 * (n as f64 * 8.0).sqrt());
+    // A cluster is numbered the same way.
+    let cluster = positions(&scenario(n, "{ cluster = [2.0, 1.0], sigma = 0.5 }", BOX));
+    assert!(path_length(&cluster) < 3.0 * (n as f64 * 8.0).sqrt());
+}
+
+#[test]
+fn below_ten_thousand_robots_the_points_keep_the_order_drawn() {
+    let n = SPATIAL_NUMBERING_MIN_ROBOTS - 1;
+    let q = ConvexPolygon::rectangle(0.0, 0.0, 4.0, 2.0).unwrap();
+    let drawn = uniform_in(&q, n, &mut stream_rng(3, STREAM_POSITIONS)).points;
+    assert_eq!(positions(&scenario(n, "\"random\"", BOX)), drawn);
 }

@@ -5,6 +5,7 @@ mod cell_search;
 mod certified;
 mod clip;
 mod diagram;
+mod hilbert;
 mod polygon;
 mod power_cell;
 mod site_grid;
@@ -19,6 +20,7 @@ pub use diagram::{
     power_diagram_with_stats, power_diagram_with_values, validate_sites, DiagramStats,
     PowerDiagram, SiteError,
 };
+pub use hilbert::{hilbert_index, hilbert_sort, HILBERT_ORDER};
 pub use polygon::{
     bounding_box, convex_contains, polygon_signed_area, project_into, ConvexPolygon,
 };

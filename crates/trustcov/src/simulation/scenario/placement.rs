@@ -16,6 +16,16 @@
 //! is high, and the built-in scenarios' positions are those of earlier
 //! versions); for thinner Q, uniform by area over a fan of triangles, so the
 //! work stays bounded on any sliver.
+//!
+//! From [`SPATIAL_NUMBERING_MIN_ROBOTS`] robots on, drawn positions (random
+//! and cluster) are numbered along a Hilbert curve over Q
+//! ([`numbered`]): the same points, robot 0 at one end of the curve, so that
+//! robots near each other in Q mostly have numbers near each other. A step
+//! of a million robots then reads its neighbors' data from cache instead of
+//! from all over memory, which makes it about 1.7x faster (docs/performance.md).
+//! Below that, robots keep the order of the draws (the paper's scenarios and
+//! every smaller run are unchanged). Positions given explicitly, by CSV or as
+//! a grid keep the user's numbering.
 
 use super::de::{self, map_table, seq_items};
 use crate::geometry::{ConvexPolygon, Vec2};
@@ -173,6 +183,21 @@ impl<'de> Deserialize<'de> for Positions {
         }
         d.deserialize_any(V)
     }
+}
+
+/// From this many robots on, drawn positions are numbered along a Hilbert
+/// curve ([`numbered`]); the same threshold as the simulator's warm start
+/// ([`WARM_START_MIN_ROBOTS`](crate::simulation::engine::WARM_START_MIN_ROBOTS)).
+pub const SPATIAL_NUMBERING_MIN_ROBOTS: usize = 10_000;
+
+/// Drawn positions in the order robots are numbered: as drawn below
+/// [`SPATIAL_NUMBERING_MIN_ROBOTS`], along a Hilbert curve
+/// ([`hilbert_sort`](crate::geometry::hilbert_sort)) from there on.
+pub fn numbered(mut points: Vec<Vec2>) -> Vec<Vec2> {
+    if points.len() >= SPATIAL_NUMBERING_MIN_ROBOTS {
+        crate::geometry::hilbert_sort(&mut points);
+    }
+    points
 }
 
 /// Points uniform in Q, and how many candidates were drawn for them.

@@ -520,7 +520,9 @@ fn positions(
     };
     let mut rng = values::stream_rng(s.seed, values::STREAM_POSITIONS);
     match &s.robots.positions {
-        Positions::Random => Ok(placement::uniform_in(q, n, &mut rng).points),
+        Positions::Random => Ok(placement::numbered(
+            placement::uniform_in(q, n, &mut rng).points,
+        )),
         Positions::Explicit(ps) => {
             count(ps.len())?;
             let points: Vec<Vec2> = ps.iter().map(|&p| Vec2::from(p)).collect();
@@ -582,7 +584,7 @@ fn positions(
                 other => other,
             })?;
             placement::cluster(q, n, c, *sigma, &mut rng)
-                .map(|sample| sample.points)
+                .map(|sample| placement::numbered(sample.points))
                 .ok_or_else(|| {
                     at(format!(
                         "cluster: fewer than 1 in {} draws fall inside Q; take a smaller sigma (now {})",
