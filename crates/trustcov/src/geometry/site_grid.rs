@@ -484,19 +484,26 @@ impl CellSearch for GridSearch<'_> {
             return self.cell(slot, scratch);
         };
         scratch.regions += 1;
-        for y in y0..=y1 {
+        // The previous neighbors (still in `scratch.candidates`) have cut
+        // the cell already: offering them again would only test each
+        // against every vertex once more.
+        let hint = std::mem::take(&mut scratch.candidates);
+        let offered = |j: usize| hint.iter().any(|&(_, h)| h == j);
+        'rows: for y in y0..=y1 {
             if x0 > x1 {
                 break;
             }
             for s in self.grid.row_slots(y, x0, x1) {
                 let (j, other) = self.ordered[s];
                 if j != i
+                    && !offered(j)
                     && !scratch.offer((other.position - site.position).norm_squared(), j, other)
                 {
-                    return scratch.clipper.finish();
+                    break 'rows; // the cell is empty
                 }
             }
         }
+        scratch.candidates = hint;
         scratch.clipper.finish()
     }
 }
