@@ -416,18 +416,21 @@ impl CellSearch for GridSearch<'_> {
         let bucket = grid.bucket_of(site.position);
         let last_ring = grid.last_ring(bucket);
         scratch.candidates.clear();
-        for ring in 0..=1.min(last_ring) {
-            scratch.regions += 1;
-            grid.visit_ring(bucket, ring, |slots| {
-                for s in slots {
-                    let (j, other) = self.ordered[s];
-                    if j != i {
-                        let d2 = (other.position - site.position).norm_squared();
-                        scratch.candidates.push((d2, s));
-                    }
+        // Rings 0 and 1 are the 3 x 3 block around the bucket, three runs of
+        // slots (the order they are gathered in does not matter: they are
+        // sorted by distance and slot).
+        let (cx, cy) = bucket;
+        let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(grid.columns - 1));
+        for y in cy.saturating_sub(1)..=(cy + 1).min(grid.rows - 1) {
+            for s in grid.row_slots(y, x0, x1) {
+                let (j, other) = self.ordered[s];
+                if j != i {
+                    let d2 = (other.position - site.position).norm_squared();
+                    scratch.candidates.push((d2, s));
                 }
-            });
+            }
         }
+        scratch.regions += 1 + usize::from(last_ring >= 1);
         if !scratch.offer_nearest_first(|s| self.ordered[s]) {
             return scratch.clipper.finish();
         }
