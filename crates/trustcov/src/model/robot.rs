@@ -107,6 +107,27 @@ pub fn robot_update(
     params: &ControlParams,
     dt: f64,
 ) -> RobotUpdate {
+    robot_update_with(own, cell, density, sensor, neighbors, params, dt)
+}
+
+/// [`robot_update`] for concrete sensor and neighborhood types: the same
+/// code, compiled once per pair, so that a caller that knows its sensor model
+/// (the simulator with the built-in quadratic one) gets the readings inlined
+/// instead of two dynamic calls per neighbor. The result is the same to the
+/// last bit as [`robot_update`]'s with the same model behind `dyn`.
+pub(crate) fn robot_update_with<S, N>(
+    own: &SensorContext,
+    cell: &PowerCell,
+    density: &dyn Density,
+    sensor: &S,
+    neighbors: &N,
+    params: &ControlParams,
+    dt: f64,
+) -> RobotUpdate
+where
+    S: SensorModel + ?Sized,
+    N: Neighborhood + ?Sized,
+{
     if cell.is_empty() {
         return RobotUpdate::IDLE;
     }

@@ -54,6 +54,16 @@ pub trait SensorModel: Send + Sync + std::fmt::Debug {
         let _ = (robot, t);
         None
     }
+
+    /// A quadratic model (eq. 7) whose [`reading`](Self::reading) and
+    /// [`edge_integral`](Self::edge_integral) are this model's, to the last
+    /// bit, for every context and point; `None` (the default) when there is
+    /// none. The simulator then takes the readings from that [`Quadratic`]
+    /// directly (inlined, no dynamic call per reading): a shortcut, never a
+    /// change of results.
+    fn as_quadratic(&self) -> Option<Quadratic> {
+        None
+    }
 }
 
 /// 3-point Gauss-Legendre quadrature of `f` along the segment from `a` to `b`
@@ -86,12 +96,14 @@ impl Default for Quadratic {
 
 impl SensorModel for Quadratic {
     /// Eq. (7).
+    #[inline]
     fn reading(&self, ctx: &SensorContext, q: Vec2) -> f64 {
         -self.alpha * ((q - ctx.position).norm_squared() - ctx.health)
     }
 
     /// Eq. (7) integrated along the segment in closed form:
     /// `int_0^1 |a + t (b - a) - p|^2 dt = |a - p|^2 + (a - p).(b - a) + |b - a|^2 / 3`.
+    #[inline]
     fn edge_integral(&self, ctx: &SensorContext, a: Vec2, b: Vec2) -> f64 {
         let len = a.distance(b);
         let u = a - ctx.position;
@@ -102,6 +114,10 @@ impl SensorModel for Quadratic {
 
     fn consensus_gain(&self) -> f64 {
         self.alpha
+    }
+
+    fn as_quadratic(&self) -> Option<Quadratic> {
+        Some(*self)
     }
 }
 

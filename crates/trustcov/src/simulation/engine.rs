@@ -7,8 +7,10 @@ use crate::geometry::{
     power_diagram_warm_with_cells, power_diagram_with_cells, project_into, ConvexPolygon,
     PowerCell, PowerDiagram, Site, Vec2,
 };
+use crate::model::robot::robot_update_with;
 use crate::model::{
-    robot_update, ControlParams, Neighborhood, RobotUpdate, SensorContext, SensorModel, TrustLaw,
+    robot_update, ControlParams, Neighborhood, Quadratic, RobotUpdate, SensorContext, SensorModel,
+    TrustLaw,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -25,6 +27,37 @@ const PARALLEL_THRESHOLD: usize = 64;
 /// keep exactly the numbers of the cold search: the paper's scenarios and
 /// every run of up to a few thousand robots are unchanged to the last bit.
 pub const WARM_START_MIN_ROBOTS: usize = 10_000;
+
+/// How many cells ahead [`Simulator::updates`] starts loading a cell's
+/// vertices and edges, and how many ahead its neighbors' positions and
+/// health (from the edges loaded by then). The cells' arrays and the
+/// neighbors' records lie at unrelated addresses (robots are in no spatial
+/// order), so without these hints every robot waits for each of them in turn.
+const CELL_LOOKAHEAD: usize = 16;
+const NEIGHBOR_LOOKAHEAD: usize = 8;
+
+/// Asks the CPU to start loading the cache line holding `p` into its
+/// caches. A hint: no effect on any result, and a no-op off x86-64.
+#[inline(always)]
+fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch never faults, whatever the address, and changes no
+    // state the program can observe.
+    unsafe {
+        core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(p.cast())
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
+
+/// [`prefetch`] of every 64-byte line of a slice.
+#[inline(always)]
+fn prefetch_slice<T>(s: &[T]) {
+    let p = s.as_ptr().cast::<u8>();
+    for offset in (0..std::mem::size_of_val(s)).step_by(64) {
+        prefetch(p.wrapping_add(offset));
+    }
+}
 
 /// The time integrator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -149,6 +182,104 @@ impl Neighborhood for SwarmNeighborhood<'_> {
     }
 }
 
+/// Robot j's position and health side by side, 32 bytes aligned to 32: the
+/// one cache line a neighbor's reading needs (the state keeps them in two
+/// arrays, two lines at unrelated addresses).
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
+struct RobotRecord {
+    position: Vec2,
+    health: f64,
+}
+
+/// The simulator's [`Neighborhood`] when the sensor model is the quadratic one
+/// (eq. 7, [`SensorModel::as_quadratic`]) and nobody lies: neighbor j's
+/// readings are the model's at j's position and health, as
+/// [`SwarmNeighborhood`] gives them, computed inline from one record per
+/// robot.
+struct QuadraticNeighborhood {
+    sensor: Quadratic,
+    robots: Vec<RobotRecord>,
+    time: f64,
+    step: u64,
+}
+
+impl QuadraticNeighborhood {
+    fn new(state: &SwarmState, sensor: Quadratic) -> Self {
+        let record = |(&position, &health): (&Vec2, &f64)| RobotRecord { position, health };
+        let pairs = state.positions.par_iter().zip(&state.health);
+        QuadraticNeighborhood {
+            sensor,
+            robots: pairs.map(record).collect(),
+            time: state.t,
+            step: state.step,
+        }
+    }
+
+    /// Robot j's sensor context, [`SwarmState::sensor_context`]'s values.
+    #[inline]
+    fn context(&self, j: usize) -> SensorContext {
+        let r = self.robots[j];
+        SensorContext {
+            robot: j,
+            position: r.position,
+            health: r.health,
+            time: self.time,
+            step: self.step,
+        }
+    }
+
+    /// Starts loading the records of the cell's neighbors.
+    #[inline]
+    fn prefetch_neighbors(&self, cell: &PowerCell) {
+        for e in &cell.neighbors {
+            if let Some(r) = self.robots.get(e.site) {
+                prefetch(r);
+            }
+        }
+    }
+}
+
+impl Neighborhood for QuadraticNeighborhood {
+    #[inline]
+    fn reading(&self, j: usize, q: Vec2) -> f64 {
+        self.sensor.reading(&self.context(j), q)
+    }
+    #[inline]
+    fn edge_integral(&self, j: usize, a: Vec2, b: Vec2) -> f64 {
+        self.sensor.edge_integral(&self.context(j), a, b)
+    }
+}
+
+/// How the neighbors' readings are taken in one evaluation: through the
+/// built-in quadratic model inline, or through the scenario's model and the
+/// adversaries' reports.
+enum Hood<'a> {
+    Quadratic(QuadraticNeighborhood),
+    Generic(SwarmNeighborhood<'a>),
+}
+
+impl Hood<'_> {
+    /// Starts loading what the readings of the cell's neighbors will read.
+    #[inline]
+    fn prefetch_neighbors(&self, cell: &PowerCell) {
+        match self {
+            Hood::Quadratic(hood) => hood.prefetch_neighbors(cell),
+            Hood::Generic(hood) => {
+                for e in &cell.neighbors {
+                    if let (Some(p), Some(h)) = (
+                        hood.state.positions.get(e.site),
+                        hood.state.health.get(e.site),
+                    ) {
+                        prefetch(p);
+                        prefetch(h);
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// The controller evaluated at one state: the power diagram and every robot's
 /// update.
 #[derive(Clone, Debug)]
@@ -249,7 +380,17 @@ impl Simulator {
     /// Every robot's update on a given diagram of the state's sites.
     pub fn updates(&self, state: &SwarmState, diagram: &PowerDiagram) -> Vec<RobotUpdate> {
         let hood = self.neighborhood(state);
-        let one = |i: usize| self.robot_update(state, &hood, &diagram.cells[i]);
+        let cells = &diagram.cells;
+        let one = |i: usize| {
+            if let Some(c) = cells.get(i + CELL_LOOKAHEAD) {
+                prefetch_slice(&c.vertices);
+                prefetch_slice(&c.neighbors);
+            }
+            if let Some(c) = cells.get(i + NEIGHBOR_LOOKAHEAD) {
+                hood.prefetch_neighbors(c);
+            }
+            self.robot_update(state, &hood, &cells[i])
+        };
         let n = state.len();
         let mut updates: Vec<RobotUpdate> = if n >= PARALLEL_THRESHOLD {
             (0..n).into_par_iter().map(one).collect()
@@ -260,31 +401,39 @@ impl Simulator {
         updates
     }
 
-    /// How robot i's neighbors report to it in this simulator.
-    fn neighborhood<'a>(&'a self, state: &'a SwarmState) -> SwarmNeighborhood<'a> {
-        SwarmNeighborhood {
-            state,
-            sensor: self.sensor.as_ref(),
-            adversaries: &self.adversaries,
+    /// How robot i's neighbors report to it in this simulator: inline through
+    /// the quadratic model when it is the sensor model and nobody lies.
+    fn neighborhood<'a>(&'a self, state: &'a SwarmState) -> Hood<'a> {
+        match self.sensor.as_quadratic() {
+            Some(sensor) if self.adversaries.is_empty() => {
+                Hood::Quadratic(QuadraticNeighborhood::new(state, sensor))
+            }
+            _ => Hood::Generic(SwarmNeighborhood {
+                state,
+                sensor: self.sensor.as_ref(),
+                adversaries: &self.adversaries,
+            }),
         }
     }
 
-    /// [`robot_update`] of the robot owning `cell`.
-    fn robot_update(
-        &self,
-        state: &SwarmState,
-        hood: &SwarmNeighborhood<'_>,
-        cell: &PowerCell,
-    ) -> RobotUpdate {
-        robot_update(
-            &state.sensor_context(cell.site),
-            cell,
-            self.density.as_ref(),
-            self.sensor.as_ref(),
-            hood,
-            &self.control,
-            self.dt,
-        )
+    /// [`robot_update`] of the robot owning `cell` (with the quadratic
+    /// model's readings inlined when the neighborhood allows it: the same
+    /// code, the same result).
+    fn robot_update(&self, state: &SwarmState, hood: &Hood<'_>, cell: &PowerCell) -> RobotUpdate {
+        let density = self.density.as_ref();
+        let (control, dt) = (&self.control, self.dt);
+        // The neighbors' records load while the moments are computed.
+        hood.prefetch_neighbors(cell);
+        match hood {
+            Hood::Quadratic(hood) => {
+                let own = hood.context(cell.site);
+                robot_update_with(&own, cell, density, &hood.sensor, hood, control, dt)
+            }
+            Hood::Generic(hood) => {
+                let own = state.sensor_context(cell.site);
+                robot_update(&own, cell, density, hood.sensor, hood, control, dt)
+            }
+        }
     }
 
     /// The evaluation from a diagram and the robots' own updates, with the

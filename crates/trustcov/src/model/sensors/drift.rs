@@ -80,6 +80,12 @@ impl SensorModel for Drift {
         self.base.alpha
     }
 
+    /// The base model: the readings are its readings with the context's
+    /// health, which the simulator keeps at `h_i(t)`.
+    fn as_quadratic(&self) -> Option<Quadratic> {
+        Some(self.base)
+    }
+
     fn health(&self, robot: usize, t: f64) -> Option<f64> {
         let h0 = *self.initial.get(robot)?;
         self.schedules
