@@ -85,11 +85,19 @@ pub fn polygon_area_moments(vertices: &[Vec2], origin: Vec2) -> Moments {
 }
 
 /// The power of two `2^k` with `2^k <= x < 2^(k+1)`, for a positive finite
-/// normal or subnormal `x`.
+/// normal or subnormal `x`. For a normal `x` that is `x` with its mantissa
+/// bits cleared (the same value as the general form, without its call to
+/// `powi`).
 fn power_of_two_near(x: f64) -> f64 {
+    if x.is_normal() {
+        return f64::from_bits(x.to_bits() & EXPONENT_BITS);
+    }
     let (_, exp) = frexp(x);
     2f64.powi(exp - 1)
 }
+
+/// The exponent field of an `f64`.
+const EXPONENT_BITS: u64 = 0x7ff << 52;
 
 /// `x = m * 2^e` with `0.5 <= m < 1`, for a positive finite `x`.
 fn frexp(x: f64) -> (f64, i32) {
@@ -103,4 +111,28 @@ fn frexp(x: f64) -> (f64, i32) {
     let e = raw - 1022;
     let m = f64::from_bits((bits & !(0x7ff << 52)) | (1022 << 52));
     (m, e)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `2^k <= x < 2^(k+1)` with a power of two, and the same bits as the
+    /// general form (frexp and powi), across the normal range.
+    #[test]
+    fn power_of_two_near_brackets_x() {
+        let mut xs = vec![f64::MIN_POSITIVE, f64::MAX, 1.0, 1.5, 0.75, 3162.0, 1e-100];
+        let mut x = 1.234e-300;
+        while x < 1e300 {
+            xs.push(x);
+            x *= 7.77;
+        }
+        for x in xs {
+            let p = power_of_two_near(x);
+            assert!(p <= x && x < 2.0 * p, "{x:e}: {p:e}");
+            assert_eq!(p.to_bits() & ((1 << 52) - 1), 0, "{x:e}: {p:e}");
+            let (_, exp) = frexp(x);
+            assert_eq!(p.to_bits(), 2f64.powi(exp - 1).to_bits(), "{x:e}");
+        }
+    }
 }

@@ -54,8 +54,9 @@ fn prefetch<T>(p: *const T) {
 #[inline(always)]
 fn prefetch_slice<T>(s: &[T]) {
     let p = s.as_ptr().cast::<u8>();
-    for offset in (0..std::mem::size_of_val(s)).step_by(64) {
-        prefetch(p.wrapping_add(offset));
+    let lines = std::mem::size_of_val(s).div_ceil(64);
+    for k in 0..lines {
+        prefetch(p.wrapping_add(64 * k));
     }
 }
 
