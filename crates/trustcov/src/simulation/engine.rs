@@ -354,7 +354,7 @@ impl Simulator {
         let sites = state.sites();
         let hood = self.neighborhood(state);
         let (diagram, updates) = power_diagram_with_cells(&sites, &self.environment, |cell| {
-            self.robot_update(state, &hood, cell)
+            self.robot_update_now(state, &hood, cell)
         });
         self.finish(state, diagram, updates)
     }
@@ -373,7 +373,7 @@ impl Simulator {
         let hood = self.neighborhood(state);
         let (diagram, updates) =
             power_diagram_warm_with_cells(&sites, &self.environment, &previous.diagram, |cell| {
-                self.robot_update(state, &hood, cell)
+                self.robot_update_now(state, &hood, cell)
             });
         self.finish(state, diagram, updates)
     }
@@ -417,14 +417,25 @@ impl Simulator {
         }
     }
 
+    /// [`Self::robot_update`] of a cell just computed, whose neighbors'
+    /// records nothing has asked for yet: they load while its moments are
+    /// computed.
+    fn robot_update_now(
+        &self,
+        state: &SwarmState,
+        hood: &Hood<'_>,
+        cell: &PowerCell,
+    ) -> RobotUpdate {
+        hood.prefetch_neighbors(cell);
+        self.robot_update(state, hood, cell)
+    }
+
     /// [`robot_update`] of the robot owning `cell` (with the quadratic
     /// model's readings inlined when the neighborhood allows it: the same
     /// code, the same result).
     fn robot_update(&self, state: &SwarmState, hood: &Hood<'_>, cell: &PowerCell) -> RobotUpdate {
         let density = self.density.as_ref();
         let (control, dt) = (&self.control, self.dt);
-        // The neighbors' records load while the moments are computed.
-        hood.prefetch_neighbors(cell);
         match hood {
             Hood::Quadratic(hood) => {
                 let own = hood.context(cell.site);
