@@ -30,9 +30,9 @@ pub const WARM_START_MIN_ROBOTS: usize = 10_000;
 
 /// How many cells ahead [`Simulator::updates`] starts loading a cell's
 /// vertices and edges, and how many ahead its neighbors' positions and
-/// health (from the edges loaded by then). The cells' arrays and the
-/// neighbors' records lie at unrelated addresses (robots are in no spatial
-/// order), so without these hints every robot waits for each of them in turn.
+/// health (from the edges loaded by then). These lie at unrelated addresses
+/// (the robots' indices are in no spatial order), so without the hints every
+/// robot waits for each of them in turn.
 const CELL_LOOKAHEAD: usize = 16;
 const NEIGHBOR_LOOKAHEAD: usize = 8;
 
@@ -183,35 +183,23 @@ impl Neighborhood for SwarmNeighborhood<'_> {
     }
 }
 
-/// Robot j's position and health side by side, 32 bytes aligned to 32: the
-/// one cache line a neighbor's reading needs (the state keeps them in two
-/// arrays, two lines at unrelated addresses).
-#[derive(Clone, Copy, Debug)]
-#[repr(C, align(32))]
-struct RobotRecord {
-    position: Vec2,
-    health: f64,
-}
-
 /// The simulator's [`Neighborhood`] when the sensor model is the quadratic one
 /// (eq. 7, [`SensorModel::as_quadratic`]) and nobody lies: neighbor j's
 /// readings are the model's at j's position and health, as
-/// [`SwarmNeighborhood`] gives them, computed inline from one record per
-/// robot.
-struct QuadraticNeighborhood {
+/// [`SwarmNeighborhood`] gives them, computed inline (no dynamic call, no
+/// adversary lookup per reading).
+struct QuadraticNeighborhood<'a> {
     sensor: Quadratic,
-    robots: Vec<RobotRecord>,
+    state: &'a SwarmState,
     time: f64,
     step: u64,
 }
 
-impl QuadraticNeighborhood {
-    fn new(state: &SwarmState, sensor: Quadratic) -> Self {
-        let record = |(&position, &health): (&Vec2, &f64)| RobotRecord { position, health };
-        let pairs = state.positions.par_iter().zip(&state.health);
+impl<'a> QuadraticNeighborhood<'a> {
+    fn new(state: &'a SwarmState, sensor: Quadratic) -> Self {
         QuadraticNeighborhood {
             sensor,
-            robots: pairs.map(record).collect(),
+            state,
             time: state.t,
             step: state.step,
         }
@@ -220,28 +208,31 @@ impl QuadraticNeighborhood {
     /// Robot j's sensor context, [`SwarmState::sensor_context`]'s values.
     #[inline]
     fn context(&self, j: usize) -> SensorContext {
-        let r = self.robots[j];
         SensorContext {
             robot: j,
-            position: r.position,
-            health: r.health,
+            position: self.state.positions[j],
+            health: self.state.health[j],
             time: self.time,
             step: self.step,
         }
     }
 
-    /// Starts loading the records of the cell's neighbors.
+    /// Starts loading the positions and health of the cell's neighbors.
     #[inline]
     fn prefetch_neighbors(&self, cell: &PowerCell) {
         for e in &cell.neighbors {
-            if let Some(r) = self.robots.get(e.site) {
-                prefetch(r);
+            if let (Some(p), Some(h)) = (
+                self.state.positions.get(e.site),
+                self.state.health.get(e.site),
+            ) {
+                prefetch(p);
+                prefetch(h);
             }
         }
     }
 }
 
-impl Neighborhood for QuadraticNeighborhood {
+impl Neighborhood for QuadraticNeighborhood<'_> {
     #[inline]
     fn reading(&self, j: usize, q: Vec2) -> f64 {
         self.sensor.reading(&self.context(j), q)
@@ -256,7 +247,7 @@ impl Neighborhood for QuadraticNeighborhood {
 /// built-in quadratic model inline, or through the scenario's model and the
 /// adversaries' reports.
 enum Hood<'a> {
-    Quadratic(QuadraticNeighborhood),
+    Quadratic(QuadraticNeighborhood<'a>),
     Generic(SwarmNeighborhood<'a>),
 }
 
@@ -418,8 +409,8 @@ impl Simulator {
     }
 
     /// [`Self::robot_update`] of a cell just computed, whose neighbors'
-    /// records nothing has asked for yet: they load while its moments are
-    /// computed.
+    /// positions and health nothing has asked for yet: they load while its
+    /// moments are computed.
     fn robot_update_now(
         &self,
         state: &SwarmState,
