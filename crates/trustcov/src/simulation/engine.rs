@@ -133,6 +133,7 @@ impl SwarmState {
     }
 
     /// The sensor context of robot i.
+    #[inline]
     pub fn sensor_context(&self, i: usize) -> SensorContext {
         SensorContext {
             robot: i,
@@ -191,55 +192,17 @@ impl Neighborhood for SwarmNeighborhood<'_> {
 struct QuadraticNeighborhood<'a> {
     sensor: Quadratic,
     state: &'a SwarmState,
-    time: f64,
-    step: u64,
-}
-
-impl<'a> QuadraticNeighborhood<'a> {
-    fn new(state: &'a SwarmState, sensor: Quadratic) -> Self {
-        QuadraticNeighborhood {
-            sensor,
-            state,
-            time: state.t,
-            step: state.step,
-        }
-    }
-
-    /// Robot j's sensor context, [`SwarmState::sensor_context`]'s values.
-    #[inline]
-    fn context(&self, j: usize) -> SensorContext {
-        SensorContext {
-            robot: j,
-            position: self.state.positions[j],
-            health: self.state.health[j],
-            time: self.time,
-            step: self.step,
-        }
-    }
-
-    /// Starts loading the positions and health of the cell's neighbors.
-    #[inline]
-    fn prefetch_neighbors(&self, cell: &PowerCell) {
-        for e in &cell.neighbors {
-            if let (Some(p), Some(h)) = (
-                self.state.positions.get(e.site),
-                self.state.health.get(e.site),
-            ) {
-                prefetch(p);
-                prefetch(h);
-            }
-        }
-    }
 }
 
 impl Neighborhood for QuadraticNeighborhood<'_> {
     #[inline]
     fn reading(&self, j: usize, q: Vec2) -> f64 {
-        self.sensor.reading(&self.context(j), q)
+        self.sensor.reading(&self.state.sensor_context(j), q)
     }
     #[inline]
     fn edge_integral(&self, j: usize, a: Vec2, b: Vec2) -> f64 {
-        self.sensor.edge_integral(&self.context(j), a, b)
+        self.sensor
+            .edge_integral(&self.state.sensor_context(j), a, b)
     }
 }
 
@@ -251,23 +214,14 @@ enum Hood<'a> {
     Generic(SwarmNeighborhood<'a>),
 }
 
-impl Hood<'_> {
-    /// Starts loading what the readings of the cell's neighbors will read.
-    #[inline]
-    fn prefetch_neighbors(&self, cell: &PowerCell) {
-        match self {
-            Hood::Quadratic(hood) => hood.prefetch_neighbors(cell),
-            Hood::Generic(hood) => {
-                for e in &cell.neighbors {
-                    if let (Some(p), Some(h)) = (
-                        hood.state.positions.get(e.site),
-                        hood.state.health.get(e.site),
-                    ) {
-                        prefetch(p);
-                        prefetch(h);
-                    }
-                }
-            }
+/// Starts loading the positions and health of the cell's neighbors, which
+/// their readings will read.
+#[inline]
+fn prefetch_neighbors(state: &SwarmState, cell: &PowerCell) {
+    for e in &cell.neighbors {
+        if let (Some(p), Some(h)) = (state.positions.get(e.site), state.health.get(e.site)) {
+            prefetch(p);
+            prefetch(h);
         }
     }
 }
@@ -379,7 +333,7 @@ impl Simulator {
                 prefetch_slice(&c.neighbors);
             }
             if let Some(c) = cells.get(i + NEIGHBOR_LOOKAHEAD) {
-                hood.prefetch_neighbors(c);
+                prefetch_neighbors(state, c);
             }
             self.robot_update(state, &hood, &cells[i])
         };
@@ -398,7 +352,7 @@ impl Simulator {
     fn neighborhood<'a>(&'a self, state: &'a SwarmState) -> Hood<'a> {
         match self.sensor.as_quadratic() {
             Some(sensor) if self.adversaries.is_empty() => {
-                Hood::Quadratic(QuadraticNeighborhood::new(state, sensor))
+                Hood::Quadratic(QuadraticNeighborhood { sensor, state })
             }
             _ => Hood::Generic(SwarmNeighborhood {
                 state,
@@ -417,7 +371,7 @@ impl Simulator {
         hood: &Hood<'_>,
         cell: &PowerCell,
     ) -> RobotUpdate {
-        hood.prefetch_neighbors(cell);
+        prefetch_neighbors(state, cell);
         self.robot_update(state, hood, cell)
     }
 
@@ -425,15 +379,14 @@ impl Simulator {
     /// model's readings inlined when the neighborhood allows it: the same
     /// code, the same result).
     fn robot_update(&self, state: &SwarmState, hood: &Hood<'_>, cell: &PowerCell) -> RobotUpdate {
+        let own = state.sensor_context(cell.site);
         let density = self.density.as_ref();
         let (control, dt) = (&self.control, self.dt);
         match hood {
             Hood::Quadratic(hood) => {
-                let own = hood.context(cell.site);
                 robot_update_with(&own, cell, density, &hood.sensor, hood, control, dt)
             }
             Hood::Generic(hood) => {
-                let own = state.sensor_context(cell.site);
                 robot_update(&own, cell, density, hood.sensor, hood, control, dt)
             }
         }
