@@ -7,8 +7,10 @@ use crate::geometry::{
     power_diagram_warm_with_cells, power_diagram_with_cells, project_into, ConvexPolygon,
     PowerCell, PowerDiagram, Site, Vec2,
 };
+use crate::model::robot::robot_update_with;
 use crate::model::{
-    robot_update, ControlParams, Neighborhood, RobotUpdate, SensorContext, SensorModel, TrustLaw,
+    robot_update, ControlParams, Neighborhood, Quadratic, RobotUpdate, SensorContext, SensorModel,
+    TrustLaw,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -25,6 +27,38 @@ const PARALLEL_THRESHOLD: usize = 64;
 /// keep exactly the numbers of the cold search: the paper's scenarios and
 /// every run of up to a few thousand robots are unchanged to the last bit.
 pub const WARM_START_MIN_ROBOTS: usize = 10_000;
+
+/// How many cells ahead [`Simulator::updates`] starts loading a cell's
+/// vertices and edges, and how many ahead its neighbors' positions and
+/// health (from the edges loaded by then). These lie at unrelated addresses
+/// (the robots' indices are in no spatial order), so without the hints every
+/// robot waits for each of them in turn.
+const CELL_LOOKAHEAD: usize = 16;
+const NEIGHBOR_LOOKAHEAD: usize = 8;
+
+/// Asks the CPU to start loading the cache line holding `p` into its
+/// caches. A hint: no effect on any result, and a no-op off x86-64.
+#[inline(always)]
+fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch never faults, whatever the address, and changes no
+    // state the program can observe.
+    unsafe {
+        core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(p.cast())
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
+
+/// [`prefetch`] of every 64-byte line of a slice.
+#[inline(always)]
+fn prefetch_slice<T>(s: &[T]) {
+    let p = s.as_ptr().cast::<u8>();
+    let lines = std::mem::size_of_val(s).div_ceil(64);
+    for k in 0..lines {
+        prefetch(p.wrapping_add(64 * k));
+    }
+}
 
 /// The time integrator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -99,6 +133,7 @@ impl SwarmState {
     }
 
     /// The sensor context of robot i.
+    #[inline]
     pub fn sensor_context(&self, i: usize) -> SensorContext {
         SensorContext {
             robot: i,
@@ -146,6 +181,48 @@ impl Neighborhood for SwarmNeighborhood<'_> {
             .edge_integral(&self.state.sensor_context(j), a, b);
         self.adversaries
             .report_integral(j, self.state.t, r, a.distance(b))
+    }
+}
+
+/// The simulator's [`Neighborhood`] when the sensor model is the quadratic one
+/// (eq. 7, [`SensorModel::as_quadratic`]) and nobody lies: neighbor j's
+/// readings are the model's at j's position and health, as
+/// [`SwarmNeighborhood`] gives them, computed inline (no dynamic call, no
+/// adversary lookup per reading).
+struct QuadraticNeighborhood<'a> {
+    sensor: Quadratic,
+    state: &'a SwarmState,
+}
+
+impl Neighborhood for QuadraticNeighborhood<'_> {
+    #[inline]
+    fn reading(&self, j: usize, q: Vec2) -> f64 {
+        self.sensor.reading(&self.state.sensor_context(j), q)
+    }
+    #[inline]
+    fn edge_integral(&self, j: usize, a: Vec2, b: Vec2) -> f64 {
+        self.sensor
+            .edge_integral(&self.state.sensor_context(j), a, b)
+    }
+}
+
+/// How the neighbors' readings are taken in one evaluation: through the
+/// built-in quadratic model inline, or through the scenario's model and the
+/// adversaries' reports.
+enum Hood<'a> {
+    Quadratic(QuadraticNeighborhood<'a>),
+    Generic(SwarmNeighborhood<'a>),
+}
+
+/// Starts loading the positions and health of the cell's neighbors, which
+/// their readings will read.
+#[inline]
+fn prefetch_neighbors(state: &SwarmState, cell: &PowerCell) {
+    for e in &cell.neighbors {
+        if let (Some(p), Some(h)) = (state.positions.get(e.site), state.health.get(e.site)) {
+            prefetch(p);
+            prefetch(h);
+        }
     }
 }
 
@@ -222,7 +299,7 @@ impl Simulator {
         let sites = state.sites();
         let hood = self.neighborhood(state);
         let (diagram, updates) = power_diagram_with_cells(&sites, &self.environment, |cell| {
-            self.robot_update(state, &hood, cell)
+            self.robot_update_now(state, &hood, cell)
         });
         self.finish(state, diagram, updates)
     }
@@ -241,7 +318,7 @@ impl Simulator {
         let hood = self.neighborhood(state);
         let (diagram, updates) =
             power_diagram_warm_with_cells(&sites, &self.environment, &previous.diagram, |cell| {
-                self.robot_update(state, &hood, cell)
+                self.robot_update_now(state, &hood, cell)
             });
         self.finish(state, diagram, updates)
     }
@@ -249,7 +326,17 @@ impl Simulator {
     /// Every robot's update on a given diagram of the state's sites.
     pub fn updates(&self, state: &SwarmState, diagram: &PowerDiagram) -> Vec<RobotUpdate> {
         let hood = self.neighborhood(state);
-        let one = |i: usize| self.robot_update(state, &hood, &diagram.cells[i]);
+        let cells = &diagram.cells;
+        let one = |i: usize| {
+            if let Some(c) = cells.get(i + CELL_LOOKAHEAD) {
+                prefetch_slice(&c.vertices);
+                prefetch_slice(&c.neighbors);
+            }
+            if let Some(c) = cells.get(i + NEIGHBOR_LOOKAHEAD) {
+                prefetch_neighbors(state, c);
+            }
+            self.robot_update(state, &hood, &cells[i])
+        };
         let n = state.len();
         let mut updates: Vec<RobotUpdate> = if n >= PARALLEL_THRESHOLD {
             (0..n).into_par_iter().map(one).collect()
@@ -260,31 +347,49 @@ impl Simulator {
         updates
     }
 
-    /// How robot i's neighbors report to it in this simulator.
-    fn neighborhood<'a>(&'a self, state: &'a SwarmState) -> SwarmNeighborhood<'a> {
-        SwarmNeighborhood {
-            state,
-            sensor: self.sensor.as_ref(),
-            adversaries: &self.adversaries,
+    /// How robot i's neighbors report to it in this simulator: inline through
+    /// the quadratic model when it is the sensor model and nobody lies.
+    fn neighborhood<'a>(&'a self, state: &'a SwarmState) -> Hood<'a> {
+        match self.sensor.as_quadratic() {
+            Some(sensor) if self.adversaries.is_empty() => {
+                Hood::Quadratic(QuadraticNeighborhood { sensor, state })
+            }
+            _ => Hood::Generic(SwarmNeighborhood {
+                state,
+                sensor: self.sensor.as_ref(),
+                adversaries: &self.adversaries,
+            }),
         }
     }
 
-    /// [`robot_update`] of the robot owning `cell`.
-    fn robot_update(
+    /// [`Self::robot_update`] of a cell just computed, whose neighbors'
+    /// positions and health nothing has asked for yet: they load while its
+    /// moments are computed.
+    fn robot_update_now(
         &self,
         state: &SwarmState,
-        hood: &SwarmNeighborhood<'_>,
+        hood: &Hood<'_>,
         cell: &PowerCell,
     ) -> RobotUpdate {
-        robot_update(
-            &state.sensor_context(cell.site),
-            cell,
-            self.density.as_ref(),
-            self.sensor.as_ref(),
-            hood,
-            &self.control,
-            self.dt,
-        )
+        prefetch_neighbors(state, cell);
+        self.robot_update(state, hood, cell)
+    }
+
+    /// [`robot_update`] of the robot owning `cell` (with the quadratic
+    /// model's readings inlined when the neighborhood allows it: the same
+    /// code, the same result).
+    fn robot_update(&self, state: &SwarmState, hood: &Hood<'_>, cell: &PowerCell) -> RobotUpdate {
+        let own = state.sensor_context(cell.site);
+        let density = self.density.as_ref();
+        let (control, dt) = (&self.control, self.dt);
+        match hood {
+            Hood::Quadratic(hood) => {
+                robot_update_with(&own, cell, density, &hood.sensor, hood, control, dt)
+            }
+            Hood::Generic(hood) => {
+                robot_update(&own, cell, density, hood.sensor, hood, control, dt)
+            }
+        }
     }
 
     /// The evaluation from a diagram and the robots' own updates, with the
