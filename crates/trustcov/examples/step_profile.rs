@@ -7,10 +7,10 @@
 //! `/proc/self/stat`, 10 ms ticks), so that the figures mean something on a
 //! shared machine. Each step is first taken (not timed), then its state is
 //! evaluated both ways; the warm and cold cells are checked equal, and the
-//! evaluation `trustcov run` makes (the diagram with each robot's update
-//! computed right after its cell) is timed too, its updates checked equal to
-//! the separate ones. One untimed step comes first (it maps the memory the
-//! later steps reuse).
+//! evaluation `trustcov run` makes (`Simulator::evaluate_warm`: the
+//! warm-started diagram, then the updates) is timed too, its updates checked
+//! equal to the separate phases'. One untimed step comes first (it maps the
+//! memory the later steps reuse).
 //!
 //! ```text
 //! cargo run --release -p trustcov --example step_profile -- scenarios/swarm-1e5.toml [STEPS]
@@ -56,7 +56,7 @@ fn main() {
         "metrics: cost H, cold",
         "metrics: cost H, warm-started",
         "metrics: the others",
-        "diagram + updates, fused (evaluate_warm)",
+        "diagram + updates as `trustcov run` makes them (evaluate_warm)",
     ];
     // The phases of one step as `trustcov run` takes it (warm-started).
     let in_step = [0, 2, 3, 4, 5, 7, 8];
@@ -99,7 +99,7 @@ fn main() {
         add(9, c, w);
         assert!(
             fused.updates == updates,
-            "fused and separate updates differ"
+            "evaluate_warm and the separate phases differ"
         );
         eval = trustcov::simulation::Evaluation { diagram, updates };
         let (_, c, w) = timed(|| eval.cost_w(&state.weights));
@@ -140,9 +140,9 @@ fn main() {
     for (what, phases) in [
         ("recorded step, cold", &cold_step[..]),
         ("recorded step, warm-started", &in_step[..]),
-        ("recorded step, warm-started and fused", &fused_step[..]),
+        ("recorded step as `trustcov run` takes it", &fused_step[..]),
         (
-            "unrecorded step (no metrics), warm-started and fused",
+            "unrecorded step (no metrics) as `trustcov run` takes it",
             &unrecorded[..],
         ),
     ] {

@@ -4,8 +4,8 @@
 use super::adversary::Adversaries;
 use crate::density::{Density, Moments};
 use crate::geometry::{
-    power_diagram_warm_with_cells, power_diagram_with_cells, project_into, ConvexPolygon,
-    PowerCell, PowerDiagram, Site, Vec2,
+    power_diagram, power_diagram_warm, project_into, ConvexPolygon, PowerCell, PowerDiagram, Site,
+    Vec2,
 };
 use crate::model::robot::robot_update_with;
 use crate::model::{
@@ -291,36 +291,35 @@ pub struct Simulator {
 
 impl Simulator {
     /// Evaluates every robot's controller at `state`: the power diagram, then
-    /// [`robot_update`] for each robot, computed right after its cell on the
-    /// thread that computed it ([`power_diagram_with_cells`]; the results
-    /// are those of [`updates`](Self::updates) on the diagram, and do not
-    /// depend on the number of threads).
+    /// [`robot_update`] for each robot ([`updates`](Self::updates); the
+    /// results do not depend on the number of threads).
+    ///
+    /// The updates are a second pass over the finished diagram. Computing
+    /// each right after its cell, on the thread that computed it
+    /// ([`power_diagram_with_cells`](crate::geometry::power_diagram_with_cells), the same numbers bit for bit), was
+    /// measured slower at a million robots numbered along a Hilbert curve
+    /// (1.03 s against 0.78 + 0.11 s for the warm-started step,
+    /// docs/performance.md): the 96-byte updates then travel with the cells
+    /// through the gather into robot order, where the second pass reads
+    /// cells that sit in robot order already.
     pub fn evaluate(&self, state: &SwarmState) -> Evaluation {
-        let sites = state.sites();
-        let hood = self.neighborhood(state);
-        let (diagram, updates) = power_diagram_with_cells(&sites, &self.environment, |cell| {
-            self.robot_update_now(state, &hood, cell)
-        });
-        self.finish(state, diagram, updates)
+        let diagram = power_diagram(&state.sites(), &self.environment);
+        let updates = self.updates(state, &diagram);
+        Evaluation { diagram, updates }
     }
 
     /// [`evaluate`](Self::evaluate) with the power diagram warm-started from
     /// `previous` (an evaluation of the same robots, typically one step
-    /// earlier: [`power_diagram_warm`](crate::geometry::power_diagram_warm))
-    /// when there are at least [`WARM_START_MIN_ROBOTS`] robots; below that,
-    /// exactly `evaluate`.
+    /// earlier: [`power_diagram_warm`]) when there are at least
+    /// [`WARM_START_MIN_ROBOTS`] robots; below that, exactly `evaluate`.
     /// The cells are the cold ones (vertices to round-off).
     pub fn evaluate_warm(&self, state: &SwarmState, previous: &Evaluation) -> Evaluation {
         if state.len() < WARM_START_MIN_ROBOTS {
             return self.evaluate(state);
         }
-        let sites = state.sites();
-        let hood = self.neighborhood(state);
-        let (diagram, updates) =
-            power_diagram_warm_with_cells(&sites, &self.environment, &previous.diagram, |cell| {
-                self.robot_update_now(state, &hood, cell)
-            });
-        self.finish(state, diagram, updates)
+        let diagram = power_diagram_warm(&state.sites(), &self.environment, &previous.diagram);
+        let updates = self.updates(state, &diagram);
+        Evaluation { diagram, updates }
     }
 
     /// Every robot's update on a given diagram of the state's sites.
@@ -362,19 +361,6 @@ impl Simulator {
         }
     }
 
-    /// [`Self::robot_update`] of a cell just computed, whose neighbors'
-    /// positions and health nothing has asked for yet: they load while its
-    /// moments are computed.
-    fn robot_update_now(
-        &self,
-        state: &SwarmState,
-        hood: &Hood<'_>,
-        cell: &PowerCell,
-    ) -> RobotUpdate {
-        prefetch_neighbors(state, cell);
-        self.robot_update(state, hood, cell)
-    }
-
     /// [`robot_update`] of the robot owning `cell` (with the quadratic
     /// model's readings inlined when the neighborhood allows it: the same
     /// code, the same result).
@@ -390,18 +376,6 @@ impl Simulator {
                 robot_update(&own, cell, density, hood.sensor, hood, control, dt)
             }
         }
-    }
-
-    /// The evaluation from a diagram and the robots' own updates, with the
-    /// adversaries' weight grabs added.
-    fn finish(
-        &self,
-        state: &SwarmState,
-        diagram: PowerDiagram,
-        mut updates: Vec<RobotUpdate>,
-    ) -> Evaluation {
-        self.add_weight_grabs(state, &mut updates);
-        Evaluation { diagram, updates }
     }
 
     /// Adds each weight-grabbing adversary's extra rate to its update.
