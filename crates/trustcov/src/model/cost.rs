@@ -14,8 +14,15 @@ use crate::geometry::{
 /// Cost W (eq. 4): `sum_i int_{W_i} 1/2 (|q - p_i|^2 - w_i) phi dq
 /// = sum_i 1/2 (second_i - w_i M_i)`, from each power cell's moments about p_i.
 pub fn cost_w(moments: &[Moments], weights: &[f64]) -> f64 {
+    cost_w_of(moments, weights)
+}
+
+/// [`cost_w`] from the cells' moments in index order, wherever they are
+/// stored (no vector of them needed), summed in the same order: the same
+/// number to the last bit.
+pub fn cost_w_of<'a>(moments: impl IntoIterator<Item = &'a Moments>, weights: &[f64]) -> f64 {
     moments
-        .iter()
+        .into_iter()
         .zip(weights)
         .map(|(m, w)| 0.5 * (m.second - w * m.mass))
         .sum()

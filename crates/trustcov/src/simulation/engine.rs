@@ -2,7 +2,7 @@
 //! diagram, and the time integrators.
 
 use super::adversary::Adversaries;
-use crate::density::{Density, Moments};
+use crate::density::Density;
 use crate::geometry::{
     power_diagram, power_diagram_warm, project_into, ConvexPolygon, PowerCell, PowerDiagram, Site,
     Vec2,
@@ -19,6 +19,11 @@ use std::sync::Arc;
 /// Below this many robots the per-robot updates run sequentially (the rayon
 /// overhead would dominate); the results are identical either way.
 const PARALLEL_THRESHOLD: usize = 64;
+
+/// From this many robots on, the integrator's per-robot arithmetic (the
+/// rates, the Euler update) runs on all threads; each robot's result is
+/// the same either way.
+const PARALLEL_STEP_MIN_ROBOTS: usize = 4096;
 
 /// From this many robots on, a step's diagrams are warm-started from the
 /// previous evaluation's ([`Simulator::evaluate_warm`]). The cells are the
@@ -239,8 +244,7 @@ pub struct Evaluation {
 impl Evaluation {
     /// Cost W (eq. 4) at this state.
     pub fn cost_w(&self, weights: &[f64]) -> f64 {
-        let moments: Vec<Moments> = self.updates.iter().map(|u| u.moments).collect();
-        crate::model::cost_w(&moments, weights)
+        crate::model::cost::cost_w_of(self.updates.iter().map(|u| &u.moments), weights)
     }
 
     /// The sensing cost S (the cost W with the true health for weights).
@@ -446,7 +450,12 @@ impl Simulator {
 type Rates = Vec<(Vec2, f64)>;
 
 fn rates(e: &Evaluation) -> Rates {
-    e.updates.iter().map(|u| (u.p_dot, u.w_dot)).collect()
+    let rate = |u: &RobotUpdate| (u.p_dot, u.w_dot);
+    if e.updates.len() >= PARALLEL_STEP_MIN_ROBOTS {
+        e.updates.par_iter().map(rate).collect()
+    } else {
+        e.updates.iter().map(rate).collect()
+    }
 }
 
 fn combine(parts: &[(&Rates, f64)]) -> Rates {
@@ -500,9 +509,23 @@ pub fn heavy_ball_step(
 }
 
 fn apply(state: &mut SwarmState, k: &Rates, dt: f64, env: &ConvexPolygon) {
-    for (i, &(v, wd)) in k.iter().enumerate() {
-        let p = state.positions[i] + v * dt;
-        state.positions[i] = project_into(env, p);
-        state.weights[i] += wd * dt;
+    let one = |((p, w), &(v, wd)): ((&mut Vec2, &mut f64), &(Vec2, f64))| {
+        *p = project_into(env, *p + v * dt);
+        *w += wd * dt;
+    };
+    if k.len() >= PARALLEL_STEP_MIN_ROBOTS {
+        state
+            .positions
+            .par_iter_mut()
+            .zip(state.weights.par_iter_mut())
+            .zip(k.par_iter())
+            .for_each(one);
+    } else {
+        state
+            .positions
+            .iter_mut()
+            .zip(state.weights.iter_mut())
+            .zip(k.iter())
+            .for_each(one);
     }
 }
