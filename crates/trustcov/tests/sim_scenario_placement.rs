@@ -293,11 +293,11 @@ fn from_ten_thousand_robots_the_drawn_points_are_numbered_along_a_hilbert_curve(
     // one point to a nearby one: the path through them in robot order is
     // about sqrt(n area) long, against about n times the mean distance
     // between two random points (~1.5) in the order drawn.
+    let cells = f64::from((1u32 << HILBERT_ORDER) - 1);
+    let (lo, hi) = trustcov::geometry::bounding_box(&numbered);
     let keys: Vec<u64> = numbered
         .iter()
         .map(|p| {
-            let cells = f64::from((1u32 << HILBERT_ORDER) - 1);
-            let (lo, hi) = trustcov::geometry::bounding_box(&numbered);
             hilbert_index(
                 HILBERT_ORDER,
                 ((p.x - lo.x) / (hi.x - lo.x) * cells) as u32,

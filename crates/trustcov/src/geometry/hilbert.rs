@@ -11,8 +11,8 @@ use rayon::prelude::*;
 /// their order).
 pub const HILBERT_ORDER: u32 = 16;
 
-/// From this many points on, [`hilbert_sort`] computes the keys and sorts in
-/// parallel (the result is the same).
+/// [`hilbert_sort`] computes the keys in pieces of at least this many
+/// points, one per thread (the result is the same).
 const PARALLEL_MIN_POINTS: usize = 4096;
 
 /// The position of the square `(x, y)` along the Hilbert curve through the
@@ -78,26 +78,15 @@ pub fn hilbert_sort(points: &mut [Vec2]) -> Vec<usize> {
             ((p.y - lo.y) * sy) as u32,
         )
     };
-    let mut order: Vec<(u64, usize)> = if points.len() >= PARALLEL_MIN_POINTS {
-        points
-            .par_iter()
-            .enumerate()
-            .map(|(i, p)| (key(p), i))
-            .collect()
-    } else {
-        points
-            .iter()
-            .enumerate()
-            .map(|(i, p)| (key(p), i))
-            .collect()
-    };
+    let mut order: Vec<(u64, usize)> = points
+        .par_iter()
+        .with_min_len(PARALLEL_MIN_POINTS)
+        .enumerate()
+        .map(|(i, p)| (key(p), i))
+        .collect();
     // Keys with their indices are distinct, so an unstable sort gives the
-    // stable order.
-    if order.len() >= PARALLEL_MIN_POINTS {
-        order.par_sort_unstable();
-    } else {
-        order.sort_unstable();
-    }
+    // stable order (rayon's sort runs sequentially on short slices).
+    order.par_sort_unstable();
     let old: Vec<Vec2> = points.to_vec();
     for (p, &(_, i)) in points.iter_mut().zip(&order) {
         *p = old[i];

@@ -20,9 +20,9 @@ use std::sync::Arc;
 /// overhead would dominate); the results are identical either way.
 const PARALLEL_THRESHOLD: usize = 64;
 
-/// From this many robots on, the integrator's per-robot arithmetic (the
-/// rates, the Euler update) runs on all threads; each robot's result is
-/// the same either way.
+/// The integrator's per-robot arithmetic (the rates, the Euler update) is
+/// split between threads in pieces of at least this many robots (smaller
+/// swarms stay in one piece); each robot's result is the same either way.
 const PARALLEL_STEP_MIN_ROBOTS: usize = 4096;
 
 /// From this many robots on, a step's diagrams are warm-started from the
@@ -450,12 +450,11 @@ impl Simulator {
 type Rates = Vec<(Vec2, f64)>;
 
 fn rates(e: &Evaluation) -> Rates {
-    let rate = |u: &RobotUpdate| (u.p_dot, u.w_dot);
-    if e.updates.len() >= PARALLEL_STEP_MIN_ROBOTS {
-        e.updates.par_iter().map(rate).collect()
-    } else {
-        e.updates.iter().map(rate).collect()
-    }
+    e.updates
+        .par_iter()
+        .with_min_len(PARALLEL_STEP_MIN_ROBOTS)
+        .map(|u| (u.p_dot, u.w_dot))
+        .collect()
 }
 
 fn combine(parts: &[(&Rates, f64)]) -> Rates {
@@ -509,23 +508,14 @@ pub fn heavy_ball_step(
 }
 
 fn apply(state: &mut SwarmState, k: &Rates, dt: f64, env: &ConvexPolygon) {
-    let one = |((p, w), &(v, wd)): ((&mut Vec2, &mut f64), &(Vec2, f64))| {
-        *p = project_into(env, *p + v * dt);
-        *w += wd * dt;
-    };
-    if k.len() >= PARALLEL_STEP_MIN_ROBOTS {
-        state
-            .positions
-            .par_iter_mut()
-            .zip(state.weights.par_iter_mut())
-            .zip(k.par_iter())
-            .for_each(one);
-    } else {
-        state
-            .positions
-            .iter_mut()
-            .zip(state.weights.iter_mut())
-            .zip(k.iter())
-            .for_each(one);
-    }
+    state
+        .positions
+        .par_iter_mut()
+        .zip(state.weights.par_iter_mut())
+        .zip(k.par_iter())
+        .with_min_len(PARALLEL_STEP_MIN_ROBOTS)
+        .for_each(|((p, w), &(v, wd))| {
+            *p = project_into(env, *p + v * dt);
+            *w += wd * dt;
+        });
 }
