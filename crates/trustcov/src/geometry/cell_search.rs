@@ -15,9 +15,9 @@ pub(crate) trait CellSearch: Sync {
     /// The cell of the site in `slot`, computed in `scratch`.
     fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) -> PowerCell;
 
-    /// The same cell, warm-started: first clipped by the sites that were its
+    /// The same cell, warm-started: first cut by the sites that were its
     /// neighbors in `previous` (`previous[i]` for site i; indices at or past
-    /// `sites.len()` are ignored), nearest first, then completed and
+    /// `sites.len()` are ignored; see [`SearchScratch::start_warm`]), then completed and
     /// certified by the search's stopping rule, so that it is the cell of
     /// [`cell`](Self::cell) up to round-off whatever `previous` holds.
     fn warm_cell(
@@ -84,7 +84,9 @@ impl<'a> SearchScratch<'a> {
     }
 
     /// Starts the cell of site `i` and clips it by the sites that were its
-    /// neighbors in `previous`, nearest first. Returns `None` when `previous`
+    /// neighbors in `previous`: built from them directly when they still
+    /// are its combinatorics ([`CellClipper::start_from_ring`]), else
+    /// clipped by them nearest first. Returns `None` when `previous`
     /// names no other site (the cell is then to be searched cold), else
     /// whether the cell is still non-empty.
     pub(crate) fn start_warm(
@@ -109,6 +111,15 @@ impl<'a> SearchScratch<'a> {
         );
         if self.candidates.is_empty() {
             return None;
+        }
+        // The neighbors come counter-clockwise: while they still are the
+        // cell's combinatorics, the cell is built from them directly.
+        if self
+            .clipper
+            .start_from_ring(self.candidates.iter().map(|&(_, j)| (j, sites[j])))
+        {
+            self.examined += self.candidates.len();
+            return Some(!self.clipper.is_empty());
         }
         Some(self.offer_nearest_first(|j| (j, sites[j])))
     }

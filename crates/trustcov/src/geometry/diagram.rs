@@ -420,9 +420,11 @@ impl DiagramStats {
 
 /// The [`power_diagram`] of `sites`, warm-started from `previous` (typically
 /// the diagram of the same robots one step earlier): each cell is first
-/// clipped by the sites that were its neighbors in `previous` (by index;
+/// cut by the sites that were its neighbors in `previous` (by index;
 /// `previous` may have fewer or more cells than there are sites, and
-/// indices at or past `sites.len()` are ignored), nearest first, then
+/// indices at or past `sites.len()` are ignored): built directly from
+/// their bisectors while they still bound it edge by edge in the old
+/// counter-clockwise order, else clipped by them nearest first; then
 /// completed and certified by the stopping rule of the index (the grid: one
 /// block of buckets covering, about every vertex v, the disc that holds
 /// every site nearer to v in power distance; the tree: the search from the

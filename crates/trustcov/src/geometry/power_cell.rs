@@ -125,6 +125,9 @@ pub(crate) struct CellClipper<'a> {
     site: Site,
     polygon: Vec<(Vec2, EdgeLabel)>,
     scratch: Vec<(Vec2, EdgeLabel)>,
+    /// The bisectors of [`start_from_ring`](Self::start_from_ring): `(d,
+    /// s, j)` for the line `2 d . x = s` of neighbor j.
+    lines: Vec<(Vec2, f64, usize)>,
     radius: f64,
     /// `(2 radius + tolerance)^2`: a site farther than this (with a weight
     /// at most the cell's own) cannot cut, see
@@ -145,6 +148,7 @@ impl<'a> CellClipper<'a> {
             site: Site::new(Vec2::ZERO, 0.0),
             polygon: Vec::with_capacity(16),
             scratch: Vec::with_capacity(16),
+            lines: Vec::with_capacity(16),
             radius: 0.0,
             reach_squared: 0.0,
             neighbor_edges: true,
@@ -234,6 +238,98 @@ impl<'a> CellClipper<'a> {
     pub(crate) fn out_of_reach(&self, distance_squared: f64, weight: f64) -> bool {
         let heavier = (weight - self.site.weight).max(0.0);
         distance_squared * (1.0 - 1e-9) > self.reach_squared + 2.0 * heavier
+    }
+
+    /// Builds the cell of the site just [`start`](Self::start)ed directly
+    /// from a ring of neighbors, counter-clockwise (typically the cell's
+    /// neighbors one step earlier): vertex k where the bisectors of
+    /// neighbors k and k + 1 cross, then clipped by Q. No clip per
+    /// neighbor, as long as the ring is still the cell's combinatorics: it
+    /// is used only when every two consecutive bisectors turn left by less
+    /// than half a turn, their normals wind once around, and every edge has
+    /// positive length in its line's direction. Then the polygon is convex
+    /// and equals the intersection of the ring's half-planes, as clipping by
+    /// them would give (up to round-off). Else false, with the cell left as
+    /// Q, to be clipped neighbor by neighbor.
+    pub(crate) fn start_from_ring(&mut self, ring: impl Iterator<Item = (usize, Site)>) -> bool {
+        let lines = &mut self.lines;
+        lines.clear();
+        for (j, other) in ring {
+            let d = other.position - self.site.position;
+            if j == self.index || d == Vec2::ZERO {
+                continue;
+            }
+            // The bisector 2 d . x = |d|^2 + w_i - w_j.
+            lines.push((d, d.norm_squared() + self.site.weight - other.weight, j));
+        }
+        let m = lines.len();
+        if m < 3 {
+            return false;
+        }
+        let mut windings = 0;
+        let ring = &mut self.scratch;
+        ring.clear();
+        for k in 0..m {
+            let (a, sa, _) = lines[k];
+            let (b, sb, j) = lines[(k + 1) % m];
+            let det = 2.0 * a.cross(b);
+            if det.is_nan() || det <= 0.0 {
+                return false;
+            }
+            windings += usize::from(a.y < 0.0 && b.y >= 0.0);
+            // Cramer's rule for 2 a . x = sa, 2 b . x = sb.
+            let vertex = Vec2::new(sa * b.y - a.y * sb, a.x * sb - sa * b.x) / det;
+            ring.push((vertex, EdgeLabel::Site(j)));
+        }
+        if windings != 1 {
+            return false;
+        }
+        // The edge from vertex k - 1 to vertex k lies on line k and runs
+        // along it counter-clockwise about the cell.
+        for k in 0..m {
+            let edge = ring[k].0 - ring[(k + m - 1) % m].0;
+            let along = lines[k].0.cross(edge);
+            if along.is_nan() || along <= 0.0 {
+                return false;
+            }
+        }
+        std::mem::swap(&mut self.polygon, &mut self.scratch);
+        self.clip_by_environment();
+        true
+    }
+
+    /// Clips the current cell by every edge of Q that cuts it.
+    fn clip_by_environment(&mut self) {
+        let vertices = self.environment.vertices();
+        let count = vertices.len();
+        for k in 0..count {
+            let (a, b) = (vertices[k], vertices[(k + 1) % count]);
+            let edge = b - a;
+            let normal = Vec2::new(edge.y, -edge.x) / edge.norm();
+            let half_plane = HalfPlane {
+                normal,
+                offset: normal.dot(a - self.site.position),
+            };
+            let cuts = self
+                .polygon
+                .iter()
+                .any(|(v, _)| half_plane.normal.dot(*v) - half_plane.offset > self.tolerance);
+            if cuts {
+                clip_convex(
+                    &self.polygon,
+                    half_plane,
+                    EdgeLabel::Boundary(k),
+                    self.tolerance,
+                    &mut self.scratch,
+                );
+                std::mem::swap(&mut self.polygon, &mut self.scratch);
+                if self.polygon.len() < 3 {
+                    self.polygon.clear();
+                    break;
+                }
+            }
+        }
+        self.update_radius();
     }
 
     /// Clips by the bisector with site `j`; returns false once the cell is
@@ -351,5 +447,164 @@ fn merge_close_vertices(polygon: &mut Vec<(Vec2, EdgeLabel)>, tolerance: f64) {
     }
     if polygon.len() < 3 {
         polygon.clear();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q() -> ConvexPolygon {
+        ConvexPolygon::rectangle(-10.0, -10.0, 10.0, 10.0).unwrap()
+    }
+
+    fn at(x: f64, y: f64) -> Site {
+        Site::new(Vec2::new(x, y), 0.0)
+    }
+
+    /// The ring `(j, site)` of the sites at these positions, j from 1.
+    fn ring(points: &[(f64, f64)]) -> Vec<(usize, Site)> {
+        points
+            .iter()
+            .enumerate()
+            .map(|(k, &(x, y))| (k + 1, at(x, y)))
+            .collect()
+    }
+
+    #[test]
+    fn four_lattice_neighbors_build_the_unit_square_directly() {
+        let q = q();
+        let mut clipper = CellClipper::new(&q);
+        clipper.start(0, at(0.0, 0.0));
+        let ring = ring(&[(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]);
+        assert!(clipper.start_from_ring(ring.iter().copied()));
+        // Vertex k between the bisectors of neighbors k and k + 1, leaving
+        // along the bisector of neighbor k + 1 (labels 2, 3, 4, 1).
+        let expected = [
+            ((0.5, 0.5), 2),
+            ((-0.5, 0.5), 3),
+            ((-0.5, -0.5), 4),
+            ((0.5, -0.5), 1),
+        ];
+        let got: Vec<((f64, f64), EdgeLabel)> = clipper
+            .edges()
+            .iter()
+            .map(|&(v, label)| ((v.x, v.y), label))
+            .collect();
+        let want: Vec<((f64, f64), EdgeLabel)> = expected
+            .iter()
+            .map(|&(v, j)| (v, EdgeLabel::Site(j)))
+            .collect();
+        assert_eq!(got, want);
+        assert!((clipper.radius() - 0.5f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_ring_built_directly_is_the_cell_the_clips_give() {
+        // A hexagonal ring around a weighted site near Q's corner: the
+        // direct build, clipped by Q, against clipping Q by each neighbor.
+        let q = q();
+        let site = Site::new(Vec2::new(9.2, 9.5), 0.1);
+        let neighbors: Vec<(usize, Site)> = (0..6)
+            .map(|k| {
+                let angle = k as f64 * std::f64::consts::FRAC_PI_3 + 0.1;
+                let r = 1.0 + 0.1 * k as f64;
+                let p = site.position + Vec2::new(angle.cos(), angle.sin()) * r;
+                (k + 1, Site::new(p, 0.05 * k as f64))
+            })
+            .collect();
+        let mut direct = CellClipper::new(&q);
+        direct.start(0, site);
+        assert!(direct.start_from_ring(neighbors.iter().copied()));
+        let clipped = power_cell(0, site, &neighbors, &q);
+        let built = direct.finish();
+        assert_eq!(built.vertices.len(), clipped.vertices.len());
+        let k0 = (0..built.vertices.len())
+            .find(|&k| built.vertices[k].distance(clipped.vertices[0]) < 1e-12)
+            .expect("a common vertex");
+        for (k, v) in clipped.vertices.iter().enumerate() {
+            let w = built.vertices[(k + k0) % built.vertices.len()];
+            assert!(v.distance(w) < 1e-12, "vertex {k}: {v:?} against {w:?}");
+        }
+        let labels = |c: &PowerCell| {
+            let mut s: Vec<usize> = c.neighbors.iter().map(|e| e.site).collect();
+            s.sort_unstable();
+            s
+        };
+        assert_eq!(labels(&built), labels(&clipped));
+    }
+
+    #[test]
+    fn a_neighbor_that_no_longer_bounds_the_cell_sends_it_to_the_clips() {
+        // (2, 2)'s bisector x + y = 2 misses the square of the four lattice
+        // neighbors: between (1, 0) and (0, 1) it would give an edge running
+        // backwards.
+        let q = q();
+        let mut clipper = CellClipper::new(&q);
+        clipper.start(0, at(0.0, 0.0));
+        let ring = ring(&[(1.0, 0.0), (2.0, 2.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]);
+        assert!(!clipper.start_from_ring(ring.iter().copied()));
+        assert_eq!(clipper.edges().len(), 4, "the cell is left as Q");
+    }
+
+    #[test]
+    fn a_ring_winding_twice_sends_the_cell_to_the_clips() {
+        // Five neighbors on a regular pentagon visited in star order: each
+        // turn is left and under half a turn, but the normals wind twice.
+        let q = q();
+        let mut clipper = CellClipper::new(&q);
+        clipper.start(0, at(0.0, 0.0));
+        let star: Vec<(f64, f64)> = [0, 2, 4, 1, 3]
+            .iter()
+            .map(|&k| {
+                let angle = k as f64 * 2.0 * std::f64::consts::PI / 5.0 + 0.05;
+                (angle.cos(), angle.sin())
+            })
+            .collect();
+        assert!(!clipper.start_from_ring(ring(&star).iter().copied()));
+        // The same neighbors in their true order do build the pentagon.
+        let mut clipper = CellClipper::new(&q);
+        clipper.start(0, at(0.0, 0.0));
+        let mut sorted = star.clone();
+        sorted.sort_by(|a, b| a.1.atan2(a.0).total_cmp(&b.1.atan2(b.0)));
+        assert!(clipper.start_from_ring(ring(&sorted).iter().copied()));
+        assert_eq!(clipper.edges().len(), 5);
+    }
+
+    #[test]
+    fn a_ring_turning_right_sends_the_cell_to_the_clips() {
+        // The square [-1, 1]^2 with a notch in its top side: below the two
+        // lines through (1, 1) and (-1, 1) that dip 10 degrees towards the
+        // middle. In this order the ring's normals wind once and every edge
+        // runs forwards, but the notch is a right turn: the polygon is not
+        // convex, so it is not the intersection of the half-planes.
+        let q = q();
+        let mut clipper = CellClipper::new(&q);
+        clipper.start(0, at(0.0, 0.0));
+        // The site whose bisector with the origin is the line n . x = n . p.
+        let mirror = |degrees: f64, p: (f64, f64)| {
+            let n = Vec2::new(degrees.to_radians().cos(), degrees.to_radians().sin());
+            let site = n * (2.0 * n.dot(Vec2::new(p.0, p.1)));
+            (site.x, site.y)
+        };
+        let notched = [
+            (0.0, -2.0),
+            (2.0, 0.0),
+            mirror(100.0, (1.0, 1.0)),
+            mirror(80.0, (-1.0, 1.0)),
+            (-2.0, 0.0),
+        ];
+        assert!(!clipper.start_from_ring(ring(&notched).iter().copied()));
+    }
+
+    #[test]
+    fn a_ring_open_on_one_side_sends_the_cell_to_the_clips() {
+        // Neighbors on one side only: the turn from the last back to the
+        // first is more than half a turn, and the cell would be unbounded.
+        let q = q();
+        let mut clipper = CellClipper::new(&q);
+        clipper.start(0, at(0.0, 0.0));
+        let ring = ring(&[(1.0, -0.2), (1.0, 1.0), (0.0, 1.0)]);
+        assert!(!clipper.start_from_ring(ring.iter().copied()));
     }
 }

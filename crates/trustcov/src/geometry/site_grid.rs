@@ -465,7 +465,8 @@ impl CellSearch for GridSearch<'_> {
         scratch.clipper.finish()
     }
 
-    /// Clipped by the previous neighbors first, nearest first, then by every
+    /// Cut by the previous neighbors first
+    /// ([`SearchScratch::start_warm`]), then clipped by every
     /// other site of the buckets of [`disc_block`](GridSearch::disc_block),
     /// which the stopping rule proves to hold every site that can still
     /// cut; a cell without a hint, or whose block is too wide, is searched
