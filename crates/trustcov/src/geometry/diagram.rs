@@ -548,11 +548,16 @@ impl<'s> SiteIndex<'s> {
             sites.iter().map(|s| s.position).collect()
         };
         let grid = SiteGrid::new(&positions);
-        let (w_min, w_max) = sites
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-                (lo.min(s.weight), hi.max(s.weight))
-            });
+        let range = |(lo, hi): (f64, f64), (a, b): (f64, f64)| (lo.min(a), hi.max(b));
+        let none = (f64::INFINITY, f64::NEG_INFINITY);
+        let (w_min, w_max) = if sites.len() >= PARALLEL_MIN_SITES {
+            sites
+                .par_iter()
+                .map(|s| (s.weight, s.weight))
+                .reduce(|| none, range)
+        } else {
+            sites.iter().map(|s| (s.weight, s.weight)).fold(none, range)
+        };
         let even = grid.max_occupancy() <= GRID_MAX_OCCUPANCY
             && w_max - w_min <= GRID_MAX_WEIGHT_SPAN * grid.bucket_size().powi(2);
         if even || sites.len() <= LEAF_ONLY {

@@ -28,12 +28,47 @@ pub(crate) struct SiteGrid {
 /// The number of sites per bucket the grid aims for.
 const SITES_PER_BUCKET: f64 = 1.0;
 
+/// From this many sites on, [`SiteGrid::new`] buckets them on two threads.
+const PARALLEL_BUCKETING_MIN_SITES: usize = 4096;
+
+/// The grid's slot buffer, written from two threads at distinct slots.
+struct SharedSlots(*mut u32);
+
+// SAFETY: the threads write distinct slots (see `SiteGrid::new`).
+unsafe impl Sync for SharedSlots {}
+
+impl SharedSlots {
+    /// # Safety
+    /// `slot` in bounds, and written by one thread only.
+    unsafe fn write(&self, slot: usize, value: u32) {
+        unsafe { *self.0.add(slot) = value };
+    }
+}
+
 impl SiteGrid {
     /// Buckets `positions` (finite coordinates) in O(n).
     pub(crate) fn new(positions: &[Vec2]) -> Self {
         let n = positions.len().max(1);
         let (lo, hi) = if positions.is_empty() {
             (Vec2::ZERO, Vec2::ZERO)
+        } else if positions.len() >= PARALLEL_BUCKETING_MIN_SITES {
+            positions
+                .par_chunks(PARALLEL_BUCKETING_MIN_SITES)
+                .map(bounding_box)
+                .reduce(
+                    || {
+                        (
+                            Vec2::new(f64::INFINITY, f64::INFINITY),
+                            Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+                        )
+                    },
+                    |(a, b), (c, d)| {
+                        (
+                            Vec2::new(a.x.min(c.x), a.y.min(c.y)),
+                            Vec2::new(b.x.max(d.x), b.y.max(d.y)),
+                        )
+                    },
+                )
         } else {
             bounding_box(positions)
         };
@@ -63,22 +98,64 @@ impl SiteGrid {
             let (cx, cy) = grid.bucket_of(*p);
             cy * columns + cx
         };
-        let buckets: Vec<usize> = if positions.len() >= 4096 {
-            positions.par_iter().map(bucket_index).collect()
-        } else {
-            positions.iter().map(bucket_index).collect()
+        if positions.len() < PARALLEL_BUCKETING_MIN_SITES {
+            let buckets: Vec<usize> = positions.iter().map(bucket_index).collect();
+            for &b in &buckets {
+                grid.starts[b + 1] += 1;
+            }
+            for b in 0..columns * rows {
+                grid.starts[b + 1] += grid.starts[b];
+            }
+            let mut fill = grid.starts.clone();
+            for (i, &b) in buckets.iter().enumerate() {
+                grid.items[fill[b] as usize] = i as u32;
+                fill[b] += 1;
+            }
+            return grid;
+        }
+        // The same counting sort on both cores: two halves of the sites
+        // each count their buckets, the first half's sites of a bucket go
+        // before the second half's, each half in index order, so every
+        // bucket lists its sites in index order as above.
+        let buckets: Vec<u32> = positions
+            .par_iter()
+            .map(|p| bucket_index(p) as u32)
+            .collect();
+        let half = buckets.len() / 2;
+        let (first, second) = buckets.split_at(half);
+        let count = |part: &[u32]| {
+            let mut counts = vec![0u32; columns * rows];
+            for &b in part {
+                counts[b as usize] += 1;
+            }
+            counts
         };
-        for &b in &buckets {
-            grid.starts[b + 1] += 1;
-        }
+        let (first_counts, second_counts) = rayon::join(|| count(first), || count(second));
+        // starts[b] and, for the second half, where its sites of b begin.
+        let mut second_fill = second_counts;
         for b in 0..columns * rows {
-            grid.starts[b + 1] += grid.starts[b];
+            let before = grid.starts[b];
+            grid.starts[b + 1] = before + first_counts[b] + second_fill[b];
+            second_fill[b] = before + first_counts[b];
         }
-        let mut fill = grid.starts.clone();
-        for (i, &b) in buckets.iter().enumerate() {
-            grid.items[fill[b] as usize] = i as u32;
-            fill[b] += 1;
-        }
+        let mut first_fill = grid.starts[..columns * rows].to_vec();
+        let (starts, items) = (&grid.starts, SharedSlots(grid.items.as_mut_ptr()));
+        let scatter = |part: &[u32], offset: usize, fill: &mut [u32]| {
+            for (k, &b) in part.iter().enumerate() {
+                let slot = fill[b as usize] as usize;
+                fill[b as usize] += 1;
+                debug_assert!(slot < starts[b as usize + 1] as usize);
+                // SAFETY: the two halves fill disjoint slots (the first
+                // half's of bucket b lie in starts[b]..second_fill[b], the
+                // second's from there to starts[b + 1]), each slot once,
+                // all inside `items` (whose length is the number of sites).
+                unsafe { items.write(slot, (offset + k) as u32) };
+            }
+        };
+        rayon::join(
+            || scatter(first, 0, &mut first_fill),
+            || scatter(second, half, &mut second_fill),
+        );
         grid
     }
 
@@ -278,10 +355,17 @@ impl<'s> GridSearch<'s> {
         } else {
             (0..grid.len()).map(entry).collect()
         };
-        let max_weight = sites
-            .iter()
-            .map(|s| s.weight)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let max_weight = if sites.len() >= PARALLEL_BUCKETING_MIN_SITES {
+            sites
+                .par_iter()
+                .map(|s| s.weight)
+                .reduce(|| f64::NEG_INFINITY, f64::max)
+        } else {
+            sites
+                .iter()
+                .map(|s| s.weight)
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
         GridSearch {
             grid,
             sites,
@@ -563,6 +647,40 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn many_sites_bucketed_on_two_threads_keep_every_bucket_in_index_order() {
+        // Above PARALLEL_BUCKETING_MIN_SITES (the two-half counting sort),
+        // with many buckets holding several sites and a few empty ones.
+        let positions: Vec<Vec2> = (0..3 * PARALLEL_BUCKETING_MIN_SITES + 7)
+            .map(|k| {
+                let t = k as f64;
+                let p = Vec2::new((t * 0.7548).fract() * 4.0, (t * 0.5698).fract());
+                if k % 5 == 0 {
+                    Vec2::new(p.x * 0.1, p.y * 0.1) // crowded corner
+                } else {
+                    p
+                }
+            })
+            .collect();
+        let grid = SiteGrid::new(&positions);
+        let mut seen = vec![0; positions.len()];
+        for b in 0..grid.columns * grid.rows {
+            let slots = grid.starts[b] as usize..grid.starts[b + 1] as usize;
+            let sites: Vec<usize> = slots.map(|s| grid.site_at(s)).collect();
+            assert!(
+                sites.windows(2).all(|w| w[0] < w[1]),
+                "bucket {b} out of order"
+            );
+            for &i in &sites {
+                let (x, y) = grid.bucket_of(positions[i]);
+                assert_eq!(y * grid.columns + x, b, "site {i} in the wrong bucket");
+                seen[i] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1));
+        assert!(grid.max_occupancy() > 1);
     }
 
     #[test]
