@@ -19,10 +19,16 @@ cd "$here"
 
 sizes=(1000 10000 100000 1000000)
 if [[ "${1:-}" == "--quick" ]]; then sizes=(1000 10000 100000); fi
-# Best of K runs, K large enough at small n that a run of a millisecond is
-# timed with the threads awake and the pages mapped (as criterion would).
+# Best of K runs, K large enough that every run is timed in its steady
+# state, with the threads awake and the pages mapped (as criterion would):
+# on this VM a process's first runs are slow while its memory is mapped
+# (trustcov, 1e5 sites, one thread: 0.55, 0.27, then 0.17 s; at 1e6 the
+# first run takes 3 s), and five runs at 1e5 were not enough to reach it.
+# The peers that are not in the targets (Qhull, voro++) take at most 3 runs
+# from 1e5 sites on, where each of their runs takes seconds.
 rounds="${PEER_ROUNDS:-3}"   # processes per peer for trustcov and CGAL
-repeats_for() { if (( $1 >= 1000000 )); then echo 3; elif (( $1 >= 100000 )); then echo 5; elif (( $1 >= 10000 )); then echo 30; else echo 200; fi; }
+repeats_for() { if (( $1 >= 1000000 )); then echo 6; elif (( $1 >= 100000 )); then echo 20; elif (( $1 >= 10000 )); then echo 30; else echo 200; fi; }
+slow_repeats_for() { if (( $1 >= 100000 )); then echo 3; else repeats_for "$1"; fi; }
 
 # --- peers -------------------------------------------------------------
 if ! .venv/bin/python -c "import CGAL.CGAL_Triangulation_2, scipy.spatial, numpy" 2>/dev/null; then
@@ -66,8 +72,9 @@ for dist in uniform clustered; do
       RAYON_NUM_THREADS=1 run trustcov-1t "$peer" time "$bin" "$k"
       run cgal .venv/bin/python peers.py cgal "$bin" "$k"
     done
-    run qhull .venv/bin/python peers.py qhull "$bin" "$k"
-    if [[ -n "$voro" ]]; then run voro++ "$voro" "$bin" "$k"; fi
+    ks=$(slow_repeats_for "$n")
+    run qhull .venv/bin/python peers.py qhull "$bin" "$ks"
+    if [[ -n "$voro" ]]; then run voro++ "$voro" "$bin" "$ks"; fi
   done
 done
 

@@ -39,12 +39,12 @@ def main():
     print("trustcov: diagram + neighbor edges + mass and centroid of every cell (2 threads, and 1). "
           "CGAL: `Regular_triangulation_2` range insertion only. Qhull: `scipy.spatial.ConvexHull` "
           "of (x, y, x^2 + y^2 - w) only. voro++: container + insertion + every cell with "
-          "neighbors, volume, centroid (3-D slab). Best of K runs in each of P processes "
+          "neighbors, volume, centroid (3-D slab). Best of K runs (the `runs` column) in each of P processes "
           "(P: the `proc` column; the processes of trustcov and CGAL interleaved); file loading excluded. "
           "`ratio` = trustcov / peer (below 1: trustcov faster): wall ratio with trustcov on 2 threads, "
           "CPU ratio with trustcov on 1 thread.\n")
-    print("| sites | n | peer | threads | proc | wall s | CPU s | µs/cell (wall) | peak MiB | ratio wall | ratio CPU | non-empty cells |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| sites | n | peer | threads | proc | runs | wall s | CPU s | µs/cell (wall) | peak MiB | ratio wall | ratio CPU | non-empty cells |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     key = lambda r: (r["dist"], r["n"])
     for dist, n in sorted({key(r) for r in rows}, key=lambda k: (k[0] != "uniform", k[1])):
         group = [r for r in rows if key(r) == (dist, n)]
@@ -54,7 +54,7 @@ def main():
             lab = r["label"]
             rw = "" if lab.startswith("trustcov") or not tc else f"{tc['best_s'] / r['best_s']:.2f}"
             rc = "" if lab.startswith("trustcov") or not tc1 else f"{tc1['best_cpu_s'] / r['best_cpu_s']:.2f}"
-            print(f"| {dist} | {n:,} | {lab} | {r['threads']} | {r['processes']} | {r['best_s']:.4f} | {r['best_cpu_s']:.4f} | "
+            print(f"| {dist} | {n:,} | {lab} | {r['threads']} | {r['processes']} | {len(r.get('runs_s', [])) or '?'} | {r['best_s']:.4f} | {r['best_cpu_s']:.4f} | "
                   f"{r['best_s'] / n * 1e6:.2f} | {r['peak_mib']:.0f} | {rw} | {rc} | {r['nonempty_cells']:,} |")
     if cli_note:
         print(f"\n{cli_note}")
