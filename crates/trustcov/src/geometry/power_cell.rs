@@ -597,6 +597,81 @@ mod tests {
         assert!(!clipper.start_from_ring(ring(&notched).iter().copied()));
     }
 
+    /// Whether two finished cells are the same polygon (the same vertices up
+    /// to `tol`, whichever vertex each starts at) with the same neighbors.
+    fn same_cell(a: &PowerCell, b: &PowerCell, tol: f64) -> bool {
+        let m = a.vertices.len();
+        if m != b.vertices.len() {
+            return false;
+        }
+        if m == 0 {
+            return true;
+        }
+        let Some(k0) = (0..m).find(|&k| a.vertices[k].distance(b.vertices[0]) <= tol) else {
+            return false;
+        };
+        let sites = |c: &PowerCell| {
+            let mut s: Vec<usize> = c.neighbors.iter().map(|e| e.site).collect();
+            s.sort_unstable();
+            s
+        };
+        (0..m).all(|k| a.vertices[(k + k0) % m].distance(b.vertices[k]) <= tol)
+            && sites(a) == sites(b)
+    }
+
+    proptest::proptest! {
+        /// Soundness against clipping, the independent truth: whatever ring
+        /// it is given (a random subset of sites, in index order or sorted
+        /// by angle), a direct build that is taken gives the cell that
+        /// clipping Q by the same sites gives. Completeness: the true
+        /// neighbors of an inner cell, in its counter-clockwise order, are
+        /// always taken.
+        #[test]
+        fn a_ring_built_directly_is_the_clipped_cell_or_refused(
+            sites in proptest::collection::vec((-5.0f64..5.0, -5.0f64..5.0, 0.0f64..0.5), 4..14),
+            mask in 0u32..(1 << 13),
+            by_angle in proptest::bool::ANY,
+        ) {
+            let q = q();
+            let sites: Vec<Site> = sites
+                .iter()
+                .map(|&(x, y, w)| Site::new(Vec2::new(x, y), w))
+                .collect();
+            let own = sites[0];
+            let mut ring: Vec<(usize, Site)> = (1..sites.len())
+                .filter(|k| mask & (1 << (k - 1)) != 0)
+                .map(|k| (k, sites[k]))
+                .collect();
+            let angle = |s: &Site| {
+                let d = s.position - own.position;
+                d.y.atan2(d.x)
+            };
+            if by_angle {
+                ring.sort_by(|a, b| angle(&a.1).total_cmp(&angle(&b.1)));
+            }
+            let mut direct = CellClipper::new(&q);
+            direct.start(0, own);
+            if direct.start_from_ring(ring.iter().copied()) {
+                let clipped = power_cell(0, own, &ring, &q);
+                let built = direct.finish();
+                proptest::prop_assert!(same_cell(&built, &clipped, 1e-9), "{built:?}\n{clipped:?}");
+            }
+            // The true cell's own ring, counter-clockwise as it comes.
+            let others: Vec<(usize, Site)> = sites.iter().copied().enumerate().skip(1).collect();
+            let cell = power_cell(0, own, &others, &q);
+            let inner = cell.vertices.iter().all(|v| v.x.abs() < 9.99 && v.y.abs() < 9.99);
+            if inner && !cell.is_empty() && cell.neighbors.len() >= 3 {
+                let true_ring: Vec<(usize, Site)> =
+                    cell.neighbors.iter().map(|e| (e.site, sites[e.site])).collect();
+                let mut direct = CellClipper::new(&q);
+                direct.start(0, own);
+                proptest::prop_assert!(direct.start_from_ring(true_ring.iter().copied()));
+                let built = direct.finish();
+                proptest::prop_assert!(same_cell(&built, &cell, 1e-9), "{built:?}\n{cell:?}");
+            }
+        }
+    }
+
     #[test]
     fn a_ring_open_on_one_side_sends_the_cell_to_the_clips() {
         // Neighbors on one side only: the turn from the last back to the
