@@ -31,16 +31,18 @@ const SITES_PER_BUCKET: f64 = 1.0;
 /// From this many sites on, [`SiteGrid::new`] buckets them on two threads.
 const PARALLEL_BUCKETING_MIN_SITES: usize = 4096;
 
-/// The grid's slot buffer, written from two threads at distinct slots.
-struct SharedSlots(*mut u32);
+/// The grid's slot buffer (pointer and length), written from two threads at
+/// distinct slots.
+struct SharedSlots(*mut u32, usize);
 
 // SAFETY: the threads write distinct slots (see `SiteGrid::new`).
 unsafe impl Sync for SharedSlots {}
 
 impl SharedSlots {
     /// # Safety
-    /// `slot` in bounds, and written by one thread only.
+    /// `slot` written by one thread only (out of bounds panics).
     unsafe fn write(&self, slot: usize, value: u32) {
+        assert!(slot < self.1, "slot {slot} of {}", self.1);
         unsafe { *self.0.add(slot) = value };
     }
 }
@@ -139,7 +141,8 @@ impl SiteGrid {
             second_fill[b] = before + first_counts[b];
         }
         let mut first_fill = grid.starts[..columns * rows].to_vec();
-        let (starts, items) = (&grid.starts, SharedSlots(grid.items.as_mut_ptr()));
+        let items = SharedSlots(grid.items.as_mut_ptr(), grid.items.len());
+        let starts = &grid.starts;
         let scatter = |part: &[u32], offset: usize, fill: &mut [u32]| {
             for (k, &b) in part.iter().enumerate() {
                 let slot = fill[b as usize] as usize;
@@ -147,8 +150,7 @@ impl SiteGrid {
                 debug_assert!(slot < starts[b as usize + 1] as usize);
                 // SAFETY: the two halves fill disjoint slots (the first
                 // half's of bucket b lie in starts[b]..second_fill[b], the
-                // second's from there to starts[b + 1]), each slot once,
-                // all inside `items` (whose length is the number of sites).
+                // second's from there to starts[b + 1]), each slot once.
                 unsafe { items.write(slot, (offset + k) as u32) };
             }
         };
