@@ -255,9 +255,14 @@ impl<'a> CellClipper<'a> {
         let lines = &mut self.lines;
         lines.clear();
         for (j, other) in ring {
-            let d = other.position - self.site.position;
-            if j == self.index || d == Vec2::ZERO {
+            if j == self.index {
                 continue;
+            }
+            let d = other.position - self.site.position;
+            if d == Vec2::ZERO {
+                // A coincident site: which one owns the cell is the clips'
+                // rule (`clip_at`), and the site is not offered again.
+                return false;
             }
             // The bisector 2 d . x = |d|^2 + w_i - w_j.
             lines.push((d, d.norm_squared() + self.site.weight - other.weight, j));
@@ -310,26 +315,38 @@ impl<'a> CellClipper<'a> {
                 normal,
                 offset: normal.dot(a - self.site.position),
             };
-            let cuts = self
-                .polygon
-                .iter()
-                .any(|(v, _)| half_plane.normal.dot(*v) - half_plane.offset > self.tolerance);
-            if cuts {
-                clip_convex(
-                    &self.polygon,
-                    half_plane,
-                    EdgeLabel::Boundary(k),
-                    self.tolerance,
-                    &mut self.scratch,
-                );
-                std::mem::swap(&mut self.polygon, &mut self.scratch);
-                if self.polygon.len() < 3 {
-                    self.polygon.clear();
-                    break;
-                }
+            if self.cut_by(half_plane, EdgeLabel::Boundary(k)) && self.is_empty() {
+                break;
             }
         }
         self.update_radius();
+    }
+
+    /// Clips the current cell by `half_plane`, the new edge labelled
+    /// `label`, when some vertex lies beyond it by more than the tolerance
+    /// (most half-planes offered miss the cell: the vertices are checked
+    /// before a new polygon is built); a cell left with fewer than three
+    /// vertices is emptied. Returns whether it clipped; the radius is the
+    /// caller's to update.
+    fn cut_by(&mut self, half_plane: HalfPlane, label: EdgeLabel) -> bool {
+        let cuts = self
+            .polygon
+            .iter()
+            .any(|(v, _)| half_plane.normal.dot(*v) - half_plane.offset > self.tolerance);
+        if cuts {
+            clip_convex(
+                &self.polygon,
+                half_plane,
+                label,
+                self.tolerance,
+                &mut self.scratch,
+            );
+            std::mem::swap(&mut self.polygon, &mut self.scratch);
+            if self.polygon.len() < 3 {
+                self.polygon.clear();
+            }
+        }
+        cuts
     }
 
     /// Clips by the bisector with site `j`; returns false once the cell is
@@ -360,25 +377,9 @@ impl<'a> CellClipper<'a> {
             normal: d / distance,
             offset: 0.5 * (distance + (self.site.weight - other.weight) / distance),
         };
-        // Most candidates that pass `may_cut` still miss the cell: check the
-        // vertices before building a new polygon.
-        let cuts = self
-            .polygon
-            .iter()
-            .any(|(v, _)| half_plane.normal.dot(*v) - half_plane.offset > self.tolerance);
-        if !cuts {
+        // Most candidates that pass `may_cut` still miss the cell.
+        if !self.cut_by(half_plane, EdgeLabel::Site(j)) {
             return true;
-        }
-        clip_convex(
-            &self.polygon,
-            half_plane,
-            EdgeLabel::Site(j),
-            self.tolerance,
-            &mut self.scratch,
-        );
-        std::mem::swap(&mut self.polygon, &mut self.scratch);
-        if self.polygon.len() < 3 {
-            self.polygon.clear();
         }
         self.update_radius();
         !self.is_empty()
@@ -670,6 +671,19 @@ mod tests {
                 proptest::prop_assert!(same_cell(&built, &cell, 1e-9), "{built:?}\n{cell:?}");
             }
         }
+    }
+
+    #[test]
+    fn a_coincident_site_in_the_ring_sends_the_cell_to_the_clips() {
+        // Site 5 sits on the cell's own site with a larger weight: it owns
+        // the common cell, which only the clips' rule decides.
+        let q = q();
+        let mut clipper = CellClipper::new(&q);
+        clipper.start(0, at(0.0, 0.0));
+        let mut ring = ring(&[(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]);
+        ring.push((5, Site::new(Vec2::ZERO, 1.0)));
+        assert!(!clipper.start_from_ring(ring.iter().copied()));
+        assert!(power_cell(0, at(0.0, 0.0), &ring, &q).is_empty());
     }
 
     #[test]
