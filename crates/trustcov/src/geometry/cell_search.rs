@@ -74,7 +74,7 @@ impl<'a> SearchScratch<'a> {
     /// its index and site; false once the cell is empty.
     pub(crate) fn offer_nearest_first(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
         let mut candidates = std::mem::take(&mut self.candidates);
-        candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        candidates.sort_unstable_by_key(|&(d2, slot)| nearest_first_key(d2, slot));
         let alive = candidates.iter().all(|&(d2, slot)| {
             let (j, other) = site_of(slot);
             self.offer(d2, j, other)
@@ -145,10 +145,57 @@ impl<'a> SearchScratch<'a> {
     }
 }
 
+/// The sort key of a candidate at squared distance `d2` in `slot`: nearest
+/// first, ties by slot, as `(d2.total_cmp, slot)` orders them, but compared
+/// as one integer (a fifth of a cell's sorting instructions). Squared
+/// distances are never negative (nor NaN: sites are finite), and the bits
+/// of non-negative floats are in their order.
+#[inline]
+fn nearest_first_key(d2: f64, slot: usize) -> u128 {
+    debug_assert!(d2 >= 0.0, "a squared distance, not {d2}");
+    (u128::from(d2.to_bits()) << 64) | slot as u128
+}
+
 /// The squared distance from `q` to the box `[lo, hi]` (0 inside).
 #[inline]
 pub(crate) fn box_distance_squared(lo: Vec2, hi: Vec2, q: Vec2) -> f64 {
     let dx = (lo.x - q.x).max(q.x - hi.x).max(0.0);
     let dy = (lo.y - q.y).max(q.y - hi.y).max(0.0);
     dx * dx + dy * dy
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nearest_first_key;
+
+    #[test]
+    fn the_nearest_first_key_orders_as_distance_then_slot() {
+        let distances = [
+            0.0,
+            f64::MIN_POSITIVE / 4.0, // subnormal
+            f64::MIN_POSITIVE,
+            1e-300,
+            0.25,
+            0.5,
+            0.5 + f64::EPSILON / 2.0,
+            1.0,
+            3.0e7,
+            f64::MAX,
+            f64::INFINITY,
+        ];
+        let mut candidates: Vec<(f64, usize)> = Vec::new();
+        for (k, &d2) in distances.iter().enumerate() {
+            // Each distance twice, in slots out of order.
+            candidates.push((d2, 100 - k));
+            candidates.push((d2, 7 + 3 * k));
+        }
+        candidates.push((1.0, usize::MAX));
+        let mut by_key = candidates.clone();
+        by_key.sort_unstable_by_key(|&(d2, slot)| nearest_first_key(d2, slot));
+        let mut by_floats = candidates;
+        by_floats.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        assert_eq!(by_key, by_floats);
+        // And the order is the numeric one (not only total_cmp's).
+        assert!(by_key.windows(2).all(|w| w[0].0 <= w[1].0));
+    }
 }
