@@ -2,12 +2,17 @@
 //! sites, with candidates from a spatial index and a provable stopping rule.
 
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::cell_search::{CellSearch, SearchScratch};
 use super::site_grid::{GridSearch, SiteGrid};
 use super::site_tree::{SiteTree, TreeSearch};
 use super::{ConvexPolygon, PowerCell, Site, Vec2};
 use crate::simulation::scenario::limits::{self, fmt_num};
+
+/// The cells of a search in slot order (neighbors sit together in
+/// memory), and a value for each.
+type SlotCells<V> = (Vec<PowerCell>, Vec<V>);
 
 /// The number of sites from which [`power_diagram`] computes cells on
 /// several threads.
@@ -300,7 +305,7 @@ pub fn power_diagram_warm_with_cells<T: Send>(
 /// [`assemble`], then `f` again on the cells whose edges its passes
 /// changed, so that every value is `f` of the finished cell.
 fn assemble_evaluated<T: Send>(
-    computed: Vec<(PowerCell, T)>,
+    computed: SlotCells<T>,
     sites: &[Site],
     environment: &ConvexPolygon,
     f: &impl Fn(&PowerCell) -> T,
@@ -312,41 +317,40 @@ fn assemble_evaluated<T: Send>(
     (diagram, values)
 }
 
-/// The diagram from its cells in slot order, each with a value: each cell
-/// (and value) put at its site's index, then the passes that make the
-/// neighbor relation consistent, which also return the indices of the
-/// cells whose edges they changed.
+/// The diagram from its cells in slot order, each with a value: the first
+/// check of [`make_neighbors_consistent`] (which reads every edge) in slot
+/// order, where each cell's edges follow the previous cell's in memory (in
+/// index order they are all over the heap, and at a million random sites
+/// the pass took twice as long); then each cell (and value) put at its
+/// site's index, and the edges mended, which also gives the indices of
+/// the cells whose edges changed.
 fn assemble<V: Send>(
-    computed: Vec<(PowerCell, V)>,
+    (by_slot, values): SlotCells<V>,
     sites: &[Site],
     environment: &ConvexPolygon,
 ) -> (PowerDiagram, Vec<V>, Vec<usize>) {
-    let (mut cells, values) = into_index_order(computed, |(cell, _)| cell.site, |pair| pair);
-    let empty: Vec<bool> = if cells.len() >= PARALLEL_MIN_SITES {
-        cells.par_iter().map(PowerCell::is_empty).collect()
-    } else {
-        cells.iter().map(PowerCell::is_empty).collect()
-    };
-    let changed =
-        make_neighbors_consistent(&mut cells, &empty, sites, 1e-12 * environment.diameter());
+    let tolerance = 1e-12 * environment.diameter();
+    let position_of = positions_by_index(&by_slot, |cell| cell.site);
+    let empty = empty_by_index(&by_slot);
+    let first_check = check_edges(
+        &by_slot,
+        |i| position_of.get(i).map(|&k| &by_slot[k]),
+        Some(&empty),
+        tolerance,
+    );
+    let mut cells = into_index_order(by_slot, &position_of);
+    let values = into_index_order(values, &position_of);
+    let changed = make_neighbors_consistent(&mut cells, sites, tolerance, first_check);
     (PowerDiagram { cells }, values, changed)
 }
 
-/// `values`, which hold one entry for each index `0..n` (`index_of`) in
-/// any order, rearranged into index order and split by `split` into two
-/// vectors; in parallel from [`PARALLEL_MIN_SITES`] entries on (the cells
-/// come in the search's bucket order, and moving a million of them into
-/// robot order one by one was a serial tenth of the diagram's time).
+/// `position_of[i]`: where the entry of index i (`index_of`) is in
+/// `values`, one entry for each index `0..n` in any order.
 ///
 /// # Panics
 ///
-/// When the indices are not a permutation of `0..n` (a bug of the search),
-/// before anything is moved.
-fn into_index_order<T: Send, A: Send, B: Send>(
-    values: Vec<T>,
-    index_of: impl Fn(&T) -> usize + Sync,
-    split: impl Fn(T) -> (A, B) + Sync + Send,
-) -> (Vec<A>, Vec<B>) {
+/// When the indices are not a permutation of `0..n` (a bug of the search).
+fn positions_by_index<T>(values: &[T], index_of: impl Fn(&T) -> usize) -> Vec<usize> {
     let n = values.len();
     let mut position_of = vec![usize::MAX; n];
     for (k, value) in values.iter().enumerate() {
@@ -357,12 +361,41 @@ fn into_index_order<T: Send, A: Send, B: Send>(
         );
         position_of[i] = k;
     }
+    position_of
+}
+
+/// Whether each cell is empty, by site index (a table that stays in cache,
+/// where looking at the cell itself for every edge would not), from the
+/// cells in any order.
+fn empty_by_index(cells: &[PowerCell]) -> Vec<AtomicBool> {
+    let empty: Vec<AtomicBool> = (0..cells.len()).map(|_| AtomicBool::new(false)).collect();
+    let mark = |cell: &PowerCell| {
+        if cell.is_empty() {
+            empty[cell.site].store(true, Ordering::Relaxed);
+        }
+    };
+    if cells.len() >= PARALLEL_MIN_SITES {
+        cells.par_iter().for_each(mark);
+    } else {
+        cells.iter().for_each(mark);
+    }
+    empty
+}
+
+/// `values`, which hold one entry for each index `0..n` in any order
+/// (`position_of` from [`positions_by_index`]), rearranged into index
+/// order; in parallel from [`PARALLEL_MIN_SITES`] entries on (the cells
+/// come in the search's bucket order, and moving a million of them into
+/// robot order one by one was a serial tenth of the diagram's time).
+fn into_index_order<T: Send>(values: Vec<T>, position_of: &[usize]) -> Vec<T> {
+    let n = values.len();
+    assert_eq!(position_of.len(), n, "one position per entry");
     if n < PARALLEL_MIN_SITES {
         let mut slots: Vec<Option<T>> = values.into_iter().map(Some).collect();
         return position_of
             .iter()
-            .map(|&k| split(slots[k].take().expect("a permutation")))
-            .unzip();
+            .map(|&k| slots[k].take().expect("a permutation"))
+            .collect();
     }
     /// The values' buffer, read from several threads at distinct positions.
     struct Source<T>(*const T);
@@ -377,15 +410,16 @@ fn into_index_order<T: Send, A: Send, B: Send>(
     }
     let mut values = std::mem::ManuallyDrop::new(values);
     let source = Source(values.as_ptr());
-    // SAFETY: `position_of` is a permutation of `0..n` (checked above), so
+    // SAFETY: `position_of` is a permutation of `0..n` (checked by
+    // `positions_by_index`, its only source, and its length above), so
     // every entry of the buffer is moved out exactly once; the buffer is
     // then freed without dropping its (moved) entries. Should anything
     // panic in between, the entries not yet moved leak, none is dropped
     // twice.
-    let ordered: (Vec<A>, Vec<B>) = position_of
+    let ordered: Vec<T> = position_of
         .par_iter()
-        .map(|&k| split(unsafe { source.take(k) }))
-        .unzip();
+        .map(|&k| unsafe { source.take(k) })
+        .collect();
     unsafe {
         values.set_len(0);
         std::mem::ManuallyDrop::drop(&mut values);
@@ -465,7 +499,7 @@ fn warm_cells<V: Send>(
     environment: &ConvexPolygon,
     previous: &PowerDiagram,
     value: &(impl Fn(&PowerCell) -> V + Sync),
-) -> (Vec<(PowerCell, V)>, DiagramStats) {
+) -> (SlotCells<V>, DiagramStats) {
     let warm = |search: &dyn CellSearch, scratch: &mut SearchScratch<'_>, slot: usize| {
         let cell = search.warm_cell(slot, sites, &previous.cells, scratch);
         let v = value(&cell);
@@ -505,9 +539,10 @@ pub fn power_cell_values_warm<T: Send>(
     in_index_order(computed)
 }
 
-/// The values `(i, value)` placed at their index `i`.
-fn in_index_order<T: Send>(computed: Vec<(usize, T)>) -> Vec<T> {
-    into_index_order(computed, |(i, _)| *i, |(_, value)| (value, ())).0
+/// `values[k]` placed at index `indices[k]`.
+fn in_index_order<T: Send>((indices, values): (Vec<usize>, Vec<T>)) -> Vec<T> {
+    let position_of = positions_by_index(&indices, |&i| i);
+    into_index_order(values, &position_of)
 }
 
 /// `f(i, vertices of cell i)` for every cell of the [`power_diagram`] of
@@ -583,7 +618,7 @@ fn compute_cells<V: Send>(
     search: &impl CellSearch,
     environment: &ConvexPolygon,
     value: &(impl Fn(usize, &PowerCell) -> V + Sync),
-) -> (Vec<(PowerCell, V)>, DiagramStats) {
+) -> (SlotCells<V>, DiagramStats) {
     for_each_slot(search.len(), environment, true, |scratch, slot| {
         let cell = search.cell(slot, scratch);
         let v = value(cell.site, &cell);
@@ -597,7 +632,7 @@ fn map_cells<T: Send>(
     search: &impl CellSearch,
     environment: &ConvexPolygon,
     f: &(impl Fn(usize, &[Vec2]) -> T + Sync),
-) -> Vec<(usize, T)> {
+) -> (Vec<usize>, Vec<T>) {
     for_each_slot(search.len(), environment, false, |scratch, slot| {
         let cell = search.cell(slot, scratch);
         (cell.site, f(cell.site, &cell.vertices))
@@ -611,12 +646,12 @@ fn map_cells<T: Send>(
 /// maxima, the same whatever the split). Below a few dozen sites, handing
 /// cells to other threads costs more than computing them; the cells are
 /// the same either way.
-fn for_each_slot<T: Send>(
+fn for_each_slot<T: Send, C: FromParallelIterator<T> + FromIterator<T>>(
     len: usize,
     environment: &ConvexPolygon,
     neighbor_edges: bool,
     one: impl Fn(&mut SearchScratch<'_>, usize) -> T + Sync + Send,
-) -> (Vec<T>, DiagramStats) {
+) -> (C, DiagramStats) {
     let total = std::sync::Mutex::new(DiagramStats::default());
     let worker = || {
         let mut scratch = SearchScratch::new(environment);
@@ -666,48 +701,24 @@ impl Drop for Worker<'_, '_> {
 /// does not own the common cell get the owner's label
 /// ([`relabel_coincident`]), and an edge that the cell on its other side did
 /// not find is dropped ([`one_sided_edges`]). Both checks read every edge,
-/// so they share one pass over the cells; only when some edge leads to an
-/// empty cell (coincident sites, rare) are the labels changed and the edges
-/// checked again.
+/// so they share one pass over the cells, `first_check` ([`check_edges`]
+/// with the empty cells, run by the caller on the cells in any order); only
+/// when some edge leads to an empty cell (coincident sites, rare) are the
+/// labels changed and the edges checked again.
 ///
-/// `empty[i]` tells whether cell i is empty (a table that stays in cache,
-/// where looking at `cells[j]` for every edge would not); `tolerance` is the
-/// clipping tolerance. Returns the indices of the cells it changed, in
-/// increasing order.
+/// `tolerance` is the clipping tolerance. Returns the indices of the cells
+/// it changed, in increasing order.
 fn make_neighbors_consistent(
     cells: &mut [PowerCell],
-    empty: &[bool],
     sites: &[Site],
     tolerance: f64,
+    first_check: (bool, Vec<(usize, usize)>),
 ) -> Vec<usize> {
-    let to_empty = |cell: &PowerCell| {
-        cell.neighbors
-            .iter()
-            .any(|e| empty.get(e.site).copied().unwrap_or(false))
-    };
-    let scan = |cells: &[PowerCell], with_empty: bool| -> (bool, Vec<(usize, usize)>) {
-        let one = |cell: &PowerCell| {
-            let drops = one_sided_edges(cells, cell, tolerance);
-            (with_empty && to_empty(cell), drops)
-        };
-        let join = |(a, mut x): (bool, Vec<_>), (b, y): (bool, Vec<_>)| {
-            x.extend(y);
-            (a || b, x)
-        };
-        if cells.len() >= PARALLEL_MIN_SITES {
-            cells
-                .par_iter()
-                .map(one)
-                .reduce(|| (false, Vec::new()), join)
-        } else {
-            cells.iter().map(one).fold((false, Vec::new()), join)
-        }
-    };
-    let (any_to_empty, mut drops) = scan(cells, true);
+    let (any_to_empty, mut drops) = first_check;
     let mut changed = Vec::new();
     if any_to_empty {
         changed = relabel_coincident(cells, sites);
-        drops = scan(cells, false).1;
+        drops = check_edges(cells, |i| cells.get(i), None, tolerance).1;
     }
     // Removing the pairs in any order gives the same cells.
     for &(i, j) in &drops {
@@ -717,6 +728,40 @@ fn make_neighbors_consistent(
     changed.sort_unstable();
     changed.dedup();
     changed
+}
+
+/// One pass over every edge of `cells` (in any order; `cell_at(i)` is the
+/// cell of site i): whether some edge leads to a cell that `empty` (by site
+/// index, when given) marks empty, and the [`one_sided_edges`] of every
+/// cell.
+fn check_edges<'c>(
+    cells: &'c [PowerCell],
+    cell_at: impl Fn(usize) -> Option<&'c PowerCell> + Sync,
+    empty: Option<&[AtomicBool]>,
+    tolerance: f64,
+) -> (bool, Vec<(usize, usize)>) {
+    let to_empty = |cell: &PowerCell| {
+        empty.is_some_and(|empty| {
+            cell.neighbors.iter().any(|e| {
+                empty
+                    .get(e.site)
+                    .is_some_and(|flag| flag.load(Ordering::Relaxed))
+            })
+        })
+    };
+    let one = |cell: &PowerCell| (to_empty(cell), one_sided_edges(&cell_at, cell, tolerance));
+    let join = |(a, mut x): (bool, Vec<_>), (b, y): (bool, Vec<_>)| {
+        x.extend(y);
+        (a || b, x)
+    };
+    if cells.len() >= PARALLEL_MIN_SITES {
+        cells
+            .par_iter()
+            .map(one)
+            .reduce(|| (false, Vec::new()), join)
+    } else {
+        cells.iter().map(one).fold((false, Vec::new()), join)
+    }
 }
 
 /// Coincident sites with equal weights have the same bisector with every
@@ -754,10 +799,14 @@ fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) -> Vec<usize> {
     changed
 }
 
-/// The edges `(cell.site, j)` of `cell` that cell j did not find (an edge at
-/// the clipping tolerance can be seen from one side only); `tolerance` is
-/// the clipping tolerance. Almost always none.
-fn one_sided_edges(cells: &[PowerCell], cell: &PowerCell, tolerance: f64) -> Vec<(usize, usize)> {
+/// The edges `(cell.site, j)` of `cell` that cell j (`cell_at(j)`) did not
+/// find (an edge at the clipping tolerance can be seen from one side
+/// only); `tolerance` is the clipping tolerance. Almost always none.
+fn one_sided_edges<'c>(
+    cell_at: &impl Fn(usize) -> Option<&'c PowerCell>,
+    cell: &PowerCell,
+    tolerance: f64,
+) -> Vec<(usize, usize)> {
     // Both cells compute a shared edge from the same bisector and the same
     // neighboring bisectors, so their endpoints agree to within a few
     // clipping tolerances: an edge much longer than that is certainly seen
@@ -769,8 +818,7 @@ fn one_sided_edges(cells: &[PowerCell], cell: &PowerCell, tolerance: f64) -> Vec
         .iter()
         .filter(|edge| {
             (edge.end - edge.start).norm_squared() < sure_squared
-                && !cells
-                    .get(edge.site)
+                && !cell_at(edge.site)
                     .is_some_and(|other| other.neighbors.iter().any(|e| e.site == cell.site))
         })
         .map(|edge| (cell.site, edge.site))
@@ -796,8 +844,8 @@ mod tests {
             })
     }
 
-    fn by_site(cells: (Vec<(PowerCell, ())>, DiagramStats)) -> Vec<PowerCell> {
-        let mut cells: Vec<PowerCell> = cells.0.into_iter().map(|c| c.0).collect();
+    fn by_site(cells: (SlotCells<()>, DiagramStats)) -> Vec<PowerCell> {
+        let mut cells: Vec<PowerCell> = cells.0 .0;
         cells.sort_by_key(|c| c.site);
         cells
     }
