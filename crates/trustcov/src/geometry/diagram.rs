@@ -330,38 +330,50 @@ fn assemble<V: Send>(
     environment: &ConvexPolygon,
 ) -> (PowerDiagram, Vec<V>, Vec<usize>) {
     let tolerance = 1e-12 * environment.diameter();
-    let position_of = positions_by_index(&by_slot, |cell| cell.site);
+    let positions = IndexPositions::of(&by_slot, |cell| cell.site);
     let empty = empty_by_index(&by_slot);
     let first_check = check_edges(
         &by_slot,
-        |i| position_of.get(i).map(|&k| &by_slot[k]),
+        |i| positions.of_index(i).map(|k| &by_slot[k]),
         Some(&empty),
         tolerance,
     );
-    let mut cells = into_index_order(by_slot, &position_of);
-    let values = into_index_order(values, &position_of);
+    let mut cells = into_index_order(by_slot, &positions);
+    let values = into_index_order(values, &positions);
     let changed = make_neighbors_consistent(&mut cells, sites, tolerance, first_check);
     (PowerDiagram { cells }, values, changed)
 }
 
-/// `position_of[i]`: where the entry of index i (`index_of`) is in
-/// `values`, one entry for each index `0..n` in any order.
-///
-/// # Panics
-///
-/// When the indices are not a permutation of `0..n` (a bug of the search).
-fn positions_by_index<T>(values: &[T], index_of: impl Fn(&T) -> usize) -> Vec<usize> {
-    let n = values.len();
-    let mut position_of = vec![usize::MAX; n];
-    for (k, value) in values.iter().enumerate() {
-        let i = index_of(value);
-        assert!(
-            i < n && position_of[i] == usize::MAX,
-            "index {i} missing or twice"
-        );
-        position_of[i] = k;
+/// Where the entry of each index is in a vector of one entry for each
+/// index `0..n` in any order: a permutation of `0..n`, checked when built,
+/// which is what lets [`into_index_order`] move the entries out unchecked.
+struct IndexPositions(Vec<usize>);
+
+impl IndexPositions {
+    /// The positions in `values` (entry k has index `index_of(&values[k])`).
+    ///
+    /// # Panics
+    ///
+    /// When the indices are not a permutation of `0..n` (a bug of the
+    /// search).
+    fn of<T>(values: &[T], index_of: impl Fn(&T) -> usize) -> Self {
+        let n = values.len();
+        let mut position_of = vec![usize::MAX; n];
+        for (k, value) in values.iter().enumerate() {
+            let i = index_of(value);
+            assert!(
+                i < n && position_of[i] == usize::MAX,
+                "index {i} missing or twice"
+            );
+            position_of[i] = k;
+        }
+        IndexPositions(position_of)
     }
-    position_of
+
+    /// Where the entry of index `i` is (`None` past the end).
+    fn of_index(&self, i: usize) -> Option<usize> {
+        self.0.get(i).copied()
+    }
 }
 
 /// Whether each cell is empty, by site index (a table that stays in cache,
@@ -383,12 +395,13 @@ fn empty_by_index(cells: &[PowerCell]) -> Vec<AtomicBool> {
 }
 
 /// `values`, which hold one entry for each index `0..n` in any order
-/// (`position_of` from [`positions_by_index`]), rearranged into index
+/// (where each index's entry is: `positions`), rearranged into index
 /// order; in parallel from [`PARALLEL_MIN_SITES`] entries on (the cells
 /// come in the search's bucket order, and moving a million of them into
 /// robot order one by one was a serial tenth of the diagram's time).
-fn into_index_order<T: Send>(values: Vec<T>, position_of: &[usize]) -> Vec<T> {
+fn into_index_order<T: Send>(values: Vec<T>, positions: &IndexPositions) -> Vec<T> {
     let n = values.len();
+    let position_of = &positions.0;
     assert_eq!(position_of.len(), n, "one position per entry");
     if n < PARALLEL_MIN_SITES {
         let mut slots: Vec<Option<T>> = values.into_iter().map(Some).collect();
@@ -410,8 +423,8 @@ fn into_index_order<T: Send>(values: Vec<T>, position_of: &[usize]) -> Vec<T> {
     }
     let mut values = std::mem::ManuallyDrop::new(values);
     let source = Source(values.as_ptr());
-    // SAFETY: `position_of` is a permutation of `0..n` (checked by
-    // `positions_by_index`, its only source, and its length above), so
+    // SAFETY: `position_of` is a permutation of `0..n` (checked when the
+    // `IndexPositions` was built; its length checked above), so
     // every entry of the buffer is moved out exactly once; the buffer is
     // then freed without dropping its (moved) entries. Should anything
     // panic in between, the entries not yet moved leak, none is dropped
@@ -541,8 +554,7 @@ pub fn power_cell_values_warm<T: Send>(
 
 /// `values[k]` placed at index `indices[k]`.
 fn in_index_order<T: Send>((indices, values): (Vec<usize>, Vec<T>)) -> Vec<T> {
-    let position_of = positions_by_index(&indices, |&i| i);
-    into_index_order(values, &position_of)
+    into_index_order(values, &IndexPositions::of(&indices, |&i| i))
 }
 
 /// `f(i, vertices of cell i)` for every cell of the [`power_diagram`] of
