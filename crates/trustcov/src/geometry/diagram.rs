@@ -595,23 +595,29 @@ impl<'s> SiteIndex<'s> {
             sites.iter().map(|s| s.position).collect()
         };
         let grid = SiteGrid::new(&positions);
-        let range = |(lo, hi): (f64, f64), (a, b): (f64, f64)| (lo.min(a), hi.max(b));
-        let none = (f64::INFINITY, f64::NEG_INFINITY);
-        let (w_min, w_max) = if sites.len() >= PARALLEL_MIN_SITES {
-            sites
-                .par_iter()
-                .map(|s| (s.weight, s.weight))
-                .reduce(|| none, range)
-        } else {
-            sites.iter().map(|s| (s.weight, s.weight)).fold(none, range)
-        };
+        let (w_min, w_max) = weight_range(sites);
         let even = grid.max_occupancy() <= GRID_MAX_OCCUPANCY
             && w_max - w_min <= GRID_MAX_WEIGHT_SPAN * grid.bucket_size().powi(2);
         if even || sites.len() <= LEAF_ONLY {
-            SiteIndex::Grid(GridSearch::new(grid, sites))
+            SiteIndex::Grid(GridSearch::new(grid, sites, w_max))
         } else {
             SiteIndex::Tree(TreeSearch::new(SiteTree::new(sites)))
         }
+    }
+}
+
+/// The smallest and the largest weight of `sites` (infinite and minus
+/// infinite when there is none).
+fn weight_range(sites: &[Site]) -> (f64, f64) {
+    let range = |(lo, hi): (f64, f64), (a, b): (f64, f64)| (lo.min(a), hi.max(b));
+    let none = (f64::INFINITY, f64::NEG_INFINITY);
+    if sites.len() >= PARALLEL_MIN_SITES {
+        sites
+            .par_iter()
+            .map(|s| (s.weight, s.weight))
+            .reduce(|| none, range)
+    } else {
+        sites.iter().map(|s| (s.weight, s.weight)).fold(none, range)
     }
 }
 
@@ -878,7 +884,7 @@ mod tests {
                 .collect();
             let positions: Vec<Vec2> = sites.iter().map(|s| s.position).collect();
             let grid = by_site(compute_cells(
-                &GridSearch::new(SiteGrid::new(&positions), &sites),
+                &GridSearch::new(SiteGrid::new(&positions), &sites, weight_range(&sites).1),
                 &q,
                 &|_, _| (),
             ));

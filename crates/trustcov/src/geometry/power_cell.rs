@@ -128,6 +128,9 @@ pub(crate) struct CellClipper<'a> {
     /// The bisectors of [`start_from_ring`](Self::start_from_ring): `(d,
     /// s, j)` for the line `2 d . x = s` of neighbor j.
     lines: Vec<(Vec2, f64, usize)>,
+    /// Each edge of Q as its first vertex and its outward unit normal, for
+    /// [`clip_by_environment`](Self::clip_by_environment).
+    boundary: Vec<(Vec2, Vec2)>,
     radius: f64,
     /// `(2 radius + tolerance)^2`: a site farther than this (with a weight
     /// at most the cell's own) cannot cut, see
@@ -149,6 +152,7 @@ impl<'a> CellClipper<'a> {
             polygon: Vec::with_capacity(16),
             scratch: Vec::with_capacity(16),
             lines: Vec::with_capacity(16),
+            boundary: boundary_normals(environment),
             radius: 0.0,
             reach_squared: 0.0,
             neighbor_edges: true,
@@ -305,12 +309,8 @@ impl<'a> CellClipper<'a> {
 
     /// Clips the current cell by every edge of Q that cuts it.
     fn clip_by_environment(&mut self) {
-        let vertices = self.environment.vertices();
-        let count = vertices.len();
-        for k in 0..count {
-            let (a, b) = (vertices[k], vertices[(k + 1) % count]);
-            let edge = b - a;
-            let normal = Vec2::new(edge.y, -edge.x) / edge.norm();
+        for k in 0..self.boundary.len() {
+            let (a, normal) = self.boundary[k];
             let half_plane = HalfPlane {
                 normal,
                 offset: normal.dot(a - self.site.position),
@@ -427,6 +427,20 @@ impl<'a> CellClipper<'a> {
         }
         cell
     }
+}
+
+/// Each edge k of `environment` (counter-clockwise) as its first vertex and
+/// its outward unit normal.
+fn boundary_normals(environment: &ConvexPolygon) -> Vec<(Vec2, Vec2)> {
+    let vertices = environment.vertices();
+    let count = vertices.len();
+    (0..count)
+        .map(|k| {
+            let (a, b) = (vertices[k], vertices[(k + 1) % count]);
+            let edge = b - a;
+            (a, Vec2::new(edge.y, -edge.x) / edge.norm())
+        })
+        .collect()
 }
 
 /// Removes vertices closer than `tolerance` to their predecessor; the edge

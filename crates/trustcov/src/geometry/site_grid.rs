@@ -47,6 +47,19 @@ impl SharedSlots {
     }
 }
 
+/// `a()` and `b()`, on two threads when `parallel`.
+fn both<A: Send, B: Send>(
+    parallel: bool,
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    if parallel {
+        rayon::join(a, b)
+    } else {
+        (a(), b())
+    }
+}
+
 impl SiteGrid {
     /// Buckets `positions` (finite coordinates) in O(n).
     pub(crate) fn new(positions: &[Vec2]) -> Self {
@@ -54,23 +67,12 @@ impl SiteGrid {
         let (lo, hi) = if positions.is_empty() {
             (Vec2::ZERO, Vec2::ZERO)
         } else if positions.len() >= PARALLEL_BUCKETING_MIN_SITES {
+            // The box of the chunks' boxes (none of them empty).
             positions
                 .par_chunks(PARALLEL_BUCKETING_MIN_SITES)
                 .map(bounding_box)
-                .reduce(
-                    || {
-                        (
-                            Vec2::new(f64::INFINITY, f64::INFINITY),
-                            Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
-                        )
-                    },
-                    |(a, b), (c, d)| {
-                        (
-                            Vec2::new(a.x.min(c.x), a.y.min(c.y)),
-                            Vec2::new(b.x.max(d.x), b.y.max(d.y)),
-                        )
-                    },
-                )
+                .reduce_with(|(a, b), (c, d)| bounding_box(&[a, b, c, d]))
+                .expect("positions are not empty")
         } else {
             bounding_box(positions)
         };
@@ -100,30 +102,22 @@ impl SiteGrid {
             let (cx, cy) = grid.bucket_of(*p);
             cy * columns + cx
         };
-        if positions.len() < PARALLEL_BUCKETING_MIN_SITES {
-            let buckets: Vec<usize> = positions.iter().map(bucket_index).collect();
-            for &b in &buckets {
-                grid.starts[b + 1] += 1;
-            }
-            for b in 0..columns * rows {
-                grid.starts[b + 1] += grid.starts[b];
-            }
-            let mut fill = grid.starts.clone();
-            for (i, &b) in buckets.iter().enumerate() {
-                grid.items[fill[b] as usize] = i as u32;
-                fill[b] += 1;
-            }
-            return grid;
-        }
-        // The same counting sort on both cores: two halves of the sites
-        // each count their buckets, the first half's sites of a bucket go
-        // before the second half's, each half in index order, so every
-        // bucket lists its sites in index order as above.
-        let buckets: Vec<u32> = positions
-            .par_iter()
-            .map(|p| bucket_index(p) as u32)
-            .collect();
-        let half = buckets.len() / 2;
+        // A counting sort, on both cores from PARALLEL_BUCKETING_MIN_SITES
+        // sites on: two halves of the sites each count their buckets, the
+        // first half's sites of a bucket go before the second half's, each
+        // half in index order, so every bucket lists its sites in index
+        // order. (With fewer sites, the first half is empty and the second
+        // is sorted alone, on this thread.)
+        let parallel = positions.len() >= PARALLEL_BUCKETING_MIN_SITES;
+        let buckets: Vec<u32> = if parallel {
+            positions
+                .par_iter()
+                .map(|p| bucket_index(p) as u32)
+                .collect()
+        } else {
+            positions.iter().map(|p| bucket_index(p) as u32).collect()
+        };
+        let half = if parallel { buckets.len() / 2 } else { 0 };
         let (first, second) = buckets.split_at(half);
         let count = |part: &[u32]| {
             let mut counts = vec![0u32; columns * rows];
@@ -132,7 +126,7 @@ impl SiteGrid {
             }
             counts
         };
-        let (first_counts, second_counts) = rayon::join(|| count(first), || count(second));
+        let (first_counts, second_counts) = both(parallel, || count(first), || count(second));
         // starts[b] and, for the second half, where its sites of b begin.
         let mut second_fill = second_counts;
         for b in 0..columns * rows {
@@ -154,7 +148,8 @@ impl SiteGrid {
                 unsafe { items.write(slot, (offset + k) as u32) };
             }
         };
-        rayon::join(
+        both(
+            parallel,
             || scatter(first, 0, &mut first_fill),
             || scatter(second, half, &mut second_fill),
         );
@@ -346,27 +341,17 @@ pub(crate) struct GridSearch<'s> {
 }
 
 impl<'s> GridSearch<'s> {
-    /// The search over `sites`, bucketed by `grid` (built from their positions).
-    pub(crate) fn new(grid: SiteGrid, sites: &'s [Site]) -> Self {
+    /// The search over `sites`, bucketed by `grid` (built from their
+    /// positions), whose largest weight is `max_weight`.
+    pub(crate) fn new(grid: SiteGrid, sites: &'s [Site], max_weight: f64) -> Self {
         let entry = |slot: usize| {
             let i = grid.site_at(slot);
             (i, sites[i])
         };
-        let ordered = if grid.len() >= 4096 {
+        let ordered = if grid.len() >= PARALLEL_BUCKETING_MIN_SITES {
             (0..grid.len()).into_par_iter().map(entry).collect()
         } else {
             (0..grid.len()).map(entry).collect()
-        };
-        let max_weight = if sites.len() >= PARALLEL_BUCKETING_MIN_SITES {
-            sites
-                .par_iter()
-                .map(|s| s.weight)
-                .reduce(|| f64::NEG_INFINITY, f64::max)
-        } else {
-            sites
-                .iter()
-                .map(|s| s.weight)
-                .fold(f64::NEG_INFINITY, f64::max)
         };
         GridSearch {
             grid,
@@ -667,6 +652,8 @@ mod tests {
             })
             .collect();
         let grid = SiteGrid::new(&positions);
+        // The box from the chunks' boxes is the sites' box.
+        assert_eq!((grid.origin, grid.upper), bounding_box(&positions));
         let mut seen = vec![0; positions.len()];
         for b in 0..grid.columns * grid.rows {
             let slots = grid.starts[b] as usize..grid.starts[b + 1] as usize;
