@@ -76,7 +76,7 @@ pub fn diagram_dict<'py>(
     neighbor_offsets.push(0i64);
     let mut areas = Vec::with_capacity(n);
     let mut masses = Vec::with_capacity(n);
-    for (i, ((cell, site), m)) in diagram.cells.iter().zip(sites).zip(moments).enumerate() {
+    for (i, ((cell, site), m)) in diagram.cells().zip(sites).zip(moments).enumerate() {
         points[[i, 0]] = site.position.x;
         points[[i, 1]] = site.position.y;
         areas.push(cell.area());
@@ -87,7 +87,7 @@ pub fn diagram_dict<'py>(
         }
         vertices.extend(cell.vertices.iter().flat_map(|v| [v.x, v.y]));
         vertex_offsets.push((vertices.len() / 2) as i64);
-        for e in &cell.neighbors {
+        for e in cell.neighbors {
             neighbors.push(e.site as i64);
             lengths.push(e.length());
             starts.extend([e.start.x, e.start.y]);
@@ -140,10 +140,9 @@ pub fn power_diagram<'py>(
         with_threads(sequential, || {
             let diagram = core_power_diagram(&sites, &env);
             let moments: Vec<Moments> = diagram
-                .cells
-                .par_iter()
+                .par_cells()
                 .zip(&sites)
-                .map(|(cell, site)| density.moments(&cell.vertices, site.position))
+                .map(|(cell, site)| density.moments(cell.vertices, site.position))
                 .collect();
             (diagram, moments)
         })

@@ -113,7 +113,7 @@ pub fn evaluate_alive(setup: &Setup, c: &Collected) -> Evaluation {
     let mut cells = vec![PowerCell::default(); n];
     let mut updates = vec![RobotUpdate::IDLE; n];
     for (k, &i) in ids.iter().enumerate() {
-        let mut cell = e.diagram.cells[k].clone();
+        let mut cell = e.diagram.cell(k).to_cell();
         cell.site = i;
         for edge in &mut cell.neighbors {
             edge.site = ids[edge.site];
@@ -121,11 +121,8 @@ pub fn evaluate_alive(setup: &Setup, c: &Collected) -> Evaluation {
         cells[i] = cell;
         updates[i] = e.updates[k];
     }
-    for (i, cell) in cells.iter_mut().enumerate() {
-        cell.site = i;
-    }
     Evaluation {
-        diagram: PowerDiagram { cells },
+        diagram: PowerDiagram::from_cells(cells),
         updates,
     }
 }

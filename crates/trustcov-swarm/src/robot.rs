@@ -480,7 +480,7 @@ impl Robot {
         let own = self.context();
         let u = robot_update(
             &own,
-            &self.cell,
+            self.cell.view(),
             sim.density.as_ref(),
             sim.sensor.as_ref(),
             &HeardReadings {

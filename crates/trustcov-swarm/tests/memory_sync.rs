@@ -137,7 +137,7 @@ fn certified_cells_with_limited_range_equal_the_global_cells() {
         r.uncertified_cells
     );
     for robot in &swarm.robots {
-        let (mine, global) = (robot.cell().area(), truth.cells[robot.id].area());
+        let (mine, global) = (robot.cell().area(), truth.cell(robot.id).area());
         if robot.last_certified {
             assert!(
                 (mine - global).abs() < 1e-9,

@@ -11,9 +11,14 @@ use trustcov::{ConvexPolygon, Vec2};
 pub fn power_cells(p: &[Vec2], w: &[f64], environment: &ConvexPolygon) -> Vec<Vec<Vec2>> {
     let sites: Vec<Site> = p.iter().zip(w).map(|(&p, &w)| Site::new(p, w)).collect();
     power_diagram(&sites, environment)
-        .cells
-        .into_iter()
-        .map(|c| if c.is_empty() { Vec::new() } else { c.vertices })
+        .cells()
+        .map(|c| {
+            if c.is_empty() {
+                Vec::new()
+            } else {
+                c.vertices.to_vec()
+            }
+        })
         .collect()
 }
 

@@ -56,10 +56,9 @@ fn pipeline(c: &mut Criterion) {
                 b.iter(|| {
                     let diagram = power_diagram(sites, &q);
                     let moments: Vec<_> = diagram
-                        .cells
-                        .par_iter()
+                        .par_cells()
                         .zip(sites.par_iter())
-                        .map(|(cell, site)| density.moments(&cell.vertices, site.position))
+                        .map(|(cell, site)| density.moments(cell.vertices, site.position))
                         .collect();
                     (diagram, moments)
                 })
@@ -122,10 +121,9 @@ fn bench_cell_moments(
         group.bench_function(name, |b| {
             b.iter(|| {
                 diagram
-                    .cells
-                    .iter()
+                    .cells()
                     .zip(sites)
-                    .map(|(cell, site)| density.moments(&cell.vertices, site.position).mass)
+                    .map(|(cell, site)| density.moments(cell.vertices, site.position).mass)
                     .sum::<f64>()
             })
         });

@@ -30,15 +30,14 @@ fn main() {
     for _ in 0..repeats {
         diagram = power_diagram(&sites, &q);
         mass = diagram
-            .cells
-            .iter()
+            .cells()
             .zip(&sites)
-            .map(|(c, s)| density.moments(&c.vertices, s.position).mass)
+            .map(|(c, s)| density.moments(c.vertices, s.position).mass)
             .sum::<f64>();
     }
     let per = start.elapsed().as_secs_f64() / (repeats + 1) as f64;
-    let vertices: usize = diagram.cells.iter().map(|c| c.vertices.len()).sum();
-    let edges: usize = diagram.cells.iter().map(|c| c.neighbors.len()).sum();
+    let vertices: usize = diagram.cells().map(|c| c.vertices.len()).sum();
+    let edges: usize = diagram.cells().map(|c| c.neighbors.len()).sum();
     println!(
         "n = {n}: {:.4} s per diagram; {} empty cells; {:.2} vertices and {:.2} neighbors per cell; total mass {mass:.15}",
         per,

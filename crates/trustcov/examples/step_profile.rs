@@ -83,8 +83,7 @@ fn main() {
         // The cold diagram's shape only, so that the warm one is built with
         // the same memory in use as in `trustcov run`.
         let shape = |d: &trustcov::geometry::PowerDiagram| -> Vec<(usize, usize)> {
-            d.cells
-                .iter()
+            d.cells()
                 .map(|c| (c.vertices.len(), c.neighbors.len()))
                 .collect()
         };

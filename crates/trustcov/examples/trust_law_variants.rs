@@ -90,8 +90,8 @@ fn layout(n: usize) -> Layout {
     for _ in 0..40 {
         let sites: Vec<Site> = positions.iter().map(|&p| Site::new(p, 0.0)).collect();
         let d = power_diagram(&sites, &env);
-        for (p, c) in positions.iter_mut().zip(&d.cells) {
-            if let Some(centroid) = Uniform::default().moments(&c.vertices, *p).centroid(*p) {
+        for (p, c) in positions.iter_mut().zip(d.cells()) {
+            if let Some(centroid) = Uniform::default().moments(c.vertices, *p).centroid(*p) {
                 *p = centroid;
             }
         }
@@ -122,10 +122,9 @@ fn diagram(lay: &Layout, w: &[f64]) -> (PowerDiagram, Vec<Moments>, f64) {
         .collect();
     let d = power_diagram(&sites, &lay.env);
     let moments: Vec<Moments> = d
-        .cells
-        .iter()
+        .cells()
         .zip(&lay.positions)
-        .map(|(c, &p)| Uniform::default().moments(&c.vertices, p))
+        .map(|(c, &p)| Uniform::default().moments(c.vertices, p))
         .collect();
     let cost = cost_w(&moments, w);
     (d, moments, cost)
@@ -145,11 +144,9 @@ fn edge_weights(
     mean_mass: f64,
     kind: Weighting,
 ) -> Vec<Vec<(usize, f64)>> {
-    let edges = |i: usize| d.cells[i].neighbors.iter().filter(|e| e.length() > 0.0);
-    let degree: Vec<f64> = (0..d.cells.len())
-        .map(|i| edges(i).count() as f64)
-        .collect();
-    (0..d.cells.len())
+    let edges = |i: usize| d.cell(i).neighbors.iter().filter(|e| e.length() > 0.0);
+    let degree: Vec<f64> = (0..d.len()).map(|i| edges(i).count() as f64).collect();
+    (0..d.len())
         .map(|i| {
             edges(i)
                 .map(|e| {
@@ -291,7 +288,7 @@ fn run(lay: &Layout, law: Law, cap: usize, series: Option<&std::path::Path>) -> 
         for i in 0..n {
             let u: f64 = adj[i]
                 .iter()
-                .zip(d.cells[i].neighbors.iter().filter(|e| e.length() > 0.0))
+                .zip(d.cell(i).neighbors.iter().filter(|e| e.length() > 0.0))
                 .map(|(&(j, a), e)| {
                     let q = e.midpoint();
                     a * (reading(lay.positions[i], lay.health[i], q)

@@ -68,7 +68,7 @@ fn main() {
     let ((warm, warm_work), t_warm) = per_call(repeats, || {
         power_diagram_warm_with_stats(&after, &q, &previous)
     });
-    let same = cold.cells.iter().zip(&warm.cells).all(|(a, b)| {
+    let same = cold.cells().zip(warm.cells()).all(|(a, b)| {
         a.vertices.len() == b.vertices.len()
             && a.neighbors
                 .iter()
@@ -77,9 +77,8 @@ fn main() {
                 == b.neighbors.iter().map(|e| e.site).collect()
     });
     let bitwise = cold
-        .cells
-        .iter()
-        .zip(&warm.cells)
+        .cells()
+        .zip(warm.cells())
         .filter(|(a, b)| a.vertices == b.vertices)
         .count();
     let positions: Vec<Vec2> = after.iter().map(|s| s.position).collect();

@@ -26,7 +26,7 @@
 //! let q = ConvexPolygon::rectangle(0.0, 0.0, 10.0, 10.0)?;
 //! let sites = vec![Site::new(Vec2::new(2.0, 5.0), 4.0), Site::new(Vec2::new(8.0, 5.0), 0.0)];
 //! let diagram = power_diagram(&sites, &q); // eq. (1), all cells in parallel
-//! let m = Uniform::default().moments(&diagram.cells[0].vertices, sites[0].position);
+//! let m = Uniform::default().moments(diagram.cell(0).vertices, sites[0].position);
 //! let centroid = m.centroid(sites[0].position).unwrap(); // C_W0 of eq. (8)
 //! assert!((m.mass - 160.0 / 3.0).abs() < 1e-12); // the bisector is at x = 16/3
 //! assert!((centroid.x - 8.0 / 3.0).abs() < 1e-12);

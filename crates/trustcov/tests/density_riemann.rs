@@ -15,8 +15,8 @@ fn diagram_error(phi: &dyn Density, env: &ConvexPolygon, sites: &[Site], n: usiz
     let diagram = power_diagram(sites, env);
     let grid = riemann_diagram_moments(phi, env, sites, n);
     let mut err = 0.0;
-    for (cell, g) in diagram.cells.iter().zip(&grid) {
-        let exact = phi.moments(&cell.vertices, sites[cell.site].position);
+    for (cell, g) in diagram.cells().zip(&grid) {
+        let exact = phi.moments(cell.vertices, sites[cell.site].position);
         err += rel(g.mass, exact.mass)
             + (g.first - exact.first).norm() / (exact.first.norm() + exact.mass)
             + rel(g.second, exact.second);

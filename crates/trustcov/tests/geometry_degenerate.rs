@@ -73,7 +73,7 @@ proptest! {
         let sites = layout(kind, n, |k| spread * ((k as f64 + phase) * 2.3).sin());
         let diagram = power_diagram(&sites, &q);
         let truth = brute_force_areas(&sites, &q);
-        for (cell, area) in diagram.cells.iter().zip(&truth) {
+        for (cell, area) in diagram.cells().zip(&truth) {
             prop_assert!((cell.area() - area).abs() <= 1e-9 * q.area(),
                 "layout {kind}, n {n}: cell {} area {} vs brute force {area}", cell.site, cell.area());
         }
@@ -82,10 +82,10 @@ proptest! {
         // clusters: bisectors between the clusters are nearly parallel, and
         // an edge there can be seen from one side only, as before this
         // search; see docs/geometry.md).
-        for cell in diagram.cells.iter().filter(|_| kind != 3) {
-            for e in &cell.neighbors {
-                prop_assert!(diagram.cells[e.site].neighbors.iter().any(|b| b.site == cell.site),
-                    "edge {}-{} of length {} ({:?}) one-sided; other cell {:?}", cell.site, e.site, e.length(), e, diagram.cells[e.site]);
+        for cell in diagram.cells().filter(|_| kind != 3) {
+            for e in cell.neighbors {
+                prop_assert!(diagram.cell(e.site).neighbors.iter().any(|b| b.site == cell.site),
+                    "edge {}-{} of length {} ({:?}) one-sided; other cell {:?}", cell.site, e.site, e.length(), e, diagram.cell(e.site));
             }
         }
     }
@@ -165,7 +165,7 @@ fn check_against_brute_force(
     depth: f64,
 ) -> Result<(), TestCaseError> {
     let truth = brute_force_areas(sites, q);
-    for (cell, area) in diagram.cells.iter().zip(&truth) {
+    for (cell, area) in diagram.cells().zip(&truth) {
         prop_assert!(
             (cell.area() - area).abs() <= 1e-9 * q.area(),
             "cell {} area {} vs brute force {area}",
@@ -192,9 +192,8 @@ fn check_against_brute_force(
                 .map(|s| s.power_distance(x))
                 .fold(f64::INFINITY, f64::min);
             let owners: Vec<usize> = diagram
-                .cells
-                .iter()
-                .filter(|c| !c.is_empty() && convex_contains(&c.vertices, x, 1e-12 * diam))
+                .cells()
+                .filter(|c| !c.is_empty() && convex_contains(c.vertices, x, 1e-12 * diam))
                 .map(|c| c.site)
                 .collect();
             prop_assert!(!owners.is_empty(), "sample point {x:?} in no cell");
@@ -207,10 +206,11 @@ fn check_against_brute_force(
             }
         }
     }
-    for cell in &diagram.cells {
-        for e in &cell.neighbors {
+    for cell in diagram.cells() {
+        for e in cell.neighbors {
             prop_assert!(
-                diagram.cells[e.site]
+                diagram
+                    .cell(e.site)
                     .neighbors
                     .iter()
                     .any(|b| b.site == cell.site),

@@ -197,7 +197,7 @@ fn check(sites: &[(f64, f64, f64)], q: &[(f64, f64)]) {
         .collect();
     let diagram = power_diagram(&lib_sites, &env);
     let mut total = 0.0;
-    for (i, cell) in diagram.cells.iter().enumerate() {
+    for (i, cell) in diagram.cells().enumerate() {
         let ind = independent_cell(i, sites, q, 1e-12 * scale);
         let area = if ind.hull.len() >= 3 {
             shoelace(&ind.hull)

@@ -11,7 +11,7 @@ mod common;
 use proptest::prelude::*;
 use trustcov::geometry::{
     power_cell, power_diagram, power_diagram_warm, power_diagram_warm_with_cells,
-    power_diagram_with_cells, PowerCell, PowerDiagram, Site,
+    power_diagram_with_cells, CellRef, PowerCell, PowerDiagram, Site,
 };
 use trustcov::{ConvexPolygon, Vec2};
 
@@ -54,7 +54,7 @@ fn sample_points(q: &ConvexPolygon, per_side: usize) -> Vec<Vec2> {
 /// Checks every invariant that holds for any power diagram of `sites` in `q`.
 fn check_diagram(sites: &[Site], q: &ConvexPolygon, diagram: &PowerDiagram) {
     let scale = q.diameter();
-    assert_eq!(diagram.cells.len(), sites.len());
+    assert_eq!(diagram.len(), sites.len());
     // Cells partition Q.
     let total = diagram.total_area();
     assert!(
@@ -62,7 +62,7 @@ fn check_diagram(sites: &[Site], q: &ConvexPolygon, diagram: &PowerDiagram) {
         "areas sum to {total}, |Q| = {}",
         q.area()
     );
-    for (i, cell) in diagram.cells.iter().enumerate() {
+    for (i, cell) in diagram.cells().enumerate() {
         assert_eq!(cell.site, i);
         assert!(cell.vertices.iter().all(|v| v.is_finite()));
         if !cell.is_empty() {
@@ -80,7 +80,7 @@ fn check_diagram(sites: &[Site], q: &ConvexPolygon, diagram: &PowerDiagram) {
             }
         }
         // Neighbor edges lie on the bisector, inside Q, and are not degenerate.
-        for edge in &cell.neighbors {
+        for edge in cell.neighbors {
             assert_ne!(edge.site, i);
             assert!(edge.length() > 0.0);
             let j = edge.site;
@@ -94,7 +94,8 @@ fn check_diagram(sites: &[Site], q: &ConvexPolygon, diagram: &PowerDiagram) {
                 assert!(outside_distance(q.vertices(), point) <= 1e-9 * scale);
             }
             // Symmetric, with the same length.
-            let back: Vec<_> = diagram.cells[j]
+            let back: Vec<_> = diagram
+                .cell(j)
                 .neighbors
                 .iter()
                 .filter(|e| e.site == i)
@@ -124,14 +125,14 @@ fn check_diagram(sites: &[Site], q: &ConvexPolygon, diagram: &PowerDiagram) {
         if order.len() > 1 && order[1].0 - best.0 <= 1e-9 * (1.0 + best.0.abs()) {
             continue; // on (or too close to) a boundary
         }
-        let cell = &diagram.cells[best.1];
+        let cell = diagram.cell(best.1);
         assert!(
             !cell.is_empty(),
             "point {p:?} belongs to empty cell {}",
             best.1
         );
         assert!(
-            outside_distance(&cell.vertices, p) <= 1e-9 * scale,
+            outside_distance(cell.vertices, p) <= 1e-9 * scale,
             "point {p:?} not in the cell of its nearest site {}",
             best.1
         );
@@ -229,10 +230,10 @@ proptest! {
     fn indexed_search_gives_the_all_candidates_cells(sites in sites_strategy(80, 10.0)) {
         let q = unit_box(10.0);
         let diagram = power_diagram(&sites, &q);
-        for (i, cell) in diagram.cells.iter().enumerate() {
+        for (i, cell) in diagram.cells().enumerate() {
             let brute = all_candidates_cell(i, &sites, &q);
             prop_assert!(
-                same_polygon(&cell.vertices, &brute.vertices, 1e-9),
+                same_polygon(cell.vertices, &brute.vertices, 1e-9),
                 "cell {} differs from brute force:\n{:?}\n{:?}", i, cell.vertices, brute.vertices
             );
         }
@@ -262,9 +263,9 @@ proptest! {
             .collect();
         let diagram = power_diagram(&sites, &q);
         check_diagram(&sites, &q, &diagram);
-        for (i, cell) in diagram.cells.iter().enumerate() {
+        for (i, cell) in diagram.cells().enumerate() {
             let brute = all_candidates_cell(i, &sites, &q);
-            prop_assert!(same_polygon(&cell.vertices, &brute.vertices, 1e-9), "cell {}", i);
+            prop_assert!(same_polygon(cell.vertices, &brute.vertices, 1e-9), "cell {}", i);
         }
     }
 
@@ -274,11 +275,11 @@ proptest! {
         let shifted: Vec<Site> = sites.iter().map(|s| Site::new(s.position, s.weight + offset)).collect();
         let a = power_diagram(&sites, &q);
         let b = power_diagram(&shifted, &q);
-        for (ca, cb) in a.cells.iter().zip(&b.cells) {
+        for (ca, cb) in a.cells().zip(b.cells()) {
             // Exact bisectors are the same; round-off in w_i - w_j is ~1e-14 * |offset|.
             let tol = 1e-9 * (1.0 + offset.abs());
             if ca.area() > tol && cb.area() > tol {
-                prop_assert!(same_polygon(&ca.vertices, &cb.vertices, tol));
+                prop_assert!(same_polygon(ca.vertices, cb.vertices, tol));
             } else {
                 prop_assert!(ca.area() <= tol && cb.area() <= tol);
             }
@@ -297,9 +298,9 @@ proptest! {
             let mut d: Vec<(f64, usize)> = equal.iter().enumerate().map(|(k, s)| (s.position.distance(p), k)).collect();
             d.sort_by(|a, b| a.0.total_cmp(&b.0));
             if d.len() > 1 && d[1].0 - d[0].0 < 1e-9 { continue; }
-            prop_assert!(outside_distance(&diagram.cells[d[0].1].vertices, p) <= 1e-9);
+            prop_assert!(outside_distance(diagram.cell(d[0].1).vertices, p) <= 1e-9);
         }
-        for (i, cell) in diagram.cells.iter().enumerate() {
+        for (i, cell) in diagram.cells().enumerate() {
             let duplicate = equal[..i].iter().any(|s| s.position == equal[i].position);
             prop_assert_eq!(cell.is_empty(), duplicate, "cell {}", i);
         }
@@ -317,9 +318,9 @@ fn two_sites_split_the_box_at_the_power_bisector() {
     ];
     let d = power_diagram(&sites, &q);
     let x = 16.0 / 3.0;
-    assert!((d.cells[0].area() - 10.0 * x).abs() < 1e-12);
-    assert!((d.cells[1].area() - 10.0 * (10.0 - x)).abs() < 1e-12);
-    let edge = d.cells[0].neighbors[0];
+    assert!((d.cell(0).area() - 10.0 * x).abs() < 1e-12);
+    assert!((d.cell(1).area() - 10.0 * (10.0 - x)).abs() < 1e-12);
+    let edge = d.cell(0).neighbors[0];
     assert_eq!(edge.site, 1);
     assert!((edge.length() - 10.0).abs() < 1e-12);
     assert!((edge.midpoint() - Vec2::new(x, 5.0)).norm() < 1e-12);
@@ -340,15 +341,15 @@ fn three_sites_meet_at_the_power_centre() {
         ];
         let d = power_diagram(&sites, &q);
         check_diagram(&sites, &q, &d);
-        for cell in &d.cells {
+        for cell in d.cells() {
             assert_eq!(cell.neighbors.len(), 2);
             assert!(cell.vertices.iter().any(|v| v.distance(centre) < 1e-12));
         }
         // Cells 0 and 1 are mirror images: the lower edge is split at x = 5.
-        assert!((d.cells[0].area() - d.cells[1].area()).abs() < 1e-12);
+        assert!((d.cell(0).area() - d.cell(1).area()).abs() < 1e-12);
         // Cell 0 is the pentagon (0,0) (5,0) centre (0, y*) ... with the top
         // edge on the bisector of p0 and p2.
-        let total: f64 = d.cells.iter().map(PowerCell::area).sum();
+        let total: f64 = d.cells().map(|c| c.area()).sum();
         assert!((total - 100.0).abs() < 1e-12);
     }
 }
@@ -363,13 +364,10 @@ fn a_dominated_site_has_an_empty_cell_and_no_neighbors() {
     ];
     let d = power_diagram(&sites, &q);
     check_diagram(&sites, &q, &d);
-    assert!(d.cells[1].is_empty());
-    assert!(d.cells[1].neighbors.is_empty());
-    assert!(d
-        .cells
-        .iter()
-        .all(|c| c.neighbors.iter().all(|e| e.site != 1)));
-    assert!((d.cells[0].area() - 50.0).abs() < 1e-12);
+    assert!(d.cell(1).is_empty());
+    assert!(d.cell(1).neighbors.is_empty());
+    assert!(d.cells().all(|c| c.neighbors.iter().all(|e| e.site != 1)));
+    assert!((d.cell(0).area() - 50.0).abs() < 1e-12);
 }
 
 #[test]
@@ -383,8 +381,8 @@ fn a_site_can_lie_outside_its_own_cell() {
     ];
     let d = power_diagram(&sites, &q);
     check_diagram(&sites, &q, &d);
-    assert!((d.cells[0].area() - 5.0).abs() < 1e-12);
-    assert!(d.cells[0].vertices.iter().all(|v| v.x <= 1e-12));
+    assert!((d.cell(0).area() - 5.0).abs() < 1e-12);
+    assert!(d.cell(0).vertices.iter().all(|v| v.x <= 1e-12));
 }
 
 #[test]
@@ -395,7 +393,7 @@ fn a_ten_by_ten_grid_of_equal_sites_gives_unit_squares() {
         .collect();
     let d = power_diagram(&sites, &q);
     check_diagram(&sites, &q, &d);
-    for (k, cell) in d.cells.iter().enumerate() {
+    for (k, cell) in d.cells().enumerate() {
         let (cx, cy) = (k % 10, k / 10);
         assert_eq!(cell.vertices.len(), 4, "cell {k}: {:?}", cell.vertices);
         assert!((cell.area() - 1.0).abs() < 1e-12);
@@ -404,7 +402,7 @@ fn a_ten_by_ten_grid_of_equal_sites_gives_unit_squares() {
             .filter(|&&b| b)
             .count();
         assert_eq!(cell.neighbors.len(), 4 - border, "cell {k}");
-        for edge in &cell.neighbors {
+        for edge in cell.neighbors {
             assert!(
                 (edge.length() - 1.0).abs() < 1e-12,
                 "cell {k}: diagonal or short edge"
@@ -423,7 +421,7 @@ fn collinear_sites_cut_the_box_into_strips() {
         .collect();
     let d = power_diagram(&sites, &q);
     check_diagram(&sites, &q, &d);
-    for (k, cell) in d.cells.iter().enumerate() {
+    for (k, cell) in d.cells().enumerate() {
         assert!((cell.area() - 4.0).abs() < 1e-12);
         let expected = if k == 0 || k == 4 { 1 } else { 2 };
         assert_eq!(cell.neighbors.len(), expected);
@@ -442,8 +440,8 @@ fn coincident_sites_follow_the_documented_rule() {
     ];
     let d = power_diagram(&sites, &q);
     check_diagram(&sites, &q, &d);
-    assert!(!d.cells[0].is_empty());
-    assert!(d.cells[2].is_empty());
+    assert!(!d.cell(0).is_empty());
+    assert!(d.cell(2).is_empty());
     // Different weights: the larger weight keeps it, whatever the index.
     let sites = [
         Site::new(p, 1.0),
@@ -452,8 +450,8 @@ fn coincident_sites_follow_the_documented_rule() {
     ];
     let d = power_diagram(&sites, &q);
     check_diagram(&sites, &q, &d);
-    assert!(d.cells[0].is_empty());
-    assert!(!d.cells[2].is_empty());
+    assert!(d.cell(0).is_empty());
+    assert!(!d.cell(2).is_empty());
 }
 
 /// Many coincident pairs among enough sites for the parallel passes: every
@@ -477,13 +475,13 @@ fn coincident_pairs_in_a_large_diagram_point_to_their_owners() {
 fn values_computed_with_the_cells_equal_a_map_over_the_diagram() {
     let q = unit_box(10.0);
     let sites = with_twins(spread_sites(3.0));
-    let f = |cell: &PowerCell| -> (usize, Vec<usize>, u64) {
+    let f = |cell: CellRef<'_>| -> (usize, Vec<usize>, u64) {
         let labels = cell.neighbors.iter().map(|e| e.site).collect();
         (cell.site, labels, cell.area().to_bits())
     };
     let (diagram, values) = power_diagram_with_cells(&sites, &q, f);
     assert_eq!(diagram, power_diagram(&sites, &q));
-    let mapped: Vec<_> = diagram.cells.iter().map(f).collect();
+    let mapped: Vec<_> = diagram.cells().map(f).collect();
     assert_eq!(values, mapped);
     // The k-d tree offered some twin before its owner, so the relabelling
     // (and the second evaluation) did happen.
@@ -501,7 +499,7 @@ fn values_computed_with_the_cells_equal_a_map_over_the_diagram() {
         .collect();
     let (warm, warm_values) = power_diagram_warm_with_cells(&moved, &q, &diagram, f);
     assert_eq!(warm, power_diagram_warm(&moved, &q, &diagram));
-    let mapped: Vec<_> = warm.cells.iter().map(f).collect();
+    let mapped: Vec<_> = warm.cells().map(f).collect();
     assert_eq!(warm_values, mapped);
 }
 
@@ -543,16 +541,16 @@ fn coincident_pairs_point_to_their_owners(spread: f64) {
     let d = power_diagram(&sites, &q);
     check_diagram(&sites, &q, &d);
     for twin in 400..sites.len() {
-        assert!(d.cells[twin].is_empty(), "twin {twin} owns area");
+        assert!(d.cell(twin).is_empty(), "twin {twin} owns area");
     }
-    for (with, without) in d.cells.iter().zip(&alone.cells) {
+    for (with, without) in d.cells().zip(alone.cells()) {
         assert!(
             (with.area() - without.area()).abs() <= 1e-12 * q.area(),
             "cell {} changed with the twins",
             with.site
         );
     }
-    for cell in &d.cells {
+    for cell in d.cells() {
         assert!(
             cell.neighbors.iter().all(|e| e.site < 400),
             "cell {} has an edge to an empty twin",
@@ -565,9 +563,9 @@ fn coincident_pairs_point_to_their_owners(spread: f64) {
 fn one_site_owns_the_whole_environment() {
     let q = unit_box(3.0);
     let d = power_diagram(&[Site::new(Vec2::new(1.0, 2.0), 0.3)], &q);
-    assert!((d.cells[0].area() - 9.0).abs() < 1e-12);
-    assert!(d.cells[0].neighbors.is_empty());
-    assert!(power_diagram(&[], &q).cells.is_empty());
+    assert!((d.cell(0).area() - 9.0).abs() < 1e-12);
+    assert!(d.cell(0).neighbors.is_empty());
+    assert!(power_diagram(&[], &q).is_empty());
 }
 
 #[test]
@@ -591,9 +589,9 @@ fn far_from_the_origin_cells_stay_accurate() {
         .collect();
     let a = power_diagram(&sites0, &q0);
     let b = power_diagram(&sites1, &q1);
-    for (ca, cb) in a.cells.iter().zip(&b.cells) {
+    for (ca, cb) in a.cells().zip(b.cells()) {
         let moved: Vec<Vec2> = ca.vertices.iter().map(|&v| v + offset).collect();
-        assert!(same_polygon(&moved, &cb.vertices, 1e-8));
+        assert!(same_polygon(&moved, cb.vertices, 1e-8));
     }
 }
 
@@ -614,6 +612,6 @@ fn a_thousand_random_sites_match_brute_force_in_count_and_area() {
     assert!((d.total_area() - 1.0).abs() < 1e-12);
     for i in (0..n).step_by(97) {
         let brute = all_candidates_cell(i, &sites, &q);
-        assert!(same_polygon(&d.cells[i].vertices, &brute.vertices, 1e-12));
+        assert!(same_polygon(d.cell(i).vertices, &brute.vertices, 1e-12));
     }
 }

@@ -53,11 +53,10 @@ fn cell_moments(s: f64, density: &dyn Density) -> (Vec<Vec<Vec2>>, Vec<Moments>)
     let sites = scaled_sites(s);
     let diagram = power_diagram(&sites, &env);
     let moments = diagram
-        .cells
-        .iter()
-        .map(|c| density.moments(&c.vertices, sites[c.site].position))
+        .cells()
+        .map(|c| density.moments(c.vertices, sites[c.site].position))
         .collect();
-    let vertices = diagram.cells.iter().map(|c| c.vertices.clone()).collect();
+    let vertices = diagram.cells().map(|c| c.vertices.to_vec()).collect();
     (vertices, moments)
 }
 

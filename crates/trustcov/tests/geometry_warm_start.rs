@@ -21,7 +21,7 @@ use rand_chacha::ChaCha8Rng;
 use trustcov::density::{Density, Uniform};
 use trustcov::geometry::{
     power_cell_values_warm, power_diagram, power_diagram_warm, power_diagram_warm_with_stats,
-    power_diagram_with_stats, PowerCell, PowerDiagram, Site,
+    power_diagram_with_stats, CellRef, PowerDiagram, Site,
 };
 use trustcov::model::cost_h;
 use trustcov::{ConvexPolygon, Vec2};
@@ -76,8 +76,8 @@ fn moved(sites: &[Site], step: f64, dw: f64, seed: u64) -> Vec<Site> {
 /// The rotation of cell `b`'s vertex list that lines it up with `a`'s, if
 /// the two cells have the same neighbors in the same cyclic order and the
 /// same vertices to round-off.
-fn same_cell(a: &PowerCell, b: &PowerCell, tol: f64) -> bool {
-    let (u, v) = (&a.vertices, &b.vertices);
+fn same_cell(a: CellRef<'_>, b: CellRef<'_>, tol: f64) -> bool {
+    let (u, v) = (a.vertices, b.vertices);
     let (na, nb): (Vec<usize>, Vec<usize>) = (
         a.neighbors.iter().map(|e| e.site).collect(),
         b.neighbors.iter().map(|e| e.site).collect(),
@@ -99,8 +99,8 @@ fn same_cell(a: &PowerCell, b: &PowerCell, tol: f64) -> bool {
 /// cells are equal bit for bit (vertex lists identical).
 fn assert_same(cold: &PowerDiagram, warm: &PowerDiagram, what: &str) -> usize {
     let tol = ROUND_OFF * environment().diameter();
-    assert_eq!(cold.cells.len(), warm.cells.len(), "{what}");
-    for (c, w) in cold.cells.iter().zip(&warm.cells) {
+    assert_eq!(cold.len(), warm.len(), "{what}");
+    for (c, w) in cold.cells().zip(warm.cells()) {
         assert!(
             same_cell(c, w, tol),
             "{what}: cell {} differs\ncold {:?}\nwarm {:?}",
@@ -109,9 +109,8 @@ fn assert_same(cold: &PowerDiagram, warm: &PowerDiagram, what: &str) -> usize {
             w
         );
     }
-    cold.cells
-        .iter()
-        .zip(&warm.cells)
+    cold.cells()
+        .zip(warm.cells())
         .filter(|(c, w)| c.vertices == w.vertices)
         .count()
 }
@@ -257,7 +256,7 @@ fn warm_voronoi_cell_values_give_cost_h_to_round_off() {
     let cold_cells = power_diagram(&voronoi, &q);
     let vertices = power_cell_values_warm(&voronoi, &q, &power, |_, v| v.to_vec());
     let tol = ROUND_OFF * q.diameter();
-    for (c, v) in cold_cells.cells.iter().zip(vertices) {
+    for (c, v) in cold_cells.cells().zip(vertices) {
         let u = &c.vertices;
         assert_eq!(u.len(), v.len());
         assert!(

@@ -418,9 +418,9 @@ impl Collapse {
         let e = sim.evaluate(&state);
         // The geometry is the hand one: a triangle with 3 neighbors, sides
         // of length 2 sqrt(3) a, area 3 sqrt(3) a^2, centroid at robot 0.
-        let cell = &e.diagram.cells[0];
+        let cell = e.diagram.cell(0);
         assert_eq!(cell.neighbors.len(), 3, "{cell:?}");
-        for edge in &cell.neighbors {
+        for edge in cell.neighbors {
             assert!((edge.length() - self.side()).abs() < 1e-12);
             let m = edge.midpoint();
             let want = self.midpoint(edge.site);

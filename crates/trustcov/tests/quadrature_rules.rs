@@ -248,9 +248,9 @@ fn the_boundary_law_uses_the_sensors_edge_integral() {
     // integrals along them (the default rule is exact for degree 4).
     let s = Quartic { beta: 0.8 };
     for (i, u) in quartic.updates.iter().enumerate() {
-        let cell = &quartic.diagram.cells[i];
+        let cell = quartic.diagram.cell(i);
         let mut sum = 0.0;
-        for e in &cell.neighbors {
+        for e in cell.neighbors {
             let exact = |k: usize| {
                 let p = state.positions[k];
                 let hk = state.health[k];

@@ -94,10 +94,10 @@ proptest! {
             // A robot whose cell is empty has no neighbors; it learns that it is
             // dominated from the robots within its communication range (all of
             // them here).
-            let ids: Vec<usize> = if full.diagram.cells[i].is_empty() {
+            let ids: Vec<usize> = if full.diagram.cell(i).is_empty() {
                 (0..state.len()).filter(|&j| j != i).collect()
             } else {
-                full.diagram.cells[i].neighbors.iter().map(|e| e.site).collect()
+                full.diagram.cell(i).neighbors.iter().map(|e| e.site).collect()
             };
             let candidates: Vec<(usize, Site)> = ids
                 .iter()
@@ -109,7 +109,7 @@ proptest! {
             let hood = LocalNeighbors { sensor, known };
             let local = robot_update(
                 &state.sensor_context(i),
-                &cell,
+                cell.view(),
                 sim.density.as_ref(),
                 &sensor,
                 &hood,
@@ -137,8 +137,8 @@ proptest! {
         let boundary = simulator(TrustLaw::Boundary, alpha, k_w).evaluate(&state);
         let uniform = Uniform { value: 1.3 };
         for i in 0..state.len() {
-            let cell = &point.diagram.cells[i];
-            let mass = uniform.moments(&cell.vertices, state.positions[i]).mass;
+            let cell = point.diagram.cell(i);
+            let mass = uniform.moments(cell.vertices, state.positions[i]).mass;
             let u_p = point.updates[i];
             let u_b = boundary.updates[i];
             if mass <= 0.0 {

@@ -60,8 +60,8 @@ fn metrics_rows_are_the_costs_of_the_recorded_states() {
         let d = power_diagram(&sites, env);
         let mut w_cost = 0.0;
         let mut s_cost = 0.0;
-        for (k, cell) in d.cells.iter().enumerate() {
-            let mo = density.moments(&cell.vertices, p[k]);
+        for (k, cell) in d.cells().enumerate() {
+            let mo = density.moments(cell.vertices, p[k]);
             w_cost += 0.5 * (mo.second - rows[k].w * mo.mass);
             s_cost += 0.5 * (mo.second - rows[k].h * mo.mass);
             assert!((mo.mass - rows[k].mass).abs() < 1e-12);
@@ -72,10 +72,9 @@ fn metrics_rows_are_the_costs_of_the_recorded_states() {
             env,
         );
         let h_cost: f64 = v
-            .cells
-            .iter()
+            .cells()
             .zip(&p)
-            .map(|(c, &q)| 0.5 * density.moments(&c.vertices, q).second)
+            .map(|(c, &q)| 0.5 * density.moments(c.vertices, q).second)
             .sum();
         assert!((m.cost_W - w_cost).abs() < 1e-9, "{} vs {w_cost}", m.cost_W);
         assert!((m.sensing_cost - s_cost).abs() < 1e-9);

@@ -21,8 +21,7 @@ use trustcov::simulation::Scenario;
 /// graph of a power diagram of a convex Q with no empty cell is connected).
 pub fn hop_diameter(diagram: &PowerDiagram) -> usize {
     let adjacency: Vec<Vec<usize>> = diagram
-        .cells
-        .iter()
+        .cells()
         .map(|c| {
             c.neighbors
                 .iter()

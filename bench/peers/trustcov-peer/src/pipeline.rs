@@ -39,8 +39,8 @@ pub fn time(sites: &[Site], repeats: usize) -> serde_json::Value {
         runs.push(start.elapsed().as_secs_f64());
         cpu.push(cpu_s() - cpu_start);
         checks = (
-            diagram.cells.len() - diagram.empty_cell_count(),
-            diagram.cells.iter().map(|c| c.neighbors.len()).sum(),
+            diagram.len() - diagram.empty_cell_count(),
+            diagram.cells().map(|c| c.neighbors.len()).sum(),
             moments.iter().map(|m| m.0).sum(),
         );
         drop((diagram, moments));

@@ -76,10 +76,9 @@ pub fn run(grids: &[usize]) -> serde_json::Value {
             let sites = state.sites();
             let exact_moments = |sites: &[Site]| {
                 let d = power_diagram(sites, &q);
-                d.cells
-                    .iter()
+                d.cells()
                     .zip(sites)
-                    .map(|(c, s)| density.moments(&c.vertices, s.position))
+                    .map(|(c, s)| density.moments(c.vertices, s.position))
                     .collect::<Vec<_>>()
             };
             let (exact_s, exact) = best_time(0.2, || exact_moments(&sites));
@@ -92,10 +91,9 @@ pub fn run(grids: &[usize]) -> serde_json::Value {
                 let diagram = power_diagram(&sites, &q);
                 let (cell_grid_s, cell_grid) = best_time(0.3, || {
                     diagram
-                        .cells
-                        .iter()
+                        .cells()
                         .zip(&sites)
-                        .map(|(c, s)| riemann_moments(density.as_ref(), &c.vertices, s.position, n))
+                        .map(|(c, s)| riemann_moments(density.as_ref(), c.vertices, s.position, n))
                         .collect::<Vec<_>>()
                 });
                 let (cell_mass_err, cell_centroid_err, cell_missed) =

@@ -4,7 +4,7 @@
 //! per-thread buffers it works in.
 
 use super::power_cell::CellClipper;
-use super::{ConvexPolygon, PowerCell, Site, Vec2};
+use super::{ConvexPolygon, PowerDiagram, Site, Vec2};
 
 /// A candidate search over an index of sites: the cell of the site in each
 /// slot (slots are the index's own order of the sites).
@@ -12,21 +12,24 @@ pub(crate) trait CellSearch: Sync {
     /// The number of slots.
     fn len(&self) -> usize;
 
-    /// The cell of the site in `slot`, computed in `scratch`.
-    fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) -> PowerCell;
+    /// Computes the cell of the site in `slot` in `scratch`: the cell is
+    /// then the clipper's, to be finished by the caller
+    /// ([`CellClipper::finish`] or [`CellClipper::finish_into`]).
+    fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>);
 
     /// The same cell, warm-started: first cut by the sites that were its
-    /// neighbors in `previous` (`previous[i]` for site i; indices at or past
-    /// `sites.len()` are ignored; see [`SearchScratch::start_warm`]), then completed and
-    /// certified by the search's stopping rule, so that it is the cell of
-    /// [`cell`](Self::cell) up to round-off whatever `previous` holds.
+    /// neighbors in `previous` (the cell of site i; indices at or past
+    /// `sites.len()` are ignored; see [`SearchScratch::start_warm`]), then
+    /// completed and certified by the search's stopping rule, so that it is
+    /// the cell of [`cell`](Self::cell) up to round-off whatever `previous`
+    /// holds. Left in the clipper, as by [`cell`](Self::cell).
     fn warm_cell(
         &self,
         slot: usize,
         sites: &[Site],
-        previous: &[PowerCell],
+        previous: &PowerDiagram,
         scratch: &mut SearchScratch<'_>,
-    ) -> PowerCell;
+    );
 }
 
 /// Per-thread buffers of a search, reused from cell to cell.
@@ -94,9 +97,9 @@ impl<'a> SearchScratch<'a> {
         i: usize,
         site: Site,
         sites: &[Site],
-        previous: &[PowerCell],
+        previous: &PowerDiagram,
     ) -> Option<bool> {
-        let hint = previous.get(i).map_or(&[][..], |c| &c.neighbors[..]);
+        let hint = previous.get(i).map_or(&[][..], |c| c.neighbors);
         self.start(i, site);
         self.candidates.clear();
         self.candidates.extend(

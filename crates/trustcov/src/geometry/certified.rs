@@ -123,10 +123,10 @@ mod tests {
                 let c = certified_power_cell(i, *s, &heard, &q, range, w_max);
                 if c.certified {
                     certified += 1;
-                    assert!((c.cell.area() - truth.cells[i].area()).abs() < 1e-9);
+                    assert!((c.cell.area() - truth.cell(i).area()).abs() < 1e-9);
                 }
                 // Never smaller than the truth: unheard sites can only cut.
-                assert!(c.cell.area() >= truth.cells[i].area() - 1e-9);
+                assert!(c.cell.area() >= truth.cell(i).area() - 1e-9);
             }
             if range >= 20.0 {
                 assert_eq!(certified, sites.len());

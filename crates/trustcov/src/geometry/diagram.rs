@@ -5,38 +5,39 @@ use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::cell_search::{CellSearch, SearchScratch};
+use super::cells::{cell_at, CellBlock, Span, MAX_CELLS_PER_BLOCK};
 use super::site_grid::{GridSearch, SiteGrid};
 use super::site_tree::{SiteTree, TreeSearch};
-use super::{ConvexPolygon, PowerCell, Site, Vec2};
+use super::{CellRef, ConvexPolygon, NeighborEdge, PowerDiagram, Site, Vec2};
 use crate::simulation::scenario::limits::{self, fmt_num};
 
 /// The cells of a search in slot order (neighbors sit together in
-/// memory), and a value for each.
-type SlotCells<V> = (Vec<PowerCell>, Vec<V>);
+/// memory): the blocks that store them, and the site and span of the cell
+/// of each slot.
+struct SlotCells {
+    blocks: Vec<CellBlock>,
+    sites: Vec<usize>,
+    spans: Vec<Span>,
+}
+
+/// The cells of a search in slot order, and a value for each.
+type Computed<V> = (SlotCells, Vec<V>);
+
+impl SlotCells {
+    /// The number of cells.
+    fn len(&self) -> usize {
+        self.spans.len()
+    }
+
+    /// The cell of slot `k`.
+    fn cell(&self, k: usize) -> CellRef<'_> {
+        cell_at(&self.blocks, self.sites[k], self.spans[k])
+    }
+}
 
 /// The number of sites from which [`power_diagram`] computes cells on
 /// several threads.
 const PARALLEL_MIN_SITES: usize = 64;
-
-/// The power diagram of a set of sites in an environment: one cell per site,
-/// in input order.
-#[derive(Clone, Debug, PartialEq, Default)]
-pub struct PowerDiagram {
-    /// The cells, `cells[i]` belonging to site i.
-    pub cells: Vec<PowerCell>,
-}
-
-impl PowerDiagram {
-    /// The number of empty cells (sites that own no area).
-    pub fn empty_cell_count(&self) -> usize {
-        self.cells.iter().filter(|c| c.is_empty()).count()
-    }
-
-    /// The sum of the cells' areas (the area of Q, up to round-off).
-    pub fn total_area(&self) -> f64 {
-        self.cells.iter().map(PowerCell::area).sum()
-    }
-}
 
 /// Why a set of sites was rejected by [`validate_sites`].
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -248,8 +249,8 @@ pub fn power_diagram_with_stats(
     environment: &ConvexPolygon,
 ) -> (PowerDiagram, DiagramStats) {
     let (computed, stats) = match SiteIndex::choose(sites) {
-        SiteIndex::Grid(search) => compute_cells(&search, environment, &|_, _| ()),
-        SiteIndex::Tree(search) => compute_cells(&search, environment, &|_, _| ()),
+        SiteIndex::Grid(search) => compute_cells(&search, environment, &|_| ()),
+        SiteIndex::Tree(search) => compute_cells(&search, environment, &|_| ()),
     };
     (assemble(computed, sites, environment).0, stats)
 }
@@ -265,7 +266,7 @@ pub fn power_diagram_with_values<T: Send>(
     environment: &ConvexPolygon,
     f: impl Fn(usize, &[Vec2]) -> T + Sync,
 ) -> (PowerDiagram, Vec<T>) {
-    power_diagram_with_cells(sites, environment, |cell| f(cell.site, &cell.vertices))
+    power_diagram_with_cells(sites, environment, |cell| f(cell.site, cell.vertices))
 }
 
 /// [`power_diagram`] and `f(cell)` for every cell, in index order, each
@@ -274,16 +275,15 @@ pub fn power_diagram_with_values<T: Send>(
 /// edges the passes after the search change (an edge seen from one side
 /// only, coincident sites) are given to `f` again once changed, and that
 /// value is kept. So the values are those of mapping `f` over
-/// `power_diagram(sites, environment).cells`, bit for bit.
+/// `power_diagram(sites, environment).cells()`, bit for bit.
 pub fn power_diagram_with_cells<T: Send>(
     sites: &[Site],
     environment: &ConvexPolygon,
-    f: impl Fn(&PowerCell) -> T + Sync,
+    f: impl Fn(CellRef<'_>) -> T + Sync,
 ) -> (PowerDiagram, Vec<T>) {
-    let value = |_: usize, cell: &PowerCell| f(cell);
     let (computed, _) = match SiteIndex::choose(sites) {
-        SiteIndex::Grid(search) => compute_cells(&search, environment, &value),
-        SiteIndex::Tree(search) => compute_cells(&search, environment, &value),
+        SiteIndex::Grid(search) => compute_cells(&search, environment, &f),
+        SiteIndex::Tree(search) => compute_cells(&search, environment, &f),
     };
     assemble_evaluated(computed, sites, environment, &f)
 }
@@ -291,12 +291,12 @@ pub fn power_diagram_with_cells<T: Send>(
 /// [`power_diagram_warm`] and `f(cell)` for every cell, as
 /// [`power_diagram_with_cells`] gives them for the cold diagram (the
 /// values are those of mapping `f` over `power_diagram_warm(sites,
-/// environment, previous).cells`).
+/// environment, previous).cells()`).
 pub fn power_diagram_warm_with_cells<T: Send>(
     sites: &[Site],
     environment: &ConvexPolygon,
     previous: &PowerDiagram,
-    f: impl Fn(&PowerCell) -> T + Sync,
+    f: impl Fn(CellRef<'_>) -> T + Sync,
 ) -> (PowerDiagram, Vec<T>) {
     let (computed, _) = warm_cells(sites, environment, previous, &f);
     assemble_evaluated(computed, sites, environment, &f)
@@ -305,14 +305,14 @@ pub fn power_diagram_warm_with_cells<T: Send>(
 /// [`assemble`], then `f` again on the cells whose edges its passes
 /// changed, so that every value is `f` of the finished cell.
 fn assemble_evaluated<T: Send>(
-    computed: SlotCells<T>,
+    computed: Computed<T>,
     sites: &[Site],
     environment: &ConvexPolygon,
-    f: &impl Fn(&PowerCell) -> T,
+    f: &impl Fn(CellRef<'_>) -> T,
 ) -> (PowerDiagram, Vec<T>) {
     let (diagram, mut values, changed) = assemble(computed, sites, environment);
     for i in changed {
-        values[i] = f(&diagram.cells[i]);
+        values[i] = f(diagram.cell(i));
     }
     (diagram, values)
 }
@@ -320,28 +320,31 @@ fn assemble_evaluated<T: Send>(
 /// The diagram from its cells in slot order, each with a value: the first
 /// check of [`make_neighbors_consistent`] (which reads every edge) in slot
 /// order, where each cell's edges follow the previous cell's in memory (in
-/// index order they are all over the heap, and at a million random sites
-/// the pass took twice as long); then each cell (and value) put at its
-/// site's index, and the edges mended, which also gives the indices of
-/// the cells whose edges changed.
+/// index order they are all over the blocks, and at a million random sites
+/// the pass took twice as long); then each cell's span (and value) put at
+/// its site's index, and the edges mended, which also gives the indices
+/// of the cells whose edges changed.
 fn assemble<V: Send>(
-    (by_slot, values): SlotCells<V>,
+    (computed, values): Computed<V>,
     sites: &[Site],
     environment: &ConvexPolygon,
 ) -> (PowerDiagram, Vec<V>, Vec<usize>) {
     let tolerance = 1e-12 * environment.diameter();
-    let positions = IndexPositions::of(&by_slot, |cell| cell.site);
-    let empty = empty_by_index(&by_slot);
+    let positions = IndexPositions::of(&computed.sites, |&site| site);
+    let empty = empty_by_index(&computed);
     let first_check = check_edges(
-        &by_slot,
-        |i| positions.of_index(i).map(|k| &by_slot[k]),
+        computed.len(),
+        |k| computed.cell(k),
+        |i| positions.of_index(i).map(|k| computed.cell(k)),
         Some(&empty),
         tolerance,
     );
-    let mut cells = into_index_order(by_slot, &positions);
+    let SlotCells { blocks, spans, .. } = computed;
+    let spans = into_index_order(spans, &positions);
     let values = into_index_order(values, &positions);
-    let changed = make_neighbors_consistent(&mut cells, sites, tolerance, first_check);
-    (PowerDiagram { cells }, values, changed)
+    let mut diagram = PowerDiagram::from_parts(blocks, spans);
+    let changed = make_neighbors_consistent(&mut diagram, sites, tolerance, first_check);
+    (diagram, values, changed)
 }
 
 /// Where the entry of each index is in a vector of one entry for each
@@ -378,18 +381,19 @@ impl IndexPositions {
 
 /// Whether each cell is empty, by site index (a table that stays in cache,
 /// where looking at the cell itself for every edge would not), from the
-/// cells in any order.
-fn empty_by_index(cells: &[PowerCell]) -> Vec<AtomicBool> {
-    let empty: Vec<AtomicBool> = (0..cells.len()).map(|_| AtomicBool::new(false)).collect();
-    let mark = |cell: &PowerCell| {
-        if cell.is_empty() {
-            empty[cell.site].store(true, Ordering::Relaxed);
+/// cells in slot order.
+fn empty_by_index(cells: &SlotCells) -> Vec<AtomicBool> {
+    let n = cells.len();
+    let empty: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+    let mark = |k: usize| {
+        if cells.cell(k).is_empty() {
+            empty[cells.sites[k]].store(true, Ordering::Relaxed);
         }
     };
-    if cells.len() >= PARALLEL_MIN_SITES {
-        cells.par_iter().for_each(mark);
+    if n >= PARALLEL_MIN_SITES {
+        (0..n).into_par_iter().for_each(mark);
     } else {
-        cells.iter().for_each(mark);
+        (0..n).for_each(mark);
     }
     empty
 }
@@ -511,20 +515,21 @@ fn warm_cells<V: Send>(
     sites: &[Site],
     environment: &ConvexPolygon,
     previous: &PowerDiagram,
-    value: &(impl Fn(&PowerCell) -> V + Sync),
-) -> (SlotCells<V>, DiagramStats) {
-    let warm = |search: &dyn CellSearch, scratch: &mut SearchScratch<'_>, slot: usize| {
-        let cell = search.warm_cell(slot, sites, &previous.cells, scratch);
-        let v = value(&cell);
-        (cell, v)
-    };
+    value: &(impl Fn(CellRef<'_>) -> V + Sync),
+) -> (Computed<V>, DiagramStats) {
     match SiteIndex::choose(sites) {
-        SiteIndex::Grid(search) => for_each_slot(search.len(), environment, true, |sc, slot| {
-            warm(&search, sc, slot)
-        }),
-        SiteIndex::Tree(search) => for_each_slot(search.len(), environment, true, |sc, slot| {
-            warm(&search, sc, slot)
-        }),
+        SiteIndex::Grid(search) => compute_blocks(
+            search.len(),
+            environment,
+            |scratch, slot| search.warm_cell(slot, sites, previous, scratch),
+            value,
+        ),
+        SiteIndex::Tree(search) => compute_blocks(
+            search.len(),
+            environment,
+            |scratch, slot| search.warm_cell(slot, sites, previous, scratch),
+            value,
+        ),
     }
 }
 
@@ -537,17 +542,19 @@ pub fn power_cell_values_warm<T: Send>(
     previous: &PowerDiagram,
     f: impl Fn(usize, &[Vec2]) -> T + Sync,
 ) -> Vec<T> {
-    let one = |search: &dyn CellSearch, scratch: &mut SearchScratch<'_>, slot: usize| {
-        let cell = search.warm_cell(slot, sites, &previous.cells, scratch);
-        (cell.site, f(cell.site, &cell.vertices))
-    };
-    let (computed, _) = match SiteIndex::choose(sites) {
-        SiteIndex::Grid(search) => for_each_slot(search.len(), environment, false, |sc, slot| {
-            one(&search, sc, slot)
-        }),
-        SiteIndex::Tree(search) => for_each_slot(search.len(), environment, false, |sc, slot| {
-            one(&search, sc, slot)
-        }),
+    let computed = match SiteIndex::choose(sites) {
+        SiteIndex::Grid(search) => map_cells(
+            search.len(),
+            environment,
+            |scratch, slot| search.warm_cell(slot, sites, previous, scratch),
+            &f,
+        ),
+        SiteIndex::Tree(search) => map_cells(
+            search.len(),
+            environment,
+            |scratch, slot| search.warm_cell(slot, sites, previous, scratch),
+            &f,
+        ),
     };
     in_index_order(computed)
 }
@@ -561,7 +568,7 @@ fn in_index_order<T: Send>((indices, values): (Vec<usize>, Vec<T>)) -> Vec<T> {
 /// `sites`, in index order, without keeping the diagram: each cell is
 /// computed, handed to `f` (in parallel, on the thread that computed it)
 /// and dropped, and no neighbor edge is built. The vertices are exactly
-/// (bit for bit) those of `power_diagram(sites, environment).cells[i]`:
+/// (bit for bit) those of `power_diagram(sites, environment).cell(i)`:
 /// the same search and clips, only the neighbor edges and the passes that
 /// adjust them are skipped. For a quantity of every cell that needs only its
 /// polygon, such as the cost H of the Voronoi cells.
@@ -571,8 +578,18 @@ pub fn power_cell_values<T: Send>(
     f: impl Fn(usize, &[Vec2]) -> T + Sync,
 ) -> Vec<T> {
     let computed = match SiteIndex::choose(sites) {
-        SiteIndex::Grid(search) => map_cells(&search, environment, &f),
-        SiteIndex::Tree(search) => map_cells(&search, environment, &f),
+        SiteIndex::Grid(search) => map_cells(
+            search.len(),
+            environment,
+            |scratch, slot| search.cell(slot, scratch),
+            &f,
+        ),
+        SiteIndex::Tree(search) => map_cells(
+            search.len(),
+            environment,
+            |scratch, slot| search.cell(slot, scratch),
+            &f,
+        ),
     };
     in_index_order(computed)
 }
@@ -630,45 +647,121 @@ const GRID_MAX_WEIGHT_SPAN: f64 = 4.0;
 /// Below this many sites the choice of index does not matter.
 const LEAF_ONLY: usize = 16;
 
-/// Every cell of `search` with its neighbor edges and `value(i, cell)`, in
+/// Every cell of `search` with its neighbor edges and `value(cell)`, in
 /// slot order (neighbors sit together in memory), and the work counts.
 fn compute_cells<V: Send>(
     search: &impl CellSearch,
     environment: &ConvexPolygon,
-    value: &(impl Fn(usize, &PowerCell) -> V + Sync),
-) -> (SlotCells<V>, DiagramStats) {
-    for_each_slot(search.len(), environment, true, |scratch, slot| {
-        let cell = search.cell(slot, scratch);
-        let v = value(cell.site, &cell);
-        (cell, v)
-    })
+    value: &(impl Fn(CellRef<'_>) -> V + Sync),
+) -> (Computed<V>, DiagramStats) {
+    compute_blocks(
+        search.len(),
+        environment,
+        |scratch, slot| search.cell(slot, scratch),
+        value,
+    )
 }
 
-/// `(i, f(i, vertices))` for the cell of every slot of `search`, in slot
-/// order.
-fn map_cells<T: Send>(
-    search: &impl CellSearch,
+/// The number of cells computed into one block for a diagram of `len`
+/// cells: up to [`MAX_CELLS_PER_BLOCK`], and at least 64 blocks while
+/// blocks keep 16 cells or more (the blocks are what the threads share
+/// out). It depends on `len` only, so the diagram does not depend on the
+/// number of threads.
+fn cells_per_block(len: usize) -> usize {
+    (len / 64).clamp(16, MAX_CELLS_PER_BLOCK)
+}
+
+/// The cell of every slot `0..len`, which `search(scratch, slot)` leaves
+/// in the clipper, with its neighbor edges and `value(cell)`, in slot
+/// order, and the work counts. The slots are computed in blocks of
+/// [`cells_per_block`], each block's cells stored together
+/// ([`CellBlock`]): two allocations per block, not two per cell.
+fn compute_blocks<V: Send>(
+    len: usize,
     environment: &ConvexPolygon,
+    search: impl Fn(&mut SearchScratch<'_>, usize) + Sync,
+    value: &(impl Fn(CellRef<'_>) -> V + Sync),
+) -> (Computed<V>, DiagramStats) {
+    let per_block = cells_per_block(len);
+    let one_block = |w: &mut Worker<'_, '_>, b: usize| {
+        let slots = b * per_block..((b + 1) * per_block).min(len);
+        let (vertices, edges) = w.expected_sizes(slots.len());
+        let mut block = CellBlock::with_capacity(vertices, edges);
+        let mut sites = Vec::with_capacity(slots.len());
+        let mut spans = Vec::with_capacity(slots.len());
+        let mut values = Vec::with_capacity(slots.len());
+        for slot in slots {
+            search(&mut w.scratch, slot);
+            w.count_cell();
+            let clipper = &mut w.scratch.clipper;
+            let site = clipper.index();
+            let span = block.push_with(b, |v, e| clipper.finish_into(v, e));
+            values.push(value(block.cell(site, span)));
+            sites.push(site);
+            spans.push(span);
+        }
+        w.observe_block(spans.len(), block.sizes());
+        (block, sites, spans, values)
+    };
+    let parallel = len >= PARALLEL_MIN_SITES;
+    let (blocks, stats): (Vec<_>, _) = for_each_unit(
+        len.div_ceil(per_block),
+        parallel,
+        environment,
+        true,
+        one_block,
+    );
+    let mut cells = SlotCells {
+        blocks: Vec::with_capacity(blocks.len()),
+        sites: Vec::with_capacity(len),
+        spans: Vec::with_capacity(len),
+    };
+    let mut all_values = Vec::with_capacity(len);
+    for (block, sites, spans, values) in blocks {
+        cells.blocks.push(block);
+        cells.sites.extend(sites);
+        cells.spans.extend(spans);
+        all_values.extend(values);
+    }
+    ((cells, all_values), stats)
+}
+
+/// `(i, f(i, vertices))` for the cell of every slot `0..len`, which
+/// `search(scratch, slot)` leaves in the clipper, in slot order; no
+/// neighbor edge is built, and the vertices are built in one buffer per
+/// thread.
+fn map_cells<T: Send>(
+    len: usize,
+    environment: &ConvexPolygon,
+    search: impl Fn(&mut SearchScratch<'_>, usize) + Sync,
     f: &(impl Fn(usize, &[Vec2]) -> T + Sync),
 ) -> (Vec<usize>, Vec<T>) {
-    for_each_slot(search.len(), environment, false, |scratch, slot| {
-        let cell = search.cell(slot, scratch);
-        (cell.site, f(cell.site, &cell.vertices))
+    let parallel = len >= PARALLEL_MIN_SITES;
+    for_each_unit(len, parallel, environment, false, |w, slot| {
+        search(&mut w.scratch, slot);
+        w.count_cell();
+        let site = w.scratch.clipper.index();
+        w.vertices.clear();
+        w.edges.clear();
+        w.scratch.clipper.finish_into(&mut w.vertices, &mut w.edges);
+        (site, f(site, &w.vertices))
     })
     .0
 }
 
-/// `one(scratch, slot)` for every slot `0..len`, in slot order, each
-/// thread with its own scratch, and the work counts of all the cells (each
-/// thread tallies its own, the tallies are added at the end: sums and
-/// maxima, the same whatever the split). Below a few dozen sites, handing
-/// cells to other threads costs more than computing them; the cells are
-/// the same either way.
-fn for_each_slot<T: Send, C: FromParallelIterator<T> + FromIterator<T>>(
-    len: usize,
+/// `one(worker, unit)` for every unit `0..count` (a slot, or a block of
+/// slots), in order, each thread with its own [`Worker`], and the work
+/// counts of all the cells (each thread tallies its own, the tallies are
+/// added at the end: sums and maxima, the same whatever the split). On
+/// several threads when `parallel` (the callers: from
+/// [`PARALLEL_MIN_SITES`] sites on; below, handing cells to other threads
+/// costs more than computing them); the cells are the same either way.
+fn for_each_unit<T: Send, C: FromParallelIterator<T> + FromIterator<T>>(
+    count: usize,
+    parallel: bool,
     environment: &ConvexPolygon,
     neighbor_edges: bool,
-    one: impl Fn(&mut SearchScratch<'_>, usize) -> T + Sync + Send,
+    one: impl Fn(&mut Worker<'_, '_>, usize) -> T + Sync + Send,
 ) -> (C, DiagramStats) {
     let total = std::sync::Mutex::new(DiagramStats::default());
     let worker = || {
@@ -678,18 +771,16 @@ fn for_each_slot<T: Send, C: FromParallelIterator<T> + FromIterator<T>>(
             scratch,
             tally: DiagramStats::default(),
             total: &total,
+            vertices: Vec::new(),
+            edges: Vec::new(),
+            per_cell: (8.0, 7.0),
         }
     };
-    let run = |w: &mut Worker<'_, '_>, slot: usize| {
-        let result = one(&mut w.scratch, slot);
-        w.tally = w.tally.add(work_of(&w.scratch));
-        result
-    };
-    let results = if len >= PARALLEL_MIN_SITES {
-        (0..len).into_par_iter().map_init(worker, run).collect()
+    let results = if parallel {
+        (0..count).into_par_iter().map_init(worker, one).collect()
     } else {
         let mut w = worker();
-        (0..len).map(|slot| run(&mut w, slot)).collect()
+        (0..count).map(|unit| one(&mut w, unit)).collect()
     };
     let stats = *total
         .lock()
@@ -697,12 +788,40 @@ fn for_each_slot<T: Send, C: FromParallelIterator<T> + FromIterator<T>>(
     (results, stats)
 }
 
-/// One thread's buffers in [`for_each_slot`] and the work counts of the
+/// One thread's buffers in [`for_each_unit`] and the work counts of the
 /// cells it computed, added to the shared total when it is done.
 struct Worker<'e, 't> {
     scratch: SearchScratch<'e>,
     tally: DiagramStats,
     total: &'t std::sync::Mutex<DiagramStats>,
+    /// Buffers for the cells of [`map_cells`], one at a time.
+    vertices: Vec<Vec2>,
+    edges: Vec<NeighborEdge>,
+    /// Vertices and edges per cell in the last block this thread computed.
+    per_cell: (f64, f64),
+}
+
+impl Worker<'_, '_> {
+    /// Adds the work counts of the cell just computed to the tally.
+    fn count_cell(&mut self) {
+        self.tally = self.tally.add(work_of(&self.scratch));
+    }
+
+    /// Room for the vertices and edges of a block of `cells` cells, from
+    /// the last block's (nearby cells have as many edges): an eighth more,
+    /// so that a block rarely grows its buffers.
+    fn expected_sizes(&self, cells: usize) -> (usize, usize) {
+        let room = |per_cell: f64| (per_cell * 1.125 * cells as f64) as usize + 16;
+        (room(self.per_cell.0), room(self.per_cell.1))
+    }
+
+    /// Remembers the sizes of a block of `cells` cells just computed.
+    fn observe_block(&mut self, cells: usize, (vertices, edges): (usize, usize)) {
+        if cells > 0 {
+            let n = cells as f64;
+            self.per_cell = (vertices as f64 / n, edges as f64 / n);
+        }
+    }
 }
 
 impl Drop for Worker<'_, '_> {
@@ -727,7 +846,7 @@ impl Drop for Worker<'_, '_> {
 /// `tolerance` is the clipping tolerance. Returns the indices of the cells
 /// it changed, in increasing order.
 fn make_neighbors_consistent(
-    cells: &mut [PowerCell],
+    diagram: &mut PowerDiagram,
     sites: &[Site],
     tolerance: f64,
     first_check: (bool, Vec<(usize, usize)>),
@@ -735,12 +854,13 @@ fn make_neighbors_consistent(
     let (any_to_empty, mut drops) = first_check;
     let mut changed = Vec::new();
     if any_to_empty {
-        changed = relabel_coincident(cells, sites);
-        drops = check_edges(cells, |i| cells.get(i), None, tolerance).1;
+        changed = relabel_coincident(diagram, sites);
+        let d = &*diagram;
+        drops = check_edges(d.len(), |i| d.cell(i), |i| d.get(i), None, tolerance).1;
     }
     // Removing the pairs in any order gives the same cells.
     for &(i, j) in &drops {
-        cells[i].neighbors.retain(|e| e.site != j);
+        diagram.retain_neighbors(i, |e| e.site != j);
     }
     changed.extend(drops.iter().map(|&(i, _)| i));
     changed.sort_unstable();
@@ -748,17 +868,18 @@ fn make_neighbors_consistent(
     changed
 }
 
-/// One pass over every edge of `cells` (in any order; `cell_at(i)` is the
-/// cell of site i): whether some edge leads to a cell that `empty` (by site
-/// index, when given) marks empty, and the [`one_sided_edges`] of every
-/// cell.
+/// One pass over every edge of the `count` cells `cell_k(0..count)` (in
+/// any order; `cell_at(i)` is the cell of site i): whether some edge leads
+/// to a cell that `empty` (by site index, when given) marks empty, and the
+/// [`one_sided_edges`] of every cell.
 fn check_edges<'c>(
-    cells: &'c [PowerCell],
-    cell_at: impl Fn(usize) -> Option<&'c PowerCell> + Sync,
+    count: usize,
+    cell_k: impl Fn(usize) -> CellRef<'c> + Sync,
+    cell_at: impl Fn(usize) -> Option<CellRef<'c>> + Sync,
     empty: Option<&[AtomicBool]>,
     tolerance: f64,
 ) -> (bool, Vec<(usize, usize)>) {
-    let to_empty = |cell: &PowerCell| {
+    let to_empty = |cell: CellRef<'_>| {
         empty.is_some_and(|empty| {
             cell.neighbors.iter().any(|e| {
                 empty
@@ -767,18 +888,21 @@ fn check_edges<'c>(
             })
         })
     };
-    let one = |cell: &PowerCell| (to_empty(cell), one_sided_edges(&cell_at, cell, tolerance));
+    let one = |k: usize| {
+        let cell = cell_k(k);
+        (to_empty(cell), one_sided_edges(&cell_at, cell, tolerance))
+    };
     let join = |(a, mut x): (bool, Vec<_>), (b, y): (bool, Vec<_>)| {
         x.extend(y);
         (a || b, x)
     };
-    if cells.len() >= PARALLEL_MIN_SITES {
-        cells
-            .par_iter()
+    if count >= PARALLEL_MIN_SITES {
+        (0..count)
+            .into_par_iter()
             .map(one)
             .reduce(|| (false, Vec::new()), join)
     } else {
-        cells.iter().map(one).fold((false, Vec::new()), join)
+        (0..count).map(one).fold((false, Vec::new()), join)
     }
 }
 
@@ -788,7 +912,7 @@ fn check_edges<'c>(
 /// lowest index, see [`power_cell`](super::power_cell)); this gives such
 /// edges the owner's label. Only such ties make an edge to an empty cell.
 /// Returns the indices of the cells with a label changed.
-fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) -> Vec<usize> {
+fn relabel_coincident(diagram: &mut PowerDiagram, sites: &[Site]) -> Vec<usize> {
     let key = |s: &Site| {
         (
             s.position.x.to_bits(),
@@ -801,9 +925,9 @@ fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) -> Vec<usize> {
         owner.entry(key(site)).or_insert(i);
     }
     let mut changed = Vec::new();
-    for cell in cells.iter_mut() {
+    for i in 0..diagram.len() {
         let mut relabelled = false;
-        for edge in &mut cell.neighbors {
+        for edge in diagram.neighbors_mut(i) {
             if let Some(site) = sites.get(edge.site) {
                 let own = owner[&key(site)];
                 relabelled |= own != edge.site;
@@ -811,7 +935,7 @@ fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) -> Vec<usize> {
             }
         }
         if relabelled {
-            changed.push(cell.site);
+            changed.push(i);
         }
     }
     changed
@@ -821,8 +945,8 @@ fn relabel_coincident(cells: &mut [PowerCell], sites: &[Site]) -> Vec<usize> {
 /// find (an edge at the clipping tolerance can be seen from one side
 /// only); `tolerance` is the clipping tolerance. Almost always none.
 fn one_sided_edges<'c>(
-    cell_at: &impl Fn(usize) -> Option<&'c PowerCell>,
-    cell: &PowerCell,
+    cell_at: &impl Fn(usize) -> Option<CellRef<'c>>,
+    cell: CellRef<'_>,
     tolerance: f64,
 ) -> Vec<(usize, usize)> {
     // Both cells compute a shared edge from the same bisector and the same
@@ -846,6 +970,7 @@ fn one_sided_edges<'c>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::PowerCell;
 
     /// Same cells up to round-off, whatever vertex each polygon starts at
     /// (the two searches clip in different orders).
@@ -862,8 +987,9 @@ mod tests {
             })
     }
 
-    fn by_site(cells: (SlotCells<()>, DiagramStats)) -> Vec<PowerCell> {
-        let mut cells: Vec<PowerCell> = cells.0 .0;
+    fn by_site(cells: (Computed<()>, DiagramStats)) -> Vec<PowerCell> {
+        let cells = cells.0 .0;
+        let mut cells: Vec<PowerCell> = (0..cells.len()).map(|k| cells.cell(k).to_cell()).collect();
         cells.sort_by_key(|c| c.site);
         cells
     }
@@ -886,12 +1012,12 @@ mod tests {
             let grid = by_site(compute_cells(
                 &GridSearch::new(SiteGrid::new(&positions), &sites, weight_range(&sites).1),
                 &q,
-                &|_, _| (),
+                &|_| (),
             ));
             let tree = by_site(compute_cells(
                 &TreeSearch::new(SiteTree::new(&sites)),
                 &q,
-                &|_, _| (),
+                &|_| (),
             ));
             assert!(same_cells(&grid, &tree), "n = {n}, spread = {spread}");
         }

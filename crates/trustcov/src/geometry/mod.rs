@@ -2,6 +2,7 @@
 //! diagram (weighted Voronoi partition, eq. 1 of the paper).
 
 mod cell_search;
+mod cells;
 mod certified;
 mod clip;
 mod diagram;
@@ -12,19 +13,19 @@ mod site_grid;
 mod site_tree;
 mod vec2;
 
+pub use cells::PowerDiagram;
 pub use certified::{certified_power_cell, CertifiedCell};
 pub use clip::{clip_convex, EdgeLabel, HalfPlane};
 pub use diagram::{
     power_cell_values, power_cell_values_warm, power_diagram, power_diagram_warm,
     power_diagram_warm_with_cells, power_diagram_warm_with_stats, power_diagram_with_cells,
-    power_diagram_with_stats, power_diagram_with_values, validate_sites, DiagramStats,
-    PowerDiagram, SiteError,
+    power_diagram_with_stats, power_diagram_with_values, validate_sites, DiagramStats, SiteError,
 };
 pub use hilbert::{hilbert_index, hilbert_sort, HILBERT_ORDER};
 pub use polygon::{
     bounding_box, convex_contains, polygon_signed_area, project_into, ConvexPolygon,
 };
-pub use power_cell::{power_cell, NeighborEdge, PowerCell, Site};
+pub use power_cell::{power_cell, CellRef, NeighborEdge, PowerCell, Site};
 pub use vec2::Vec2;
 
 /// Why a polygon or a set of sites was rejected.

@@ -69,6 +69,57 @@ impl PowerCell {
     pub fn area(&self) -> f64 {
         super::polygon_signed_area(&self.vertices)
     }
+
+    /// The cell as borrowed slices, the form in which a
+    /// [`PowerDiagram`](super::PowerDiagram) hands out its cells.
+    pub fn view(&self) -> CellRef<'_> {
+        CellRef {
+            site: self.site,
+            vertices: &self.vertices,
+            neighbors: &self.neighbors,
+        }
+    }
+}
+
+/// A power cell borrowed from where it is stored (a
+/// [`PowerDiagram`](super::PowerDiagram) keeps the vertices and edges of
+/// many cells in a few flat buffers): the fields of [`PowerCell`], as
+/// slices.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellRef<'a> {
+    /// The site's index i.
+    pub site: usize,
+    /// Vertices counter-clockwise; empty when the cell is empty.
+    pub vertices: &'a [Vec2],
+    /// The shared boundaries with neighboring cells, counter-clockwise.
+    pub neighbors: &'a [NeighborEdge],
+}
+
+impl CellRef<'_> {
+    /// True when the cell has no area.
+    pub fn is_empty(&self) -> bool {
+        self.vertices.len() < 3
+    }
+
+    /// The cell's area.
+    pub fn area(&self) -> f64 {
+        super::polygon_signed_area(self.vertices)
+    }
+
+    /// The cell as an owned [`PowerCell`].
+    pub fn to_cell(&self) -> PowerCell {
+        PowerCell {
+            site: self.site,
+            vertices: self.vertices.to_vec(),
+            neighbors: self.neighbors.to_vec(),
+        }
+    }
+}
+
+impl PartialEq<PowerCell> for CellRef<'_> {
+    fn eq(&self, other: &PowerCell) -> bool {
+        *self == other.view()
+    }
 }
 
 /// Computes the power cell (eq. 1)
@@ -189,6 +240,11 @@ impl<'a> CellClipper<'a> {
             .sqrt();
         let reach = 2.0 * self.radius + self.tolerance;
         self.reach_squared = reach * reach;
+    }
+
+    /// The index of the site whose cell is being clipped.
+    pub(crate) fn index(&self) -> usize {
+        self.index
     }
 
     /// True when the cell is empty.
@@ -387,37 +443,44 @@ impl<'a> CellClipper<'a> {
 
     /// The finished cell in global coordinates, with its neighbor edges.
     pub(crate) fn finish(&mut self) -> PowerCell {
-        merge_close_vertices(&mut self.polygon, self.tolerance);
-        let origin = self.site.position;
         let mut cell = PowerCell {
             site: self.index,
             vertices: Vec::new(),
             neighbors: Vec::new(),
         };
+        self.finish_into(&mut cell.vertices, &mut cell.neighbors);
+        cell
+    }
+
+    /// [`finish`](Self::finish) into buffers shared with other cells: the
+    /// cell's vertices (none when it is empty) are appended to `vertices`
+    /// and its neighbor edges to `neighbors`.
+    pub(crate) fn finish_into(
+        &mut self,
+        vertices: &mut Vec<Vec2>,
+        neighbors: &mut Vec<NeighborEdge>,
+    ) {
+        merge_close_vertices(&mut self.polygon, self.tolerance);
         if self.polygon.len() < 3 {
-            return cell;
+            return;
         }
-        cell.vertices = self.polygon.iter().map(|&(v, _)| origin + v).collect();
-        if cell.area() <= 0.0 {
-            cell.vertices.clear();
-            return cell;
+        let origin = self.site.position;
+        let first = vertices.len();
+        vertices.extend(self.polygon.iter().map(|&(v, _)| origin + v));
+        if super::polygon_signed_area(&vertices[first..]) <= 0.0 {
+            vertices.truncate(first);
+            return;
         }
         if !self.neighbor_edges {
-            return cell;
+            return;
         }
         let m = self.polygon.len();
-        let shared = self
-            .polygon
-            .iter()
-            .filter(|(_, label)| matches!(label, EdgeLabel::Site(_)))
-            .count();
-        cell.neighbors.reserve_exact(shared);
         for k in 0..m {
             if let EdgeLabel::Site(j) = self.polygon[k].1 {
                 let start = self.polygon[k].0;
                 let end = self.polygon[(k + 1) % m].0;
                 if start.distance(end) > self.tolerance {
-                    cell.neighbors.push(NeighborEdge {
+                    neighbors.push(NeighborEdge {
                         site: j,
                         start: origin + start,
                         end: origin + end,
@@ -425,7 +488,6 @@ impl<'a> CellClipper<'a> {
                 }
             }
         }
-        cell
     }
 }
 

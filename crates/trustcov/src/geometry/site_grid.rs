@@ -8,7 +8,7 @@ use rayon::prelude::*;
 
 use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
 use super::site_tree::{SiteTree, TreeSearch};
-use super::{bounding_box, PowerCell, Site, Vec2};
+use super::{bounding_box, PowerDiagram, Site, Vec2};
 
 /// Sites bucketed on a uniform grid of square buckets (about one site per
 /// bucket), stored in compressed rows: the sites of bucket `b` are
@@ -480,7 +480,7 @@ impl CellSearch for GridSearch<'_> {
     /// which cut the cell down to nearly its final size), then one ring at a
     /// time until the stopping rule holds, up to [`TREE_AFTER_RING`]; the
     /// rest of a cell not finished by then comes from the k-d tree.
-    fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) -> PowerCell {
+    fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) {
         let grid = &self.grid;
         let (i, site) = self.ordered[slot];
         scratch.start(i, site);
@@ -503,12 +503,12 @@ impl CellSearch for GridSearch<'_> {
         }
         scratch.regions += 1 + usize::from(last_ring >= 1);
         if !scratch.offer_nearest_first(|s| self.ordered[s]) {
-            return scratch.clipper.finish();
+            return;
         }
         if last_ring >= 2 {
             if let Some(block) = self.disc_block(scratch, site) {
                 self.offer_block_by_rings(scratch, site, bucket, block);
-                return scratch.clipper.finish();
+                return;
             }
         }
         let mut ring = 1;
@@ -517,7 +517,8 @@ impl CellSearch for GridSearch<'_> {
                 let tree = self
                     .tree
                     .get_or_init(|| TreeSearch::new(SiteTree::new(self.sites)));
-                return tree.complete(site, 0..0, scratch);
+                tree.complete(site, 0..0, scratch);
+                return;
             }
             ring += 1;
             scratch.regions += 1;
@@ -533,7 +534,6 @@ impl CellSearch for GridSearch<'_> {
                 break;
             }
         }
-        scratch.clipper.finish()
     }
 
     /// Cut by the previous neighbors first
@@ -546,13 +546,13 @@ impl CellSearch for GridSearch<'_> {
         &self,
         slot: usize,
         sites: &[Site],
-        previous: &[PowerCell],
+        previous: &PowerDiagram,
         scratch: &mut SearchScratch<'_>,
-    ) -> PowerCell {
+    ) {
         let (i, site) = self.ordered[slot];
         match scratch.start_warm(i, site, sites, previous) {
             None => return self.cell(slot, scratch),
-            Some(false) => return scratch.clipper.finish(),
+            Some(false) => return,
             Some(true) => {}
         }
         let Some((x0, x1, y0, y1)) = self.disc_block(scratch, site) else {
@@ -579,7 +579,6 @@ impl CellSearch for GridSearch<'_> {
             }
         }
         scratch.candidates = hint;
-        scratch.clipper.finish()
     }
 }
 

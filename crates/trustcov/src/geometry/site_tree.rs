@@ -12,7 +12,7 @@
 use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
 use super::clip::EdgeLabel;
 use super::power_cell::CellClipper;
-use super::{PowerCell, Site, Vec2};
+use super::{PowerDiagram, Site, Vec2};
 
 /// The most sites a leaf holds.
 const LEAF_SIZE: usize = 8;
@@ -556,7 +556,7 @@ impl TreeSearch {
         site: Site,
         seen: std::ops::Range<usize>,
         scratch: &mut SearchScratch<'_>,
-    ) -> PowerCell {
+    ) {
         let tree = &self.tree;
         scratch.stack.clear();
         scratch.stack.push(0);
@@ -574,7 +574,7 @@ impl TreeSearch {
                     &mut scratch.candidates,
                 );
                 if !scratch.offer_nearest_first(|s| tree.slots[s]) {
-                    return scratch.clipper.finish();
+                    return;
                 }
             }
             let node = &tree.nodes[n];
@@ -604,13 +604,12 @@ impl TreeSearch {
                         let (j, other) = tree.slots[s];
                         let d2 = (other.position - site.position).norm_squared();
                         if !scratch.offer(d2, j, other) {
-                            return scratch.clipper.finish();
+                            return;
                         }
                     }
                 }
             }
         }
-        scratch.clipper.finish()
     }
 }
 
@@ -773,7 +772,7 @@ impl CellSearch for TreeSearch {
     /// First clipped by the sites of the smallest tree node around its site
     /// with at least [`FIRST_CANDIDATES`] sites, nearest first, then
     /// [`complete`](TreeSearch::complete)d from the root.
-    fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) -> PowerCell {
+    fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) {
         let tree = &self.tree;
         let (i, site) = tree.slots[slot];
         scratch.start(i, site);
@@ -786,10 +785,9 @@ impl CellSearch for TreeSearch {
                 let d2 = (tree.slots[s].1.position - site.position).norm_squared();
                 (d2, s)
             }));
-        if !scratch.offer_nearest_first(|s| tree.slots[s]) {
-            return scratch.clipper.finish();
+        if scratch.offer_nearest_first(|s| tree.slots[s]) {
+            self.complete(site, seen, scratch);
         }
-        self.complete(site, seen, scratch)
     }
 
     /// Clipped by the previous neighbors first, then
@@ -799,13 +797,13 @@ impl CellSearch for TreeSearch {
         &self,
         slot: usize,
         sites: &[Site],
-        previous: &[PowerCell],
+        previous: &PowerDiagram,
         scratch: &mut SearchScratch<'_>,
-    ) -> PowerCell {
+    ) {
         let (i, site) = self.tree.slots[slot];
         match scratch.start_warm(i, site, sites, previous) {
             None => self.cell(slot, scratch),
-            Some(false) => scratch.clipper.finish(),
+            Some(false) => {}
             Some(true) => self.complete(site, 0..0, scratch),
         }
     }

@@ -12,7 +12,7 @@ use serde::{Serialize, Serializer};
 use serde_json::{json, Value};
 
 use crate::density::Density;
-use crate::geometry::{PowerCell, PowerDiagram, Site};
+use crate::geometry::{CellRef, PowerDiagram, Site};
 
 /// One neighbour of a cell in the JSON report.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -54,16 +54,15 @@ pub fn cell_reports(
     density: &dyn Density,
 ) -> Vec<CellReport> {
     diagram
-        .cells
-        .iter()
+        .cells()
         .zip(sites)
         .map(|(cell, site)| cell_report(cell, site, density))
         .collect()
 }
 
 /// The report of one cell.
-fn cell_report(cell: &PowerCell, site: &Site, density: &dyn Density) -> CellReport {
-    let moments = density.moments(&cell.vertices, site.position);
+fn cell_report(cell: CellRef<'_>, site: &Site, density: &dyn Density) -> CellReport {
+    let moments = density.moments(cell.vertices, site.position);
     CellReport {
         site: cell.site,
         position: site.position.to_array(),
@@ -194,8 +193,8 @@ impl Serialize for Streamed<'_> {
 impl Serialize for LazyCells<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let s = self.0;
-        let mut seq = serializer.serialize_seq(Some(s.diagram.cells.len()))?;
-        for (cell, site) in s.diagram.cells.iter().zip(s.sites) {
+        let mut seq = serializer.serialize_seq(Some(s.diagram.len()))?;
+        for (cell, site) in s.diagram.cells().zip(s.sites) {
             let report = cell_report(cell, site, s.density);
             match s.document {
                 DiagramDocument::Json => seq.serialize_element(&report)?,
@@ -366,8 +365,8 @@ mod tests {
                         value["features"].as_array().unwrap().clone()
                     }
                 };
-                assert_eq!(items.len(), diagram.cells.len());
-                for (item, cell) in items.iter().zip(&diagram.cells) {
+                assert_eq!(items.len(), diagram.len());
+                for (item, cell) in items.iter().zip(diagram.cells()) {
                     let (props, vertices) = match document {
                         DiagramDocument::Json => (item, item["vertices"].clone()),
                         DiagramDocument::Geojson => {
@@ -390,7 +389,7 @@ mod tests {
                     assert_eq!(props["site"].as_u64().unwrap() as usize, cell.site);
                     let got: Vec<[f64; 2]> = serde_json::from_value(vertices).unwrap();
                     assert_eq!(got.len(), cell.vertices.len());
-                    for (g, v) in got.iter().zip(&cell.vertices) {
+                    for (g, v) in got.iter().zip(cell.vertices) {
                         assert!(close(g[0], v.x) && close(g[1], v.y), "{g:?} vs {v:?}");
                     }
                     let neighbors: Vec<usize> = props["neighbors"]

@@ -49,7 +49,7 @@
 use super::laws::{position_rate, ControlParams, TrustLaw};
 use super::sensor::{SensorContext, SensorModel};
 use crate::density::{Density, Moments};
-use crate::geometry::{PowerCell, Vec2};
+use crate::geometry::{CellRef, Vec2};
 
 /// What a robot learns from its neighbors: their sensor readings at points of
 /// the shared boundaries.
@@ -100,7 +100,7 @@ impl RobotUpdate {
 /// edges, `neighbors` reports the neighbors' readings.
 pub fn robot_update(
     own: &SensorContext,
-    cell: &PowerCell,
+    cell: CellRef<'_>,
     density: &dyn Density,
     sensor: &dyn SensorModel,
     neighbors: &dyn Neighborhood,
@@ -117,7 +117,7 @@ pub fn robot_update(
 /// last bit as [`robot_update`]'s with the same model behind `dyn`.
 pub(crate) fn robot_update_with<S, N>(
     own: &SensorContext,
-    cell: &PowerCell,
+    cell: CellRef<'_>,
     density: &dyn Density,
     sensor: &S,
     neighbors: &N,
@@ -132,7 +132,7 @@ where
         return RobotUpdate::IDLE;
     }
     let p = own.position;
-    let moments = density.moments(&cell.vertices, p);
+    let moments = density.moments(cell.vertices, p);
     let mass = moments.mass;
     if !(mass > 0.0 && mass.is_finite()) {
         return RobotUpdate::IDLE;
@@ -146,7 +146,7 @@ where
         // the integrator (`Simulator::advance`), which carries the flow.
         TrustLaw::Point | TrustLaw::HeavyBall => {
             let mut sum = 0.0;
-            for e in &cell.neighbors {
+            for e in cell.neighbors {
                 let q = e.midpoint();
                 sum += sensor.reading(own, q) - neighbors.reading(e.site, q);
             }
@@ -155,7 +155,7 @@ where
         TrustLaw::Boundary => {
             let mut sum = 0.0;
             let mut total_length = 0.0;
-            for e in &cell.neighbors {
+            for e in cell.neighbors {
                 let own_int = sensor.edge_integral(own, e.start, e.end);
                 let their_int = neighbors.edge_integral(e.site, e.start, e.end);
                 sum += own_int - their_int;

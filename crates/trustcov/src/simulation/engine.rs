@@ -4,7 +4,7 @@
 use super::adversary::Adversaries;
 use crate::density::Density;
 use crate::geometry::{
-    power_diagram, power_diagram_warm, project_into, ConvexPolygon, PowerCell, PowerDiagram, Site,
+    power_diagram, power_diagram_warm, project_into, CellRef, ConvexPolygon, PowerDiagram, Site,
     Vec2,
 };
 use crate::model::robot::robot_update_with;
@@ -222,8 +222,8 @@ enum Hood<'a> {
 /// Starts loading the positions and health of the cell's neighbors, which
 /// their readings will read.
 #[inline]
-fn prefetch_neighbors(state: &SwarmState, cell: &PowerCell) {
-    for e in &cell.neighbors {
+fn prefetch_neighbors(state: &SwarmState, cell: CellRef<'_>) {
+    for e in cell.neighbors {
         if let (Some(p), Some(h)) = (state.positions.get(e.site), state.health.get(e.site)) {
             prefetch(p);
             prefetch(h);
@@ -329,16 +329,15 @@ impl Simulator {
     /// Every robot's update on a given diagram of the state's sites.
     pub fn updates(&self, state: &SwarmState, diagram: &PowerDiagram) -> Vec<RobotUpdate> {
         let hood = self.neighborhood(state);
-        let cells = &diagram.cells;
         let one = |i: usize| {
-            if let Some(c) = cells.get(i + CELL_LOOKAHEAD) {
-                prefetch_slice(&c.vertices);
-                prefetch_slice(&c.neighbors);
+            if let Some(c) = diagram.get(i + CELL_LOOKAHEAD) {
+                prefetch_slice(c.vertices);
+                prefetch_slice(c.neighbors);
             }
-            if let Some(c) = cells.get(i + NEIGHBOR_LOOKAHEAD) {
+            if let Some(c) = diagram.get(i + NEIGHBOR_LOOKAHEAD) {
                 prefetch_neighbors(state, c);
             }
-            self.robot_update(state, &hood, &cells[i])
+            self.robot_update(state, &hood, diagram.cell(i))
         };
         let n = state.len();
         let mut updates: Vec<RobotUpdate> = if n >= PARALLEL_THRESHOLD {
@@ -368,7 +367,7 @@ impl Simulator {
     /// [`robot_update`] of the robot owning `cell` (with the quadratic
     /// model's readings inlined when the neighborhood allows it: the same
     /// code, the same result).
-    fn robot_update(&self, state: &SwarmState, hood: &Hood<'_>, cell: &PowerCell) -> RobotUpdate {
+    fn robot_update(&self, state: &SwarmState, hood: &Hood<'_>, cell: CellRef<'_>) -> RobotUpdate {
         let own = state.sensor_context(cell.site);
         let density = self.density.as_ref();
         let (control, dt) = (&self.control, self.dt);

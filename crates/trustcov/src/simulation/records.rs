@@ -107,7 +107,7 @@ impl Snapshot {
                 .map(|(w, h)| w - h)
                 .collect(),
             mass: e.updates.iter().map(|u| u.moments.mass).collect(),
-            area: e.diagram.cells.iter().map(|c| c.area().max(0.0)).collect(),
+            area: e.diagram.cells().map(|c| c.area().max(0.0)).collect(),
             centroid: e
                 .updates
                 .iter()
