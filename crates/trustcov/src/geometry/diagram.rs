@@ -675,7 +675,8 @@ fn cells_per_block(len: usize) -> usize {
 /// in the clipper, with its neighbor edges and `value(cell)`, in slot
 /// order, and the work counts. The slots are computed in blocks of
 /// [`cells_per_block`], each block's cells stored together
-/// ([`CellBlock`]): two allocations per block, not two per cell.
+/// ([`CellBlock`]): two allocations per block, not two per cell. Each
+/// block writes the sites and spans of its slots in place.
 fn compute_blocks<V: Send>(
     len: usize,
     environment: &ConvexPolygon,
@@ -683,47 +684,62 @@ fn compute_blocks<V: Send>(
     value: &(impl Fn(CellRef<'_>) -> V + Sync),
 ) -> (Computed<V>, DiagramStats) {
     let per_block = cells_per_block(len);
-    let one_block = |w: &mut Worker<'_, '_>, b: usize| {
-        let slots = b * per_block..((b + 1) * per_block).min(len);
-        let (vertices, edges) = w.expected_sizes(slots.len());
-        let mut block = CellBlock::with_capacity(vertices, edges);
-        let mut sites = Vec::with_capacity(slots.len());
-        let mut spans = Vec::with_capacity(slots.len());
-        let mut values = Vec::with_capacity(slots.len());
-        for slot in slots {
-            search(&mut w.scratch, slot);
-            w.count_cell();
-            let clipper = &mut w.scratch.clipper;
-            let site = clipper.index();
-            let span = block.push_with(b, |v, e| clipper.finish_into(v, e));
-            values.push(value(block.cell(site, span)));
-            sites.push(site);
-            spans.push(span);
-        }
-        w.observe_block(spans.len(), block.sizes());
-        (block, sites, spans, values)
+    let mut sites = vec![0; len];
+    let mut spans = vec![Span::default(); len];
+    let one_block =
+        |w: &mut Worker<'_, '_>, (b, (sites, spans)): (usize, (&mut [usize], &mut [Span]))| {
+            let (vertices, edges) = w.expected_sizes(sites.len());
+            let mut block = CellBlock::with_capacity(vertices, edges);
+            let mut values = Vec::with_capacity(sites.len());
+            for (k, (site_k, span_k)) in sites.iter_mut().zip(spans.iter_mut()).enumerate() {
+                search(&mut w.scratch, b * per_block + k);
+                w.count_cell();
+                let clipper = &mut w.scratch.clipper;
+                let site = clipper.index();
+                let span = block.push_with(b, |v, e| clipper.finish_into(v, e));
+                values.push(value(block.cell(site, span)));
+                (*site_k, *span_k) = (site, span);
+            }
+            w.observe_block(values.len(), block.sizes());
+            (block, values)
+        };
+    let (blocks, stats): (Vec<_>, _) = if len >= PARALLEL_MIN_SITES {
+        let units = sites
+            .par_chunks_mut(per_block)
+            .zip(spans.par_chunks_mut(per_block))
+            .enumerate();
+        with_workers(environment, true, |worker| {
+            units.map_init(worker, one_block).collect()
+        })
+    } else {
+        let units = sites
+            .chunks_mut(per_block)
+            .zip(spans.chunks_mut(per_block))
+            .enumerate();
+        with_workers(environment, true, |worker| {
+            let mut w = worker();
+            units.map(|unit| one_block(&mut w, unit)).collect()
+        })
     };
-    let parallel = len >= PARALLEL_MIN_SITES;
-    let (blocks, stats): (Vec<_>, _) = for_each_unit(
-        len.div_ceil(per_block),
-        parallel,
-        environment,
-        true,
-        one_block,
-    );
-    let mut cells = SlotCells {
-        blocks: Vec::with_capacity(blocks.len()),
-        sites: Vec::with_capacity(len),
-        spans: Vec::with_capacity(len),
-    };
-    let mut all_values = Vec::with_capacity(len);
-    for (block, sites, spans, values) in blocks {
-        cells.blocks.push(block);
-        cells.sites.extend(sites);
-        cells.spans.extend(spans);
-        all_values.extend(values);
-    }
-    ((cells, all_values), stats)
+    let mut values = Vec::with_capacity(len);
+    let blocks = blocks
+        .into_iter()
+        .map(|(block, block_values)| {
+            values.extend(block_values);
+            block
+        })
+        .collect();
+    (
+        (
+            SlotCells {
+                blocks,
+                sites,
+                spans,
+            },
+            values,
+        ),
+        stats,
+    )
 }
 
 /// `(i, f(i, vertices))` for the cell of every slot `0..len`, which
@@ -749,11 +765,9 @@ fn map_cells<T: Send>(
     .0
 }
 
-/// `one(worker, unit)` for every unit `0..count` (a slot, or a block of
-/// slots), in order, each thread with its own [`Worker`], and the work
-/// counts of all the cells (each thread tallies its own, the tallies are
-/// added at the end: sums and maxima, the same whatever the split). On
-/// several threads when `parallel` (the callers: from
+/// `one(worker, unit)` for every unit `0..count` (a slot), in order, each
+/// thread with its own [`Worker`], and the work counts of all the cells.
+/// On several threads when `parallel` (the callers: from
 /// [`PARALLEL_MIN_SITES`] sites on; below, handing cells to other threads
 /// costs more than computing them); the cells are the same either way.
 fn for_each_unit<T: Send, C: FromParallelIterator<T> + FromIterator<T>>(
@@ -763,6 +777,25 @@ fn for_each_unit<T: Send, C: FromParallelIterator<T> + FromIterator<T>>(
     neighbor_edges: bool,
     one: impl Fn(&mut Worker<'_, '_>, usize) -> T + Sync + Send,
 ) -> (C, DiagramStats) {
+    with_workers(environment, neighbor_edges, |worker| {
+        if parallel {
+            (0..count).into_par_iter().map_init(worker, one).collect()
+        } else {
+            let mut w = worker();
+            (0..count).map(|unit| one(&mut w, unit)).collect()
+        }
+    })
+}
+
+/// `run(worker)`, where `worker()` makes a [`Worker`] (one per thread
+/// that `run` uses), and the work counts of all the cells the workers
+/// computed (each tallies its own, and the tallies are added when it is
+/// dropped: sums and maxima, the same whatever the split).
+fn with_workers<'e, R>(
+    environment: &'e ConvexPolygon,
+    neighbor_edges: bool,
+    run: impl for<'t> FnOnce(&(dyn Fn() -> Worker<'e, 't> + Sync + 't)) -> R,
+) -> (R, DiagramStats) {
     let total = std::sync::Mutex::new(DiagramStats::default());
     let worker = || {
         let mut scratch = SearchScratch::new(environment);
@@ -776,16 +809,11 @@ fn for_each_unit<T: Send, C: FromParallelIterator<T> + FromIterator<T>>(
             per_cell: (8.0, 7.0),
         }
     };
-    let results = if parallel {
-        (0..count).into_par_iter().map_init(worker, one).collect()
-    } else {
-        let mut w = worker();
-        (0..count).map(|unit| one(&mut w, unit)).collect()
-    };
+    let result = run(&worker);
     let stats = *total
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
-    (results, stats)
+    (result, stats)
 }
 
 /// One thread's buffers in [`for_each_unit`] and the work counts of the
@@ -808,10 +836,11 @@ impl Worker<'_, '_> {
     }
 
     /// Room for the vertices and edges of a block of `cells` cells, from
-    /// the last block's (nearby cells have as many edges): an eighth more,
-    /// so that a block rarely grows its buffers.
+    /// the last block's (nearby cells have as many edges): a sixteenth
+    /// more, so that a block rarely grows its buffers (the vertices of 128
+    /// cells of evenly spread sites vary by about 2% from block to block).
     fn expected_sizes(&self, cells: usize) -> (usize, usize) {
-        let room = |per_cell: f64| (per_cell * 1.125 * cells as f64) as usize + 16;
+        let room = |per_cell: f64| (per_cell * 1.0625 * cells as f64) as usize + 16;
         (room(self.per_cell.0), room(self.per_cell.1))
     }
 
