@@ -62,12 +62,12 @@ pub struct PowerCell {
 impl PowerCell {
     /// True when the cell has no area.
     pub fn is_empty(&self) -> bool {
-        self.vertices.len() < 3
+        self.view().is_empty()
     }
 
     /// The cell's area.
     pub fn area(&self) -> f64 {
-        super::polygon_signed_area(&self.vertices)
+        self.view().area()
     }
 
     /// The cell as borrowed slices, the form in which a
@@ -113,12 +113,6 @@ impl CellRef<'_> {
             vertices: self.vertices.to_vec(),
             neighbors: self.neighbors.to_vec(),
         }
-    }
-}
-
-impl PartialEq<PowerCell> for CellRef<'_> {
-    fn eq(&self, other: &PowerCell) -> bool {
-        *self == other.view()
     }
 }
 

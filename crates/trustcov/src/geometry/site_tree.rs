@@ -546,11 +546,12 @@ impl TreeSearch {
         TreeSearch { tree }
     }
 
-    /// Finishes the current cell of `scratch` (site `site`, already clipped
-    /// by the sites in slots `seen`): clips it by every other site of every
-    /// tree node that the stopping rule cannot rule out, nearer child first.
-    /// The index search of [`SiteGrid`](super::site_grid::SiteGrid) hands
-    /// its hard cells over to this.
+    /// Completes the current cell of `scratch` (site `site`, already
+    /// clipped by the sites in slots `seen`): clips it by every other site
+    /// of every tree node that the stopping rule cannot rule out, nearer
+    /// child first; the cell is left in the clipper. The index search of
+    /// [`SiteGrid`](super::site_grid::SiteGrid) hands its hard cells over
+    /// to this.
     pub(crate) fn complete(
         &self,
         site: Site,
