@@ -108,12 +108,11 @@ impl PowerDiagram {
         let mut blocks: Vec<CellBlock> = Vec::new();
         let mut spans = Vec::new();
         for (k, cell) in cells.into_iter().enumerate() {
-            if k % MAX_CELLS_PER_BLOCK == 0 {
+            let b = k / MAX_CELLS_PER_BLOCK;
+            if b == blocks.len() {
                 blocks.push(CellBlock::default());
             }
-            let index = blocks.len() - 1;
-            let block = blocks.last_mut().expect("a block was just pushed");
-            spans.push(block.push_with(index, |vertices, neighbors| {
+            spans.push(blocks[b].push_with(b, |vertices, neighbors| {
                 vertices.extend_from_slice(&cell.vertices);
                 neighbors.extend_from_slice(&cell.neighbors);
             }));

@@ -722,13 +722,12 @@ fn compute_blocks<V: Send>(
         })
     };
     let mut values = Vec::with_capacity(len);
-    let blocks = blocks
-        .into_iter()
-        .map(|(block, block_values)| {
-            values.extend(block_values);
-            block
-        })
-        .collect();
+    let mut cell_blocks = Vec::with_capacity(blocks.len());
+    for (block, block_values) in blocks {
+        cell_blocks.push(block);
+        values.extend(block_values);
+    }
+    let blocks = cell_blocks;
     (
         (
             SlotCells {
@@ -745,15 +744,16 @@ fn compute_blocks<V: Send>(
 /// `(i, f(i, vertices))` for the cell of every slot `0..len`, which
 /// `search(scratch, slot)` leaves in the clipper, in slot order; no
 /// neighbor edge is built, and the vertices are built in one buffer per
-/// thread.
+/// thread. On several threads from [`PARALLEL_MIN_SITES`] sites on (below,
+/// handing cells to other threads costs more than computing them); the
+/// cells are the same either way.
 fn map_cells<T: Send>(
     len: usize,
     environment: &ConvexPolygon,
     search: impl Fn(&mut SearchScratch<'_>, usize) + Sync,
     f: &(impl Fn(usize, &[Vec2]) -> T + Sync),
 ) -> (Vec<usize>, Vec<T>) {
-    let parallel = len >= PARALLEL_MIN_SITES;
-    for_each_unit(len, parallel, environment, false, |w, slot| {
+    let one = |w: &mut Worker<'_, '_>, slot: usize| {
         search(&mut w.scratch, slot);
         w.count_cell();
         let site = w.scratch.clipper.index();
@@ -761,30 +761,16 @@ fn map_cells<T: Send>(
         w.edges.clear();
         w.scratch.clipper.finish_into(&mut w.vertices, &mut w.edges);
         (site, f(site, &w.vertices))
-    })
-    .0
-}
-
-/// `one(worker, unit)` for every unit `0..count` (a slot), in order, each
-/// thread with its own [`Worker`], and the work counts of all the cells.
-/// On several threads when `parallel` (the callers: from
-/// [`PARALLEL_MIN_SITES`] sites on; below, handing cells to other threads
-/// costs more than computing them); the cells are the same either way.
-fn for_each_unit<T: Send, C: FromParallelIterator<T> + FromIterator<T>>(
-    count: usize,
-    parallel: bool,
-    environment: &ConvexPolygon,
-    neighbor_edges: bool,
-    one: impl Fn(&mut Worker<'_, '_>, usize) -> T + Sync + Send,
-) -> (C, DiagramStats) {
-    with_workers(environment, neighbor_edges, |worker| {
-        if parallel {
-            (0..count).into_par_iter().map_init(worker, one).collect()
+    };
+    with_workers(environment, false, |worker| {
+        if len >= PARALLEL_MIN_SITES {
+            (0..len).into_par_iter().map_init(worker, one).collect()
         } else {
             let mut w = worker();
-            (0..count).map(|unit| one(&mut w, unit)).collect()
+            (0..len).map(|slot| one(&mut w, slot)).collect()
         }
     })
+    .0
 }
 
 /// `run(worker)`, where `worker()` makes a [`Worker`] (one per thread
@@ -816,7 +802,7 @@ fn with_workers<'e, R>(
     (result, stats)
 }
 
-/// One thread's buffers in [`for_each_unit`] and the work counts of the
+/// One thread's buffers in [`with_workers`] and the work counts of the
 /// cells it computed, added to the shared total when it is done.
 struct Worker<'e, 't> {
     scratch: SearchScratch<'e>,
