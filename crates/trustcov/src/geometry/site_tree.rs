@@ -185,39 +185,21 @@ impl Sector {
 
 impl Lift {
     /// The least-squares plane through the lifted `sites` (slope zero when
-    /// their positions are collinear), lowered to lie below every one, and
-    /// the sector of the sites about its centre where their ring is thin
-    /// ([`SECTOR_THICKNESS`]).
-    fn fit(sites: &[(usize, Site)], lo: Vec2, hi: Vec2) -> Self {
+    /// their positions are collinear), from their [`NodeSums`], lowered to
+    /// lie below every one, and the sector of the sites about its centre
+    /// where their ring is thin ([`SECTOR_THICKNESS`]). One more pass over
+    /// the sites (the lowering needs the slope).
+    fn fit(sites: &[(usize, Site)], sums: &NodeSums) -> Self {
+        let (lo, hi) = (sums.lo, sums.hi);
         let origin = lo.lerp(hi, 0.5);
-        let n = sites.len() as f64;
+        let slope = sums
+            .least_squares_slope(sites.len())
+            .map_or(Vec2::ZERO, |about_reference| {
+                about_reference + (sums.reference - origin) * 2.0
+            });
         let lifted = |s: &Site| {
             let r = s.position - origin;
             (r, r.norm_squared() - s.weight)
-        };
-        let (mut mr, mut mz) = (Vec2::ZERO, 0.0);
-        for (_, s) in sites {
-            let (r, z) = lifted(s);
-            mr += r;
-            mz += z;
-        }
-        mr = mr / n;
-        mz /= n;
-        let (mut sxx, mut sxy, mut syy, mut sxz, mut syz) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for (_, s) in sites {
-            let (r, z) = lifted(s);
-            let (dr, dz) = (r - mr, z - mz);
-            sxx += dr.x * dr.x;
-            sxy += dr.x * dr.y;
-            syy += dr.y * dr.y;
-            sxz += dr.x * dz;
-            syz += dr.y * dz;
-        }
-        let det = sxx * syy - sxy * sxy;
-        let slope = if det > 1e-15 * (sxx + syy) * (sxx + syy) && det.is_finite() {
-            Vec2::new((syy * sxz - sxy * syz) / det, (sxx * syz - sxy * sxz) / det)
-        } else {
-            Vec2::ZERO
         };
         let centre = slope * 0.5;
         let (mut offset, mut scale) = (f64::INFINITY, 0.0f64);
@@ -249,6 +231,86 @@ impl Lift {
             scale,
             sector,
         }
+    }
+}
+
+/// What one pass over a node's sites gathers: their bounding box and
+/// largest weight, and the sums of the least-squares plane through their
+/// lifts, about the first site (`reference`, a point of the node known
+/// before its box is). About a point a, site j lifts to `z_a = |p_j - a|^2
+/// - w_j`; about the box centre o, `z_o = z_a + 2 (a - o) . (p_j - a) +
+/// const`, so the plane's slope about o is that about a plus `2 (a - o)`,
+/// and [`Lift::fit`] needs no pass of its own to find it. (The sums are
+/// raw, not about the mean: the plane only needs to be a good one, as it
+/// is lowered below every lifted site afterwards; they lose a few digits,
+/// in a test 1e-10 of the slope at worst at a million clustered sites.)
+struct NodeSums {
+    lo: Vec2,
+    hi: Vec2,
+    max_weight: f64,
+    reference: Vec2,
+    /// The sums of `r = p - reference` and `z = |r|^2 - w`.
+    r: Vec2,
+    z: f64,
+    /// The sums of `r.x^2`, `r.x r.y`, `r.y^2`, `r.x z` and `r.y z`.
+    xx: f64,
+    xy: f64,
+    yy: f64,
+    xz: f64,
+    yz: f64,
+}
+
+impl NodeSums {
+    /// The sums of `sites` (at least one).
+    fn of(sites: &[(usize, Site)]) -> Self {
+        let reference = sites[0].1.position;
+        let mut sums = NodeSums {
+            lo: Vec2::new(f64::INFINITY, f64::INFINITY),
+            hi: Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+            max_weight: f64::NEG_INFINITY,
+            reference,
+            r: Vec2::ZERO,
+            z: 0.0,
+            xx: 0.0,
+            xy: 0.0,
+            yy: 0.0,
+            xz: 0.0,
+            yz: 0.0,
+        };
+        for (_, s) in sites {
+            let p = s.position;
+            sums.lo.x = sums.lo.x.min(p.x);
+            sums.lo.y = sums.lo.y.min(p.y);
+            sums.hi.x = sums.hi.x.max(p.x);
+            sums.hi.y = sums.hi.y.max(p.y);
+            sums.max_weight = sums.max_weight.max(s.weight);
+            let r = p - reference;
+            let z = r.norm_squared() - s.weight;
+            sums.r += r;
+            sums.z += z;
+            sums.xx += r.x * r.x;
+            sums.xy += r.x * r.y;
+            sums.yy += r.y * r.y;
+            sums.xz += r.x * z;
+            sums.yz += r.y * z;
+        }
+        sums
+    }
+
+    /// The slope of the least-squares plane `z = slope . r + c` through the
+    /// `count` lifted sites, about the reference; `None` when their
+    /// positions are collinear (the normal equations singular).
+    fn least_squares_slope(&self, count: usize) -> Option<Vec2> {
+        let n = count as f64;
+        let (mx, my, mz) = (self.r.x / n, self.r.y / n, self.z / n);
+        let sxx = self.xx - n * mx * mx;
+        let sxy = self.xy - n * mx * my;
+        let syy = self.yy - n * my * my;
+        let sxz = self.xz - n * mx * mz;
+        let syz = self.yz - n * my * mz;
+        let det = sxx * syy - sxy * sxy;
+        (det > 1e-15 * (sxx + syy) * (sxx + syy) && det.is_finite())
+            .then(|| Vec2::new((syy * sxz - sxy * syz) / det, (sxx * syz - sxy * sxz) / det))
     }
 }
 
@@ -483,19 +545,9 @@ fn build(
     counts: &std::collections::HashMap<usize, usize>,
 ) {
     let m = slots.len();
-    let (mut lo, mut hi) = (
-        Vec2::new(f64::INFINITY, f64::INFINITY),
-        Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
-    );
-    let mut max_weight = f64::NEG_INFINITY;
-    for (_, s) in slots.iter() {
-        lo.x = lo.x.min(s.position.x);
-        lo.y = lo.y.min(s.position.y);
-        hi.x = hi.x.max(s.position.x);
-        hi.y = hi.y.max(s.position.y);
-        max_weight = max_weight.max(s.weight);
-    }
-    let lift = Lift::fit(slots, lo, hi);
+    let sums = NodeSums::of(slots);
+    let (lo, hi, max_weight) = (sums.lo, sums.hi, sums.max_weight);
+    let lift = Lift::fit(slots, &sums);
     let (this, rest) = nodes.split_at_mut(1);
     this[0] = Node {
         lo,
@@ -511,9 +563,17 @@ fn build(
     }
     let half = m / 2;
     let by_x = hi.x - lo.x >= hi.y - lo.y;
-    let key = |s: &(usize, Site)| if by_x { s.1.position.x } else { s.1.position.y };
-    // Ties broken by site index, so the tree depends on nothing else.
-    slots.select_nth_unstable_by(half, |a, b| key(a).total_cmp(&key(b)).then(a.0.cmp(&b.0)));
+    // Ties broken by site index, so the tree depends on nothing else (one
+    // comparison per axis, not a key that picks the axis every time).
+    if by_x {
+        slots.select_nth_unstable_by(half, |a, b| {
+            (a.1.position.x.total_cmp(&b.1.position.x)).then(a.0.cmp(&b.0))
+        });
+    } else {
+        slots.select_nth_unstable_by(half, |a, b| {
+            (a.1.position.y.total_cmp(&b.1.position.y)).then(a.0.cmp(&b.0))
+        });
+    }
     let left_count = if half <= LEAF_SIZE { 1 } else { counts[&half] };
     let (left, right) = (index + 1, index + 1 + left_count);
     this[0].children = Some((left, right));
@@ -824,6 +884,65 @@ mod tests {
                 )
             })
             .collect()
+    }
+
+    /// Sites whose lifts about any origin lie on one plane: weights
+    /// `w_j = |p_j - c|^2 - rho^2` make `|p_j - o|^2 - w_j = 2 (c - o) .
+    /// (p_j - o) + const`, so the least-squares plane is that one, of slope
+    /// `2 (c - o)`, and every lift lies on it.
+    fn coplanar_lifts(count: usize, centre: Vec2, corner: Vec2, size: f64) -> Vec<(usize, Site)> {
+        (0..count)
+            .map(|k| {
+                let t = k as f64;
+                let p = corner + Vec2::new((t * 0.7548).fract(), (t * 0.5698).fract()) * size;
+                (
+                    k,
+                    Site::new(p, (p - centre).norm_squared() - 0.3 * size * size),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_plane_through_coplanar_lifts_has_their_circle_s_slope_and_lies_on_them() {
+        // Unit boxes near the origin, and a small box far from it (the sums
+        // are taken about the first site, the slope moved to the box centre).
+        for (corner, size) in [
+            (Vec2::new(0.0, 0.0), 1.0),
+            (Vec2::new(-3.0, 2.0), 1.0),
+            (Vec2::new(1.0e3, -2.0e3), 1.0e-3),
+        ] {
+            let centre = corner + Vec2::new(2.7, -1.3) * size;
+            let sites = coplanar_lifts(200, centre, corner, size);
+            let lift = Lift::fit(&sites, &NodeSums::of(&sites));
+            let expected = (centre - lift.origin) * 2.0;
+            let error = (lift.slope - expected).norm();
+            assert!(
+                error <= 1e-9 * expected.norm(),
+                "corner {corner:?}: slope {:?} against {expected:?}",
+                lift.slope
+            );
+            // Lowered below every lift, and by no more than round-off.
+            for (_, site) in &sites {
+                let r = site.position - lift.origin;
+                let gap = r.norm_squared() - site.weight - lift.slope.dot(r) - lift.offset;
+                assert!(gap >= 0.0 && gap <= 1e-9 * lift.scale, "gap {gap:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn sites_in_a_row_get_a_flat_plane() {
+        let sites: Vec<(usize, Site)> = (0..50)
+            .map(|k| {
+                (
+                    k,
+                    Site::new(Vec2::new(0.1 * k as f64, 0.25), 0.01 * k as f64),
+                )
+            })
+            .collect();
+        let lift = Lift::fit(&sites, &NodeSums::of(&sites));
+        assert_eq!(lift.slope, Vec2::ZERO);
     }
 
     #[test]
