@@ -237,13 +237,14 @@ impl Lift {
 /// What one pass over a node's sites gathers: their bounding box and
 /// largest weight, and the sums of the least-squares plane through their
 /// lifts, about the first site (`reference`, a point of the node known
-/// before its box is). About a point a, site j lifts to `z_a = |p_j - a|^2
-/// - w_j`; about the box centre o, `z_o = z_a + 2 (a - o) . (p_j - a) +
-/// const`, so the plane's slope about o is that about a plus `2 (a - o)`,
-/// and [`Lift::fit`] needs no pass of its own to find it. (The sums are
-/// raw, not about the mean: the plane only needs to be a good one, as it
-/// is lowered below every lifted site afterwards; they lose a few digits,
-/// in a test 1e-10 of the slope at worst at a million clustered sites.)
+/// before its box is). About a point a, site j lifts to
+/// `z_a = |p_j - a|^2 - w_j`; about the box centre o,
+/// `z_o = z_a + 2 (a - o) . (p_j - a) + const`, so the plane's slope about
+/// o is that about a plus `2 (a - o)`, and [`Lift::fit`] needs no pass of
+/// its own to find it. The sums are raw, not about the mean: they lose a
+/// few digits (measured: at most 1e-10 of the slope over the nodes of a
+/// million clustered sites), and the plane only needs to be a good one, as
+/// it is lowered below every lifted site afterwards.
 struct NodeSums {
     lo: Vec2,
     hi: Vec2,
