@@ -39,6 +39,9 @@ pub(crate) struct SearchScratch<'a> {
     pub(crate) clipper: CellClipper<'a>,
     /// The first candidates of a cell: (squared distance, slot).
     pub(crate) candidates: Vec<(f64, usize)>,
+    /// Further candidates of a cell, offered after `candidates` in the
+    /// order they are listed ([`offer_farther`](Self::offer_farther)).
+    pub(crate) farther: Vec<(f64, usize)>,
     /// Index nodes still to visit.
     pub(crate) stack: Vec<usize>,
     /// Candidate sites offered to the clipper for the current cell (the
@@ -57,6 +60,7 @@ impl<'a> SearchScratch<'a> {
         SearchScratch {
             clipper: CellClipper::new(environment),
             candidates: Vec::with_capacity(64),
+            farther: Vec::with_capacity(64),
             stack: Vec::with_capacity(64),
             examined: 0,
             regions: 0,
@@ -83,6 +87,19 @@ impl<'a> SearchScratch<'a> {
             self.offer(d2, j, other)
         });
         self.candidates = candidates;
+        alive
+    }
+
+    /// Offers the candidates of `farther` (squared distance and slot) in
+    /// the order they are listed, `site_of(slot)` naming each one's index
+    /// and site; false once the cell is empty.
+    pub(crate) fn offer_farther(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
+        let farther = std::mem::take(&mut self.farther);
+        let alive = farther.iter().all(|&(d2, slot)| {
+            let (j, other) = site_of(slot);
+            self.offer(d2, j, other)
+        });
+        self.farther = farther;
         alive
     }
 

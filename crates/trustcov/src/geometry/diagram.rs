@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::cell_search::{CellSearch, SearchScratch};
 use super::cells::{cell_at, CellBlock, Span, MAX_CELLS_PER_BLOCK};
-use super::site_grid::{GridSearch, SiteGrid};
+use super::site_grid::{GridSearch, SiteGrid, SITES_PER_BUCKET};
 use super::site_tree::{SiteTree, TreeSearch};
 use super::{CellRef, ConvexPolygon, NeighborEdge, PowerDiagram, Site, Vec2};
 use crate::simulation::scenario::limits::{self, fmt_num};
@@ -211,8 +211,9 @@ fn validate_environment(environment: &ConvexPolygon) -> Result<(), SiteError> {
 ///   largest weight), which keeps the search local, O(log n) nodes per cell,
 ///   for clustered sites and for weights that vary from place to place.
 ///
-/// The grid is used when no bucket holds more than 12 sites and the weights
-/// span at most 4 squared bucket sizes; otherwise the tree. The cells are the
+/// The grid is used when no bucket holds more than 20 sites (8 times its
+/// mean) and the weights span at most 4 squared mean spacings between
+/// sites; otherwise the tree. The cells are the
 /// same either way (up to round-off); the diagram costs O(n log n) at worst.
 ///
 /// Shared edges shorter than the clipping tolerance (`1e-12` times the
@@ -638,11 +639,14 @@ fn weight_range(sites: &[Site]) -> (f64, f64) {
     }
 }
 
-/// The grid is used only when no bucket holds more sites than this...
-const GRID_MAX_OCCUPANCY: usize = 12;
+/// The grid is used only when no bucket holds more sites than this (eight
+/// times its mean occupancy, [`SITES_PER_BUCKET`]: of evenly spread sites,
+/// fewer than one bucket in 10^11 holds that many) ...
+const GRID_MAX_OCCUPANCY: usize = (8.0 * SITES_PER_BUCKET) as usize;
 
-/// ... and the weights span at most this many squared bucket sizes.
-const GRID_MAX_WEIGHT_SPAN: f64 = 4.0;
+/// ... and the weights span at most this many squared bucket sizes (four
+/// squared mean spacings between sites).
+const GRID_MAX_WEIGHT_SPAN: f64 = 4.0 / SITES_PER_BUCKET;
 
 /// Below this many sites the choice of index does not matter.
 const LEAF_ONLY: usize = 16;

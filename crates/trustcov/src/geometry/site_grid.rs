@@ -10,7 +10,7 @@ use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
 use super::site_tree::{SiteTree, TreeSearch};
 use super::{bounding_box, PowerDiagram, Site, Vec2};
 
-/// Sites bucketed on a uniform grid of square buckets (about one site per
+/// Sites bucketed on a uniform grid of square buckets (about [`SITES_PER_BUCKET`] sites per
 /// bucket), stored in compressed rows: the sites of bucket `b` are
 /// `items[starts[b]..starts[b + 1]]`, in increasing index order.
 #[derive(Clone, Debug)]
@@ -25,8 +25,18 @@ pub(crate) struct SiteGrid {
     items: Vec<u32>,
 }
 
-/// The number of sites per bucket the grid aims for.
-const SITES_PER_BUCKET: f64 = 1.0;
+/// The number of sites per bucket the grid aims for. With 2.5, rings 0 and
+/// 1 (the 3 x 3 block around a site's bucket, about 22 sites) reach at
+/// least 1.58 mean spacings from the site in every direction, which holds
+/// nearly every site that can cut its cell: on 1e5 weighted uniform sites a
+/// cell visits 0.4 rings past ring 1 on average (1.3 with one site per
+/// bucket; `degenerate_layouts` example, regions per cell). Of the 22 only
+/// those within a bucket size (about 8) are sorted; the others are mostly
+/// out of reach once those have cut, and are rejected without a clip
+/// ([`GridSearch`]'s `cell`). Against one site per bucket (until
+/// 2026-12-15): 7% fewer instructions, 8-11% less time on 1e5 and 1e6
+/// uniform sites (docs/performance.md, "Seventh session").
+pub(crate) const SITES_PER_BUCKET: f64 = 2.5;
 
 /// From this many sites on, [`SiteGrid::new`] buckets them on two threads.
 const PARALLEL_BUCKETING_MIN_SITES: usize = 4096;
@@ -312,10 +322,11 @@ impl SiteGrid {
 }
 
 /// The ring past which a cell's search is handed over to the k-d tree:
-/// rings `0..=5` hold about 120 buckets (a few hundred sites), more than
-/// any cell of evenly spread sites needs, even one along Q's boundary or
-/// with a vertex far from its site (about 0.5% of the cells of a million
-/// uniform sites need ring 4, which is why the bound is not 3: building
+/// rings `0..=5` hold about 120 buckets (about 300 sites), more than any
+/// cell of evenly spread sites needs, even one along Q's boundary or with a
+/// vertex far from its site (with one site per bucket, about 0.5% of the
+/// cells of a million uniform sites needed ring 4, which is why the bound
+/// is not 3: building
 /// the tree for them cost more than all of their rings); a cell that is not
 /// complete by then is long and thin (sites in a row) or meets many others
 /// at a point (sites on a circle), and the tree's per-node bounds keep its
@@ -335,6 +346,9 @@ pub(crate) struct GridSearch<'s> {
     /// The sites in bucket order, with their input index.
     ordered: Vec<(usize, Site)>,
     max_weight: f64,
+    /// The squared bucket size: the first candidates nearer than this are
+    /// offered nearest first, the others after them.
+    near_squared: f64,
     /// The search for cells that rings do not finish, built when first
     /// needed.
     tree: OnceLock<TreeSearch>,
@@ -354,6 +368,7 @@ impl<'s> GridSearch<'s> {
             (0..grid.len()).map(entry).collect()
         };
         GridSearch {
+            near_squared: grid.bucket_size() * grid.bucket_size(),
             grid,
             sites,
             ordered,
@@ -487,9 +502,13 @@ impl CellSearch for GridSearch<'_> {
         let bucket = grid.bucket_of(site.position);
         let last_ring = grid.last_ring(bucket);
         scratch.candidates.clear();
+        scratch.farther.clear();
         // Rings 0 and 1 are the 3 x 3 block around the bucket, three runs of
-        // slots (the order they are gathered in does not matter: they are
-        // sorted by distance and slot).
+        // slots. The sites within a bucket size (about 8 of 22) are sorted
+        // by distance and slot and offered first: they cut the cell down to
+        // about its final size. The others follow in slot order, unsorted:
+        // most of them are out of reach by then.
+        let near = self.near_squared;
         let (cx, cy) = bucket;
         let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(grid.columns - 1));
         for y in cy.saturating_sub(1)..=(cy + 1).min(grid.rows - 1) {
@@ -497,12 +516,18 @@ impl CellSearch for GridSearch<'_> {
                 let (j, other) = self.ordered[s];
                 if j != i {
                     let d2 = (other.position - site.position).norm_squared();
-                    scratch.candidates.push((d2, s));
+                    if d2 <= near {
+                        scratch.candidates.push((d2, s));
+                    } else {
+                        scratch.farther.push((d2, s));
+                    }
                 }
             }
         }
         scratch.regions += 1 + usize::from(last_ring >= 1);
-        if !scratch.offer_nearest_first(|s| self.ordered[s]) {
+        if !scratch.offer_nearest_first(|s| self.ordered[s])
+            || !scratch.offer_farther(|s| self.ordered[s])
+        {
             return;
         }
         if last_ring >= 2 {
