@@ -176,6 +176,8 @@ pub(crate) struct CellClipper<'a> {
     /// Each edge of Q as its first vertex and its outward unit normal, for
     /// [`clip_by_environment`](Self::clip_by_environment).
     boundary: Vec<(Vec2, Vec2)>,
+    /// `tolerance^2`, for the length tests of [`finish_into`](Self::finish_into).
+    tolerance_squared: f64,
     radius: f64,
     /// `(2 radius + tolerance)^2`: a site farther than this (with a weight
     /// at most the cell's own) cannot cut, see
@@ -198,6 +200,7 @@ impl<'a> CellClipper<'a> {
             scratch: Vec::with_capacity(16),
             lines: Vec::with_capacity(16),
             boundary: boundary_normals(environment),
+            tolerance_squared: (1e-12 * environment.diameter()).powi(2),
             radius: 0.0,
             reach_squared: 0.0,
             neighbor_edges: true,
@@ -454,7 +457,7 @@ impl<'a> CellClipper<'a> {
         vertices: &mut Vec<Vec2>,
         neighbors: &mut Vec<NeighborEdge>,
     ) {
-        merge_close_vertices(&mut self.polygon, self.tolerance);
+        merge_close_vertices(&mut self.polygon, self.tolerance_squared);
         if self.polygon.len() < 3 {
             return;
         }
@@ -473,7 +476,7 @@ impl<'a> CellClipper<'a> {
             if let EdgeLabel::Site(j) = self.polygon[k].1 {
                 let start = self.polygon[k].0;
                 let end = self.polygon[(k + 1) % m].0;
-                if start.distance(end) > self.tolerance {
+                if (end - start).norm_squared() > self.tolerance_squared {
                     neighbors.push(NeighborEdge {
                         site: j,
                         start: origin + start,
@@ -499,14 +502,15 @@ fn boundary_normals(environment: &ConvexPolygon) -> Vec<(Vec2, Vec2)> {
         .collect()
 }
 
-/// Removes vertices closer than `tolerance` to their predecessor; the edge
-/// leaving the kept vertex takes the label of the edge leaving the removed
-/// one, so every surviving edge keeps its true origin.
-fn merge_close_vertices(polygon: &mut Vec<(Vec2, EdgeLabel)>, tolerance: f64) {
+/// Removes vertices within the tolerance of their predecessor (its square,
+/// `tolerance_squared`, against squared distances: no square root per
+/// vertex); the edge leaving the kept vertex takes the label of the edge
+/// leaving the removed one, so every surviving edge keeps its true origin.
+fn merge_close_vertices(polygon: &mut Vec<(Vec2, EdgeLabel)>, tolerance_squared: f64) {
     let mut k = 0;
     while polygon.len() >= 3 && k < polygon.len() {
         let next = (k + 1) % polygon.len();
-        if polygon[k].0.distance(polygon[next].0) <= tolerance {
+        if (polygon[next].0 - polygon[k].0).norm_squared() <= tolerance_squared {
             polygon[k].1 = polygon[next].1;
             polygon.remove(next);
             if next < k {
