@@ -10,9 +10,10 @@ use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
 use super::site_tree::{SiteTree, TreeSearch};
 use super::{bounding_box, PowerDiagram, Site, Vec2};
 
-/// Sites bucketed on a uniform grid of square buckets (about [`SITES_PER_BUCKET`] sites per
-/// bucket), stored in compressed rows: the sites of bucket `b` are
-/// `items[starts[b]..starts[b + 1]]`, in increasing index order.
+/// Sites bucketed on a uniform grid of square buckets (about
+/// [`SITES_PER_BUCKET`] sites per bucket), stored in compressed rows: the
+/// sites of bucket `b` are `items[starts[b]..starts[b + 1]]`, in increasing
+/// index order.
 #[derive(Clone, Debug)]
 pub(crate) struct SiteGrid {
     origin: Vec2,
@@ -34,7 +35,7 @@ pub(crate) struct SiteGrid {
 /// those within a bucket size (about 8) are sorted; the others are mostly
 /// out of reach once those have cut, and are rejected without a clip
 /// ([`GridSearch`]'s `cell`). Against one site per bucket (until
-/// 2026-12-15): 7% fewer instructions, 8-11% less time on 1e5 and 1e6
+/// 2026-12-15): 7% fewer instructions, 4-10% less time on 1e5 and 1e6
 /// uniform sites (docs/performance.md, "Seventh session").
 pub(crate) const SITES_PER_BUCKET: f64 = 2.5;
 
@@ -326,11 +327,10 @@ impl SiteGrid {
 /// cell of evenly spread sites needs, even one along Q's boundary or with a
 /// vertex far from its site (with one site per bucket, about 0.5% of the
 /// cells of a million uniform sites needed ring 4, which is why the bound
-/// is not 3: building
-/// the tree for them cost more than all of their rings); a cell that is not
-/// complete by then is long and thin (sites in a row) or meets many others
-/// at a point (sites on a circle), and the tree's per-node bounds keep its
-/// search local.
+/// is not 3: building the tree for them cost more than all of their
+/// rings); a cell that is not complete by then is long and thin (sites in
+/// a row) or meets many others at a point (sites on a circle), and the
+/// tree's per-node bounds keep its search local.
 const TREE_AFTER_RING: usize = 5;
 
 /// The most buckets across (either way) of the block on which a
