@@ -80,26 +80,31 @@ impl<'a> SearchScratch<'a> {
     /// nearest first, ties by slot, and offers each, `site_of(slot)` naming
     /// its index and site; false once the cell is empty.
     pub(crate) fn offer_nearest_first(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
-        let mut candidates = std::mem::take(&mut self.candidates);
-        candidates.sort_unstable_by_key(|&(d2, slot)| nearest_first_key(d2, slot));
-        let alive = candidates.iter().all(|&(d2, slot)| {
-            let (j, other) = site_of(slot);
-            self.offer(d2, j, other)
-        });
-        self.candidates = candidates;
-        alive
+        self.candidates
+            .sort_unstable_by_key(|&(d2, slot)| nearest_first_key(d2, slot));
+        self.offer_listed(|scratch| &mut scratch.candidates, site_of)
     }
 
     /// Offers the candidates of `farther` (squared distance and slot) in
     /// the order they are listed, `site_of(slot)` naming each one's index
     /// and site; false once the cell is empty.
     pub(crate) fn offer_farther(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
-        let farther = std::mem::take(&mut self.farther);
-        let alive = farther.iter().all(|&(d2, slot)| {
+        self.offer_listed(|scratch| &mut scratch.farther, site_of)
+    }
+
+    /// Offers the candidates of the list `list` picks out of these buffers,
+    /// in its order, until the cell is empty (then false).
+    fn offer_listed(
+        &mut self,
+        list: impl Fn(&mut Self) -> &mut Vec<(f64, usize)>,
+        site_of: impl Fn(usize) -> (usize, Site),
+    ) -> bool {
+        let candidates = std::mem::take(list(self));
+        let alive = candidates.iter().all(|&(d2, slot)| {
             let (j, other) = site_of(slot);
             self.offer(d2, j, other)
         });
-        self.farther = farther;
+        *list(self) = candidates;
         alive
     }
 

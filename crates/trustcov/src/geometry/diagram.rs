@@ -731,11 +731,10 @@ fn compute_blocks<V: Send>(
         cell_blocks.push(block);
         values.extend(block_values);
     }
-    let blocks = cell_blocks;
     (
         (
             SlotCells {
-                blocks,
+                blocks: cell_blocks,
                 sites,
                 spans,
             },

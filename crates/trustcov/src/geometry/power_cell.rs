@@ -191,16 +191,17 @@ pub(crate) struct CellClipper<'a> {
 impl<'a> CellClipper<'a> {
     /// A clipper for cells of `environment`.
     pub(crate) fn new(environment: &'a ConvexPolygon) -> Self {
+        let tolerance = 1e-12 * environment.diameter();
         CellClipper {
             environment,
-            tolerance: 1e-12 * environment.diameter(),
+            tolerance,
             index: 0,
             site: Site::new(Vec2::ZERO, 0.0),
             polygon: Vec::with_capacity(16),
             scratch: Vec::with_capacity(16),
             lines: Vec::with_capacity(16),
             boundary: boundary_normals(environment),
-            tolerance_squared: (1e-12 * environment.diameter()).powi(2),
+            tolerance_squared: tolerance * tolerance,
             radius: 0.0,
             reach_squared: 0.0,
             neighbor_edges: true,

@@ -564,16 +564,10 @@ fn build(
     }
     let half = m / 2;
     let by_x = hi.x - lo.x >= hi.y - lo.y;
-    // Ties broken by site index, so the tree depends on nothing else (one
-    // comparison per axis, not a key that picks the axis every time).
     if by_x {
-        slots.select_nth_unstable_by(half, |a, b| {
-            (a.1.position.x.total_cmp(&b.1.position.x)).then(a.0.cmp(&b.0))
-        });
+        split_at_median(slots, half, |p| p.x);
     } else {
-        slots.select_nth_unstable_by(half, |a, b| {
-            (a.1.position.y.total_cmp(&b.1.position.y)).then(a.0.cmp(&b.0))
-        });
+        split_at_median(slots, half, |p| p.y);
     }
     let left_count = if half <= LEAF_SIZE { 1 } else { counts[&half] };
     let (left, right) = (index + 1, index + 1 + left_count);
@@ -589,6 +583,18 @@ fn build(
         build(left_slots, left_nodes, start, left, counts);
         build(right_slots, right_nodes, start + half, right, counts);
     }
+}
+
+/// Puts the site of rank `half` along `coordinate` in slot `half`, those
+/// before it in the slots before, ties broken by site index so that the
+/// tree depends on nothing else. Generic in the coordinate, so each axis
+/// gets its own comparison (not one that picks the axis every time).
+fn split_at_median(slots: &mut [(usize, Site)], half: usize, coordinate: impl Fn(Vec2) -> f64) {
+    slots.select_nth_unstable_by(half, |a, b| {
+        coordinate(a.1.position)
+            .total_cmp(&coordinate(b.1.position))
+            .then(a.0.cmp(&b.0))
+    });
 }
 
 /// The number of sites around a cell's own site that are clipped first,
