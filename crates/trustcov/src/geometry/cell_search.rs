@@ -39,9 +39,8 @@ pub(crate) struct SearchScratch<'a> {
     pub(crate) clipper: CellClipper<'a>,
     /// The first candidates of a cell: (squared distance, slot).
     pub(crate) candidates: Vec<(f64, usize)>,
-    /// Further candidates of a cell, offered after `candidates` in the
-    /// order they are listed ([`offer_farther`](Self::offer_farther)).
-    pub(crate) farther: Vec<(f64, usize)>,
+    /// The first candidates of a grid cell, split by distance.
+    pub(crate) split: NearFarSplit,
     /// Index nodes still to visit.
     pub(crate) stack: Vec<usize>,
     /// Candidate sites offered to the clipper for the current cell (the
@@ -60,7 +59,7 @@ impl<'a> SearchScratch<'a> {
         SearchScratch {
             clipper: CellClipper::new(environment),
             candidates: Vec::with_capacity(64),
-            farther: Vec::with_capacity(64),
+            split: NearFarSplit::default(),
             stack: Vec::with_capacity(64),
             examined: 0,
             regions: 0,
@@ -80,32 +79,37 @@ impl<'a> SearchScratch<'a> {
     /// nearest first, ties by slot, and offers each, `site_of(slot)` naming
     /// its index and site; false once the cell is empty.
     pub(crate) fn offer_nearest_first(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
-        self.candidates
-            .sort_unstable_by_key(|&(d2, slot)| nearest_first_key(d2, slot));
-        self.offer_listed(|scratch| &mut scratch.candidates, site_of)
-    }
-
-    /// Offers the candidates of `farther` (squared distance and slot) in
-    /// the order they are listed, `site_of(slot)` naming each one's index
-    /// and site; false once the cell is empty.
-    pub(crate) fn offer_farther(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
-        self.offer_listed(|scratch| &mut scratch.farther, site_of)
-    }
-
-    /// Offers the candidates of the list `list` picks out of these buffers,
-    /// in its order, until the cell is empty (then false).
-    fn offer_listed(
-        &mut self,
-        list: impl Fn(&mut Self) -> &mut Vec<(f64, usize)>,
-        site_of: impl Fn(usize) -> (usize, Site),
-    ) -> bool {
-        let candidates = std::mem::take(list(self));
-        let alive = candidates.iter().all(|&(d2, slot)| {
+        let SearchScratch {
+            candidates,
+            clipper,
+            examined,
+            ..
+        } = self;
+        candidates.sort_unstable_by_key(|&(d2, slot)| nearest_first_key(d2, slot));
+        candidates.iter().all(|&(d2, slot)| {
             let (j, other) = site_of(slot);
-            self.offer(d2, j, other)
-        });
-        *list(self) = candidates;
-        alive
+            offer_to(clipper, examined, d2, j, other)
+        })
+    }
+
+    /// Offers the candidates of `split`: its near ones sorted nearest first
+    /// (ties by slot), then its far ones in the order they were listed,
+    /// `site_of(slot)` naming each one's index and site; false once the
+    /// cell is empty.
+    pub(crate) fn offer_split(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
+        let SearchScratch {
+            split,
+            clipper,
+            examined,
+            ..
+        } = self;
+        let (near, far) = split.lists();
+        near.sort_unstable_by_key(|&(d2, slot)| nearest_first_key(d2, slot));
+        let mut offer = |&(d2, slot): &(f64, usize)| {
+            let (j, other) = site_of(slot);
+            offer_to(clipper, examined, d2, j, other)
+        };
+        near.iter().all(&mut offer) && far.iter().all(offer)
     }
 
     /// Starts the cell of site `i` and clips it by the sites that were its
@@ -155,18 +159,119 @@ impl<'a> SearchScratch<'a> {
     /// once the cell is empty.
     #[inline]
     pub(crate) fn offer(&mut self, d2: f64, j: usize, other: Site) -> bool {
-        self.examined += 1;
-        if d2 > 0.0 {
-            if self.clipper.out_of_reach(d2, other.weight) {
-                return true;
-            }
-            let distance = d2.sqrt();
-            if !self.clipper.may_cut(distance, other.weight) {
-                return true;
-            }
-            return self.clipper.clip_at(j, other, distance);
+        offer_to(&mut self.clipper, &mut self.examined, d2, j, other)
+    }
+}
+
+/// [`SearchScratch::offer`] on its parts: the clipper and the count of
+/// candidates examined.
+#[inline]
+fn offer_to(
+    clipper: &mut CellClipper<'_>,
+    examined: &mut usize,
+    d2: f64,
+    j: usize,
+    other: Site,
+) -> bool {
+    *examined += 1;
+    if d2 > 0.0 {
+        if clipper.out_of_reach(d2, other.weight) {
+            return true;
         }
-        self.clipper.clip(j, other)
+        let distance = d2.sqrt();
+        if !clipper.may_cut(distance, other.weight) {
+            return true;
+        }
+        return clipper.clip_at(j, other, distance);
+    }
+    clipper.clip(j, other)
+}
+
+/// Candidates (squared distance, slot) split into those within a distance
+/// (the near ones) and the others, without a branch per candidate: each is
+/// written to both lists and counted in one.
+#[derive(Debug)]
+pub(crate) struct NearFarSplit {
+    /// Room for [`NearFarSplit::CAPACITY`] candidates in each list; more
+    /// go to `overflow`.
+    near: Box<[(f64, usize); NearFarSplit::CAPACITY]>,
+    far: Box<[(f64, usize); NearFarSplit::CAPACITY]>,
+    near_count: usize,
+    far_count: usize,
+    /// All the candidates, near and far, when there are more than the
+    /// capacity (never for the grid, whose 3 x 3 buckets hold at most 180
+    /// sites).
+    overflow: (Vec<(f64, usize)>, Vec<(f64, usize)>),
+}
+
+impl Default for NearFarSplit {
+    fn default() -> Self {
+        NearFarSplit {
+            near: Box::new([(0.0, 0); NearFarSplit::CAPACITY]),
+            far: Box::new([(0.0, 0); NearFarSplit::CAPACITY]),
+            near_count: 0,
+            far_count: 0,
+            overflow: (Vec::new(), Vec::new()),
+        }
+    }
+}
+
+impl NearFarSplit {
+    /// The candidates each list holds without a branch (a power of two, so
+    /// that the index mask spares the bounds checks).
+    const CAPACITY: usize = 256;
+
+    /// The candidates in the slots of `runs`, in order, `measure(slot)`
+    /// telling whether to keep each and its squared distance: those at most
+    /// `near_squared` away are near, the others far.
+    #[inline]
+    pub(crate) fn fill<R: Iterator<Item = std::ops::Range<usize>> + Clone>(
+        &mut self,
+        runs: R,
+        near_squared: f64,
+        measure: impl Fn(usize) -> (bool, f64),
+    ) {
+        self.overflow.0.clear();
+        self.overflow.1.clear();
+        let total: usize = runs.clone().map(|r| r.len()).sum();
+        let (mut near_count, mut far_count) = (0, 0);
+        if total <= Self::CAPACITY {
+            const MASK: usize = NearFarSplit::CAPACITY - 1;
+            let (near, far) = (&mut *self.near, &mut *self.far);
+            for slot in runs.flatten() {
+                let (keep, d2) = measure(slot);
+                near[near_count & MASK] = (d2, slot);
+                far[far_count & MASK] = (d2, slot);
+                let is_near = d2 <= near_squared;
+                near_count += usize::from(keep & is_near);
+                far_count += usize::from(keep & !is_near);
+            }
+        } else {
+            for slot in runs.flatten() {
+                let (keep, d2) = measure(slot);
+                if keep {
+                    let list = if d2 <= near_squared {
+                        &mut self.overflow.0
+                    } else {
+                        &mut self.overflow.1
+                    };
+                    list.push((d2, slot));
+                }
+            }
+        }
+        (self.near_count, self.far_count) = (near_count, far_count);
+    }
+
+    /// The near candidates and the far ones, each in the order filled.
+    fn lists(&mut self) -> (&mut [(f64, usize)], &[(f64, usize)]) {
+        if self.overflow.0.is_empty() && self.overflow.1.is_empty() {
+            (
+                &mut self.near[..self.near_count],
+                &self.far[..self.far_count],
+            )
+        } else {
+            (&mut self.overflow.0[..], &self.overflow.1[..])
+        }
     }
 }
 
@@ -191,7 +296,44 @@ pub(crate) fn box_distance_squared(lo: Vec2, hi: Vec2, q: Vec2) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::nearest_first_key;
+    use super::{nearest_first_key, NearFarSplit};
+
+    #[test]
+    fn the_split_lists_each_kept_candidate_once_on_its_side_in_order() {
+        // Runs of slots with pseudo-random distances; every seventh slot
+        // not kept. Below and above the capacity (the overflow path).
+        let distance = |slot: usize| ((slot * 7919) % 1000) as f64 / 1000.0;
+        let keep = |slot: usize| slot % 7 != 3;
+        for total in [
+            0,
+            1,
+            22,
+            NearFarSplit::CAPACITY,
+            NearFarSplit::CAPACITY + 1,
+            700,
+        ] {
+            let runs = [
+                0..total / 3,
+                1000..1000 + total / 3,
+                5000..5000 + (total - 2 * (total / 3)),
+            ];
+            let mut split = NearFarSplit::default();
+            // A first fill, to be forgotten by the second.
+            split.fill([0..300].into_iter(), 0.5, |s| (true, distance(s)));
+            split.fill(runs.clone().into_iter(), 0.3, |s| (keep(s), distance(s)));
+            let all: Vec<(f64, usize)> = runs
+                .into_iter()
+                .flatten()
+                .filter(|&s| keep(s))
+                .map(|s| (distance(s), s))
+                .collect();
+            let near: Vec<_> = all.iter().copied().filter(|c| c.0 <= 0.3).collect();
+            let far: Vec<_> = all.iter().copied().filter(|c| c.0 > 0.3).collect();
+            let (got_near, got_far) = split.lists();
+            assert_eq!(got_near.to_vec(), near, "near, {total} candidates");
+            assert_eq!(got_far.to_vec(), far, "far, {total} candidates");
+        }
+    }
 
     #[test]
     fn the_nearest_first_key_orders_as_distance_then_slot() {

@@ -501,33 +501,21 @@ impl CellSearch for GridSearch<'_> {
         scratch.start(i, site);
         let bucket = grid.bucket_of(site.position);
         let last_ring = grid.last_ring(bucket);
-        scratch.candidates.clear();
-        scratch.farther.clear();
         // Rings 0 and 1 are the 3 x 3 block around the bucket, three runs of
         // slots. The sites within a bucket size (about 8 of 22) are sorted
         // by distance and slot and offered first: they cut the cell down to
         // about its final size. The others follow in slot order, unsorted:
         // most of them are out of reach by then.
-        let near = self.near_squared;
         let (cx, cy) = bucket;
         let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(grid.columns - 1));
-        for y in cy.saturating_sub(1)..=(cy + 1).min(grid.rows - 1) {
-            for s in grid.row_slots(y, x0, x1) {
-                let (j, other) = self.ordered[s];
-                if j != i {
-                    let d2 = (other.position - site.position).norm_squared();
-                    if d2 <= near {
-                        scratch.candidates.push((d2, s));
-                    } else {
-                        scratch.farther.push((d2, s));
-                    }
-                }
-            }
-        }
+        let rows = cy.saturating_sub(1)..=(cy + 1).min(grid.rows - 1);
+        let runs = rows.map(|y| grid.row_slots(y, x0, x1));
+        scratch.split.fill(runs, self.near_squared, |s| {
+            let (j, other) = self.ordered[s];
+            (j != i, (other.position - site.position).norm_squared())
+        });
         scratch.regions += 1 + usize::from(last_ring >= 1);
-        if !scratch.offer_nearest_first(|s| self.ordered[s])
-            || !scratch.offer_farther(|s| self.ordered[s])
-        {
+        if !scratch.offer_split(|s| self.ordered[s]) {
             return;
         }
         if last_ring >= 2 {
