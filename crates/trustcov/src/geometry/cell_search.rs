@@ -187,6 +187,9 @@ fn offer_to(
     clipper.clip(j, other)
 }
 
+/// A candidate site: its squared distance to the cell's site, and its slot.
+type Candidate = (f64, usize);
+
 /// Candidates (squared distance, slot) split into those within a distance
 /// (the near ones) and the others, without a branch per candidate: each is
 /// written to both lists and counted in one.
@@ -194,14 +197,14 @@ fn offer_to(
 pub(crate) struct NearFarSplit {
     /// Room for [`NearFarSplit::CAPACITY`] candidates in each list; more
     /// go to `overflow`.
-    near: Box<[(f64, usize); NearFarSplit::CAPACITY]>,
-    far: Box<[(f64, usize); NearFarSplit::CAPACITY]>,
+    near: Box<[Candidate; NearFarSplit::CAPACITY]>,
+    far: Box<[Candidate; NearFarSplit::CAPACITY]>,
     near_count: usize,
     far_count: usize,
     /// All the candidates, near and far, when there are more than the
     /// capacity (never for the grid, whose 3 x 3 buckets hold at most 180
     /// sites).
-    overflow: (Vec<(f64, usize)>, Vec<(f64, usize)>),
+    overflow: (Vec<Candidate>, Vec<Candidate>),
 }
 
 impl Default for NearFarSplit {
@@ -263,7 +266,7 @@ impl NearFarSplit {
     }
 
     /// The near candidates and the far ones, each in the order filled.
-    fn lists(&mut self) -> (&mut [(f64, usize)], &[(f64, usize)]) {
+    fn lists(&mut self) -> (&mut [Candidate], &[Candidate]) {
         if self.overflow.0.is_empty() && self.overflow.1.is_empty() {
             (
                 &mut self.near[..self.near_count],
@@ -319,7 +322,7 @@ mod tests {
             ];
             let mut split = NearFarSplit::default();
             // A first fill, to be forgotten by the second.
-            split.fill([0..300].into_iter(), 0.5, |s| (true, distance(s)));
+            split.fill(std::iter::once(0..300), 0.5, |s| (true, distance(s)));
             split.fill(runs.clone().into_iter(), 0.3, |s| (keep(s), distance(s)));
             let all: Vec<(f64, usize)> = runs
                 .into_iter()
