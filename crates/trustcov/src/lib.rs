@@ -40,6 +40,7 @@ pub mod geometry;
 pub mod io;
 pub mod limits;
 pub mod model;
+mod prefetch;
 pub mod simulation;
 
 pub use geometry::{ConvexPolygon, Vec2};

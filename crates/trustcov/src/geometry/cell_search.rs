@@ -278,6 +278,19 @@ impl NearFarSplit {
     }
 }
 
+/// Asks the processor to start loading `site` into its caches. The value
+/// closures of [`power_diagram_with_values`](super::power_diagram_with_values)
+/// and its kin typically read the site of the cell they are given
+/// (`sites[i]`), and they get the cells in the search's bucket order, in
+/// which the indices are all over the sites: at a million sites, that read
+/// missed every cache and took a tenth of the diagram's time. Issued when a
+/// cell's search starts, the load has landed by the time the closure runs.
+/// Only a hint: it changes no result.
+#[inline(always)]
+pub(crate) fn prefetch_site(site: &Site) {
+    crate::prefetch::prefetch_slice(std::slice::from_ref(site));
+}
+
 /// The sort key of a candidate at squared distance `d2` in `slot`: nearest
 /// first, ties by slot, as `(d2.total_cmp, slot)` orders them, but compared
 /// as one integer (a fifth of a cell's sorting instructions). Squared

@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use super::cell_search::{CellSearch, SearchScratch};
 use super::cells::{cell_at, CellBlock, Span, MAX_CELLS_PER_BLOCK};
 use super::site_grid::{GridSearch, SiteGrid, SITES_PER_BUCKET};
-use super::site_tree::{SiteTree, TreeSearch};
+use super::site_tree::TreeSearch;
 use super::{CellRef, ConvexPolygon, NeighborEdge, PowerDiagram, Site, Vec2};
 use crate::simulation::scenario::limits::{self, fmt_num};
 
@@ -598,7 +598,7 @@ pub fn power_cell_values<T: Send>(
 /// The candidate search [`power_diagram`] uses for a set of sites.
 enum SiteIndex<'s> {
     Grid(GridSearch<'s>),
-    Tree(TreeSearch),
+    Tree(TreeSearch<'s>),
 }
 
 impl<'s> SiteIndex<'s> {
@@ -619,7 +619,7 @@ impl<'s> SiteIndex<'s> {
         if even || sites.len() <= LEAF_ONLY {
             SiteIndex::Grid(GridSearch::new(grid, sites, w_max))
         } else {
-            SiteIndex::Tree(TreeSearch::new(SiteTree::new(sites)))
+            SiteIndex::Tree(TreeSearch::new(sites))
         }
     }
 }
@@ -1032,11 +1032,7 @@ mod tests {
                 &q,
                 &|_| (),
             ));
-            let tree = by_site(compute_cells(
-                &TreeSearch::new(SiteTree::new(&sites)),
-                &q,
-                &|_| (),
-            ));
+            let tree = by_site(compute_cells(&TreeSearch::new(&sites), &q, &|_| ()));
             assert!(same_cells(&grid, &tree), "n = {n}, spread = {spread}");
         }
     }

@@ -6,8 +6,8 @@ use std::sync::OnceLock;
 
 use rayon::prelude::*;
 
-use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
-use super::site_tree::{SiteTree, TreeSearch};
+use super::cell_search::{box_distance_squared, prefetch_site, CellSearch, SearchScratch};
+use super::site_tree::TreeSearch;
 use super::{bounding_box, PowerDiagram, Site, Vec2};
 
 /// Sites bucketed on a uniform grid of square buckets (about
@@ -351,7 +351,7 @@ pub(crate) struct GridSearch<'s> {
     near_squared: f64,
     /// The search for cells that rings do not finish, built when first
     /// needed.
-    tree: OnceLock<TreeSearch>,
+    tree: OnceLock<TreeSearch<'s>>,
 }
 
 impl<'s> GridSearch<'s> {
@@ -498,6 +498,7 @@ impl CellSearch for GridSearch<'_> {
     fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) {
         let grid = &self.grid;
         let (i, site) = self.ordered[slot];
+        prefetch_site(&self.sites[i]);
         scratch.start(i, site);
         let bucket = grid.bucket_of(site.position);
         let last_ring = grid.last_ring(bucket);
@@ -527,9 +528,7 @@ impl CellSearch for GridSearch<'_> {
         let mut ring = 1;
         while ring < last_ring && !self.search_is_complete(scratch, site, bucket, ring) {
             if ring >= TREE_AFTER_RING {
-                let tree = self
-                    .tree
-                    .get_or_init(|| TreeSearch::new(SiteTree::new(self.sites)));
+                let tree = self.tree.get_or_init(|| TreeSearch::new(self.sites));
                 tree.complete(site, 0..0, scratch);
                 return;
             }

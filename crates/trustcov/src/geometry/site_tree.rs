@@ -9,7 +9,7 @@
 //! candidates) ignores cuts below the uncertainty of the vertex they cut
 //! (docs/geometry.md, "Degenerate layouts").
 
-use super::cell_search::{box_distance_squared, CellSearch, SearchScratch};
+use super::cell_search::{box_distance_squared, prefetch_site, CellSearch, SearchScratch};
 use super::clip::EdgeLabel;
 use super::power_cell::CellClipper;
 use super::{PowerDiagram, Site, Vec2};
@@ -603,14 +603,19 @@ const FIRST_CANDIDATES: usize = 16;
 
 /// The candidate search of [`power_diagram`](super::power_diagram) on a
 /// [`SiteTree`].
-pub(crate) struct TreeSearch {
+pub(crate) struct TreeSearch<'s> {
     tree: SiteTree,
+    /// The sites the tree was built from, in index order.
+    sites: &'s [Site],
 }
 
-impl TreeSearch {
-    /// The search over the sites of `tree`.
-    pub(crate) fn new(tree: SiteTree) -> Self {
-        TreeSearch { tree }
+impl<'s> TreeSearch<'s> {
+    /// The search over `sites`.
+    pub(crate) fn new(sites: &'s [Site]) -> Self {
+        TreeSearch {
+            tree: SiteTree::new(sites),
+            sites,
+        }
     }
 
     /// Completes the current cell of `scratch` (site `site`, already
@@ -832,7 +837,7 @@ fn vertex_uncertainty(clipper: &CellClipper<'_>, tree: &SiteTree, site: Site, k:
     }
 }
 
-impl CellSearch for TreeSearch {
+impl CellSearch for TreeSearch<'_> {
     fn len(&self) -> usize {
         self.tree.len()
     }
@@ -843,6 +848,7 @@ impl CellSearch for TreeSearch {
     fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) {
         let tree = &self.tree;
         let (i, site) = tree.slots[slot];
+        prefetch_site(&self.sites[i]);
         scratch.start(i, site);
         let first = &tree.nodes[tree.node_around(slot, FIRST_CANDIDATES)];
         let seen = first.start..first.end;

@@ -12,6 +12,7 @@ use crate::model::{
     robot_update, ControlParams, Neighborhood, Quadratic, RobotUpdate, SensorContext, SensorModel,
     TrustLaw,
 };
+use crate::prefetch::{prefetch, prefetch_slice};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -40,30 +41,6 @@ pub const WARM_START_MIN_ROBOTS: usize = 10_000;
 /// robot waits for each of them in turn.
 const CELL_LOOKAHEAD: usize = 16;
 const NEIGHBOR_LOOKAHEAD: usize = 8;
-
-/// Asks the CPU to start loading the cache line holding `p` into its
-/// caches. A hint: no effect on any result, and a no-op off x86-64.
-#[inline(always)]
-fn prefetch<T>(p: *const T) {
-    #[cfg(target_arch = "x86_64")]
-    // SAFETY: a prefetch never faults, whatever the address, and changes no
-    // state the program can observe.
-    unsafe {
-        core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(p.cast())
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = p;
-}
-
-/// [`prefetch`] of every 64-byte line of a slice.
-#[inline(always)]
-fn prefetch_slice<T>(s: &[T]) {
-    let p = s.as_ptr().cast::<u8>();
-    let lines = std::mem::size_of_val(s).div_ceil(64);
-    for k in 0..lines {
-        prefetch(p.wrapping_add(64 * k));
-    }
-}
 
 /// The time integrator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
