@@ -9,6 +9,7 @@ use super::cells::{cell_at, CellBlock, Span, MAX_CELLS_PER_BLOCK};
 use super::site_grid::{GridSearch, SiteGrid, SITES_PER_BUCKET};
 use super::site_tree::TreeSearch;
 use super::{CellRef, ConvexPolygon, NeighborEdge, PowerDiagram, Site, Vec2};
+use crate::prefetch::prefetch;
 use crate::simulation::scenario::limits::{self, fmt_num};
 
 /// The cells of a search in slot order (neighbors sit together in
@@ -399,6 +400,10 @@ fn empty_by_index(cells: &SlotCells) -> Vec<AtomicBool> {
     empty
 }
 
+/// How many entries ahead [`into_index_order`] starts loading the entry it
+/// will move.
+const REORDER_LOOKAHEAD: usize = 16;
+
 /// `values`, which hold one entry for each index `0..n` in any order
 /// (where each index's entry is: `positions`), rearranged into index
 /// order; in parallel from [`PARALLEL_MIN_SITES`] entries on (the cells
@@ -434,9 +439,19 @@ fn into_index_order<T: Send>(values: Vec<T>, positions: &IndexPositions) -> Vec<
     // then freed without dropping its (moved) entries. Should anything
     // panic in between, the entries not yet moved leak, none is dropped
     // twice.
+    // The entries are read at random: each is asked for REORDER_LOOKAHEAD
+    // entries ahead, so that the loads overlap (at a million cells the
+    // gather of spans and values took 0.016-0.074 s without the hints,
+    // 0.012-0.016 s with them).
     let ordered: Vec<T> = position_of
         .par_iter()
-        .map(|&k| unsafe { source.take(k) })
+        .enumerate()
+        .map(|(i, &k)| {
+            if let Some(&ahead) = position_of.get(i + REORDER_LOOKAHEAD) {
+                prefetch(source.0.wrapping_add(ahead));
+            }
+            unsafe { source.take(k) }
+        })
         .collect();
     unsafe {
         values.set_len(0);
