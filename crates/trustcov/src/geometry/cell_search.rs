@@ -37,8 +37,8 @@ pub(crate) trait CellSearch: Sync {
 pub(crate) struct SearchScratch<'a> {
     /// Clips the current cell.
     pub(crate) clipper: CellClipper<'a>,
-    /// The first candidates of a cell: (squared distance, slot).
-    pub(crate) candidates: Vec<(f64, usize)>,
+    /// The first candidates of a cell.
+    pub(crate) candidates: Vec<Candidate>,
     /// The first candidates of a grid cell, split by distance.
     pub(crate) split: NearFarSplit,
     /// Index nodes still to visit.
@@ -86,10 +86,7 @@ impl<'a> SearchScratch<'a> {
             ..
         } = self;
         candidates.sort_unstable_by_key(|&(d2, slot)| nearest_first_key(d2, slot));
-        candidates.iter().all(|&(d2, slot)| {
-            let (j, other) = site_of(slot);
-            offer_to(clipper, examined, d2, j, other)
-        })
+        offer_each(clipper, examined, candidates, &site_of)
     }
 
     /// Offers the candidates of `split`: its near ones sorted nearest first
@@ -105,11 +102,8 @@ impl<'a> SearchScratch<'a> {
         } = self;
         let (near, far) = split.lists();
         near.sort_unstable_by_key(|&(d2, slot)| nearest_first_key(d2, slot));
-        let mut offer = |&(d2, slot): &(f64, usize)| {
-            let (j, other) = site_of(slot);
-            offer_to(clipper, examined, d2, j, other)
-        };
-        near.iter().all(&mut offer) && far.iter().all(offer)
+        offer_each(clipper, examined, near, &site_of)
+            && offer_each(clipper, examined, far, &site_of)
     }
 
     /// Starts the cell of site `i` and clips it by the sites that were its
@@ -185,6 +179,21 @@ fn offer_to(
         return clipper.clip_at(j, other, distance);
     }
     clipper.clip(j, other)
+}
+
+/// [`offer_to`] of each of `candidates` in turn, `site_of(slot)` naming
+/// its index and site, until the cell is empty (then false).
+#[inline]
+fn offer_each(
+    clipper: &mut CellClipper<'_>,
+    examined: &mut usize,
+    candidates: &[Candidate],
+    site_of: &impl Fn(usize) -> (usize, Site),
+) -> bool {
+    candidates.iter().all(|&(d2, slot)| {
+        let (j, other) = site_of(slot);
+        offer_to(clipper, examined, d2, j, other)
+    })
 }
 
 /// A candidate site: its squared distance to the cell's site, and its slot.
