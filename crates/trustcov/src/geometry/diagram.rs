@@ -2,10 +2,10 @@
 //! sites, with candidates from a spatial index and a provable stopping rule.
 
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::cell_search::{CellSearch, SearchScratch};
-use super::cells::{cell_at, CellBlock, Span, MAX_CELLS_PER_BLOCK};
+use super::cells::{CellBlock, Span, MAX_CELLS_PER_BLOCK};
+use super::power_cell::clipping_tolerance;
 use super::site_grid::{GridSearch, SiteGrid, SITES_PER_BUCKET};
 use super::site_tree::TreeSearch;
 use super::{CellRef, ConvexPolygon, NeighborEdge, PowerDiagram, Site, Vec2};
@@ -14,27 +14,22 @@ use crate::simulation::scenario::limits::{self, fmt_num};
 
 /// The cells of a search in slot order (neighbors sit together in
 /// memory): the blocks that store them, and the site and span of the cell
-/// of each slot.
+/// of each slot; and what the assembly checks, gathered while each cell
+/// was still in cache.
 struct SlotCells {
     blocks: Vec<CellBlock>,
     sites: Vec<usize>,
     spans: Vec<Span>,
+    /// The edges `(i, j)` of cell i too short to be surely seen from both
+    /// sides ([`may_be_one_sided`]), in slot order.
+    short_edges: Vec<(usize, usize)>,
+    /// Whether some cell met a site at its own position (coincident
+    /// sites, the only ones that give an edge to an empty cell).
+    met_coincident: bool,
 }
 
 /// The cells of a search in slot order, and a value for each.
 type Computed<V> = (SlotCells, Vec<V>);
-
-impl SlotCells {
-    /// The number of cells.
-    fn len(&self) -> usize {
-        self.spans.len()
-    }
-
-    /// The cell of slot `k`.
-    fn cell(&self, k: usize) -> CellRef<'_> {
-        cell_at(&self.blocks, self.sites[k], self.spans[k])
-    }
-}
 
 /// The number of sites from which [`power_diagram`] computes cells on
 /// several threads.
@@ -319,33 +314,30 @@ fn assemble_evaluated<T: Send>(
     (diagram, values)
 }
 
-/// The diagram from its cells in slot order, each with a value: the first
-/// check of [`make_neighbors_consistent`] (which reads every edge) in slot
-/// order, where each cell's edges follow the previous cell's in memory (in
-/// index order they are all over the blocks, and at a million random sites
-/// the pass took twice as long); then each cell's span (and value) put at
-/// its site's index, and the edges mended, which also gives the indices
-/// of the cells whose edges changed.
+/// The diagram from its cells in slot order, each with a value: each
+/// cell's span (and value) put at its site's index, then the edges mended
+/// ([`make_neighbors_consistent`], from the short edges and the coincident
+/// sites the search saw), which also gives the indices of the cells whose
+/// edges changed.
 fn assemble<V: Send>(
     (computed, values): Computed<V>,
     sites: &[Site],
     environment: &ConvexPolygon,
 ) -> (PowerDiagram, Vec<V>, Vec<usize>) {
-    let tolerance = 1e-12 * environment.diameter();
+    let tolerance = clipping_tolerance(environment);
     let positions = IndexPositions::of(&computed.sites, |&site| site);
-    let empty = empty_by_index(&computed);
-    let first_check = check_edges(
-        computed.len(),
-        |k| computed.cell(k),
-        |i| positions.of_index(i).map(|k| computed.cell(k)),
-        Some(&empty),
-        tolerance,
-    );
-    let SlotCells { blocks, spans, .. } = computed;
+    let SlotCells {
+        blocks,
+        spans,
+        short_edges,
+        met_coincident,
+        ..
+    } = computed;
     let spans = into_index_order(spans, &positions);
     let values = into_index_order(values, &positions);
     let mut diagram = PowerDiagram::from_parts(blocks, spans);
-    let changed = make_neighbors_consistent(&mut diagram, sites, tolerance, first_check);
+    let changed =
+        make_neighbors_consistent(&mut diagram, sites, tolerance, met_coincident, &short_edges);
     (diagram, values, changed)
 }
 
@@ -374,30 +366,6 @@ impl IndexPositions {
         }
         IndexPositions(position_of)
     }
-
-    /// Where the entry of index `i` is (`None` past the end).
-    fn of_index(&self, i: usize) -> Option<usize> {
-        self.0.get(i).copied()
-    }
-}
-
-/// Whether each cell is empty, by site index (a table that stays in cache,
-/// where looking at the cell itself for every edge would not), from the
-/// cells in slot order.
-fn empty_by_index(cells: &SlotCells) -> Vec<AtomicBool> {
-    let n = cells.len();
-    let empty: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
-    let mark = |k: usize| {
-        if cells.cell(k).is_empty() {
-            empty[cells.sites[k]].store(true, Ordering::Relaxed);
-        }
-    };
-    if n >= PARALLEL_MIN_SITES {
-        (0..n).into_par_iter().for_each(mark);
-    } else {
-        (0..n).for_each(mark);
-    }
-    empty
 }
 
 /// How many entries ahead [`into_index_order`] starts loading the entry it
@@ -703,24 +671,38 @@ fn compute_blocks<V: Send>(
     value: &(impl Fn(CellRef<'_>) -> V + Sync),
 ) -> (Computed<V>, DiagramStats) {
     let per_block = cells_per_block(len);
+    let sure_squared = sure_two_sided_squared(clipping_tolerance(environment));
     let mut sites = vec![0; len];
     let mut spans = vec![Span::default(); len];
     let one_block =
         |w: &mut Worker<'_, '_>, (b, (sites, spans)): (usize, (&mut [usize], &mut [Span]))| {
             let (vertices, edges) = w.expected_sizes(sites.len());
-            let mut block = CellBlock::with_capacity(vertices, edges);
-            let mut values = Vec::with_capacity(sites.len());
+            let mut block = BlockOut {
+                cells: CellBlock::with_capacity(vertices, edges),
+                values: Vec::with_capacity(sites.len()),
+                short_edges: Vec::new(),
+                met_coincident: false,
+            };
             for (k, (site_k, span_k)) in sites.iter_mut().zip(spans.iter_mut()).enumerate() {
                 search(&mut w.scratch, b * per_block + k);
                 w.count_cell();
                 let clipper = &mut w.scratch.clipper;
                 let site = clipper.index();
-                let span = block.push_with(b, |v, e| clipper.finish_into(v, e));
-                values.push(value(block.cell(site, span)));
+                let span = block.cells.push_with(b, |v, e| clipper.finish_into(v, e));
+                let cell = block.cells.cell(site, span);
+                // The assembly's check, while the edges are in cache.
+                block.short_edges.extend(
+                    cell.neighbors
+                        .iter()
+                        .filter(|e| may_be_one_sided(e, sure_squared))
+                        .map(|e| (site, e.site)),
+                );
+                block.values.push(value(cell));
                 (*site_k, *span_k) = (site, span);
             }
-            w.observe_block(values.len(), block.sizes());
-            (block, values)
+            block.met_coincident = w.scratch.clipper.met_coincident_site();
+            w.observe_block(block.values.len(), block.cells.sizes());
+            block
         };
     let (blocks, stats): (Vec<_>, _) = if len >= PARALLEL_MIN_SITES {
         let units = sites
@@ -741,22 +723,29 @@ fn compute_blocks<V: Send>(
         })
     };
     let mut values = Vec::with_capacity(len);
-    let mut cell_blocks = Vec::with_capacity(blocks.len());
-    for (block, block_values) in blocks {
-        cell_blocks.push(block);
-        values.extend(block_values);
+    let mut cells = SlotCells {
+        blocks: Vec::with_capacity(blocks.len()),
+        sites,
+        spans,
+        short_edges: Vec::new(),
+        met_coincident: false,
+    };
+    for block in blocks {
+        cells.blocks.push(block.cells);
+        values.extend(block.values);
+        cells.short_edges.extend(block.short_edges);
+        cells.met_coincident |= block.met_coincident;
     }
-    (
-        (
-            SlotCells {
-                blocks: cell_blocks,
-                sites,
-                spans,
-            },
-            values,
-        ),
-        stats,
-    )
+    ((cells, values), stats)
+}
+
+/// What [`compute_blocks`] makes of one block of slots: the cells, their
+/// values, and what the assembly checks (as in [`SlotCells`]).
+struct BlockOut<V> {
+    cells: CellBlock,
+    values: Vec<V>,
+    short_edges: Vec<(usize, usize)>,
+    met_coincident: bool,
 }
 
 /// `(i, f(i, vertices))` for the cell of every slot `0..len`, which
@@ -870,11 +859,12 @@ impl Drop for Worker<'_, '_> {
 /// Makes the neighbor relation consistent: edges to a coincident site that
 /// does not own the common cell get the owner's label
 /// ([`relabel_coincident`]), and an edge that the cell on its other side did
-/// not find is dropped ([`one_sided_edges`]). Both checks read every edge,
-/// so they share one pass over the cells, `first_check` ([`check_edges`]
-/// with the empty cells, run by the caller on the cells in any order); only
-/// when some edge leads to an empty cell (coincident sites, rare) are the
-/// labels changed and the edges checked again.
+/// not find is dropped ([`one_sided_edges`]). Only an edge too short to be
+/// surely seen from both sides can be one-sided, and the search listed
+/// those (`short_edges`, `(i, j)` for an edge of cell i to j), so they are
+/// all that is checked; only when the search met coincident sites
+/// (`met_coincident`, rare) are the labels changed and every edge checked
+/// again.
 ///
 /// `tolerance` is the clipping tolerance. Returns the indices of the cells
 /// it changed, in increasing order.
@@ -882,15 +872,22 @@ fn make_neighbors_consistent(
     diagram: &mut PowerDiagram,
     sites: &[Site],
     tolerance: f64,
-    first_check: (bool, Vec<(usize, usize)>),
+    met_coincident: bool,
+    short_edges: &[(usize, usize)],
 ) -> Vec<usize> {
-    let (any_to_empty, mut drops) = first_check;
     let mut changed = Vec::new();
-    if any_to_empty {
+    let drops: Vec<(usize, usize)> = if met_coincident {
         changed = relabel_coincident(diagram, sites);
         let d = &*diagram;
-        drops = check_edges(d.len(), |i| d.cell(i), |i| d.get(i), None, tolerance).1;
-    }
+        all_one_sided_edges(d, tolerance)
+    } else {
+        let d = &*diagram;
+        short_edges
+            .iter()
+            .copied()
+            .filter(|&(i, j)| !has_edge_to(d.get(j), i))
+            .collect()
+    };
     // Removing the pairs in any order gives the same cells.
     for &(i, j) in &drops {
         diagram.retain_neighbors(i, |e| e.site != j);
@@ -901,41 +898,20 @@ fn make_neighbors_consistent(
     changed
 }
 
-/// One pass over every edge of the `count` cells `cell_k(0..count)` (in
-/// any order; `cell_at(i)` is the cell of site i): whether some edge leads
-/// to a cell that `empty` (by site index, when given) marks empty, and the
-/// [`one_sided_edges`] of every cell.
-fn check_edges<'c>(
-    count: usize,
-    cell_k: impl Fn(usize) -> CellRef<'c> + Sync,
-    cell_at: impl Fn(usize) -> Option<CellRef<'c>> + Sync,
-    empty: Option<&[AtomicBool]>,
-    tolerance: f64,
-) -> (bool, Vec<(usize, usize)>) {
-    let to_empty = |cell: CellRef<'_>| {
-        empty.is_some_and(|empty| {
-            cell.neighbors.iter().any(|e| {
-                empty
-                    .get(e.site)
-                    .is_some_and(|flag| flag.load(Ordering::Relaxed))
-            })
-        })
-    };
-    let one = |k: usize| {
-        let cell = cell_k(k);
-        (to_empty(cell), one_sided_edges(&cell_at, cell, tolerance))
-    };
-    let join = |(a, mut x): (bool, Vec<_>), (b, y): (bool, Vec<_>)| {
+/// The [`one_sided_edges`] of every cell of `diagram`.
+fn all_one_sided_edges(diagram: &PowerDiagram, tolerance: f64) -> Vec<(usize, usize)> {
+    let one = |i: usize| one_sided_edges(&|j| diagram.get(j), diagram.cell(i), tolerance);
+    let join = |mut x: Vec<_>, y: Vec<_>| {
         x.extend(y);
-        (a || b, x)
+        x
     };
-    if count >= PARALLEL_MIN_SITES {
-        (0..count)
+    if diagram.len() >= PARALLEL_MIN_SITES {
+        (0..diagram.len())
             .into_par_iter()
             .map(one)
-            .reduce(|| (false, Vec::new()), join)
+            .reduce(Vec::new, join)
     } else {
-        (0..count).map(one).fold((false, Vec::new()), join)
+        (0..diagram.len()).map(one).fold(Vec::new(), join)
     }
 }
 
@@ -982,22 +958,38 @@ fn one_sided_edges<'c>(
     cell: CellRef<'_>,
     tolerance: f64,
 ) -> Vec<(usize, usize)> {
-    // Both cells compute a shared edge from the same bisector and the same
-    // neighboring bisectors, so their endpoints agree to within a few
-    // clipping tolerances: an edge much longer than that is certainly seen
-    // from both sides, and only the short ones need looking up.
-    // (Compared squared: only an edge within an ulp of `sure` could be
-    // classed otherwise, and such an edge is seen from both sides anyway.)
-    let sure_squared = (1e4 * tolerance).powi(2);
+    let sure_squared = sure_two_sided_squared(tolerance);
     cell.neighbors
         .iter()
         .filter(|edge| {
-            (edge.end - edge.start).norm_squared() < sure_squared
-                && !cell_at(edge.site)
-                    .is_some_and(|other| other.neighbors.iter().any(|e| e.site == cell.site))
+            may_be_one_sided(edge, sure_squared) && !has_edge_to(cell_at(edge.site), cell.site)
         })
         .map(|edge| (cell.site, edge.site))
         .collect()
+}
+
+/// Whether `cell` (none: no such cell) has an edge to site `i`.
+fn has_edge_to(cell: Option<CellRef<'_>>, i: usize) -> bool {
+    cell.is_some_and(|cell| cell.neighbors.iter().any(|e| e.site == i))
+}
+
+/// The squared length from which an edge is surely seen from both sides,
+/// for the clipping tolerance `tolerance` (see [`may_be_one_sided`]).
+fn sure_two_sided_squared(tolerance: f64) -> f64 {
+    (1e4 * tolerance).powi(2)
+}
+
+/// Whether `edge` is too short (its squared length below `sure_squared`,
+/// from [`sure_two_sided_squared`]) to be surely found by the cell on its
+/// other side too. Both cells compute a shared edge from the same bisector
+/// and the same neighboring bisectors, so their endpoints agree to within a
+/// few clipping tolerances: an edge much longer than that is certainly seen
+/// from both sides, and only the short ones need looking up. (Compared
+/// squared: only an edge within an ulp of the threshold could be classed
+/// otherwise, and such an edge is seen from both sides anyway.)
+#[inline]
+fn may_be_one_sided(edge: &NeighborEdge, sure_squared: f64) -> bool {
+    (edge.end - edge.start).norm_squared() < sure_squared
 }
 
 #[cfg(test)]
@@ -1022,7 +1014,10 @@ mod tests {
 
     fn by_site(cells: (Computed<()>, DiagramStats)) -> Vec<PowerCell> {
         let cells = cells.0 .0;
-        let mut cells: Vec<PowerCell> = (0..cells.len()).map(|k| cells.cell(k).to_cell()).collect();
+        let cell = |k: usize| {
+            crate::geometry::cells::cell_at(&cells.blocks, cells.sites[k], cells.spans[k]).to_cell()
+        };
+        let mut cells: Vec<PowerCell> = (0..cells.spans.len()).map(cell).collect();
         cells.sort_by_key(|c| c.site);
         cells
     }

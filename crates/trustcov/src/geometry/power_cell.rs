@@ -186,12 +186,14 @@ pub(crate) struct CellClipper<'a> {
     /// Whether [`finish`](Self::finish) builds the neighbor edges (off when
     /// only the vertices are wanted).
     neighbor_edges: bool,
+    /// Whether some cell clipped so far met a site at its own position.
+    met_coincident: bool,
 }
 
 impl<'a> CellClipper<'a> {
     /// A clipper for cells of `environment`.
     pub(crate) fn new(environment: &'a ConvexPolygon) -> Self {
-        let tolerance = 1e-12 * environment.diameter();
+        let tolerance = clipping_tolerance(environment);
         CellClipper {
             environment,
             tolerance,
@@ -205,6 +207,7 @@ impl<'a> CellClipper<'a> {
             radius: 0.0,
             reach_squared: 0.0,
             neighbor_edges: true,
+            met_coincident: false,
         }
     }
 
@@ -238,6 +241,13 @@ impl<'a> CellClipper<'a> {
             .sqrt();
         let reach = 2.0 * self.radius + self.tolerance;
         self.reach_squared = reach * reach;
+    }
+
+    /// Whether a site at the position of the cell's own site (a coincident
+    /// site, which only [`clip_at`](Self::clip_at)'s tie rule separates)
+    /// was offered to any cell this clipper has clipped since it was made.
+    pub(crate) fn met_coincident_site(&self) -> bool {
+        self.met_coincident
     }
 
     /// The index of the site whose cell is being clipped.
@@ -419,6 +429,7 @@ impl<'a> CellClipper<'a> {
         }
         let d = other.position - self.site.position;
         if distance == 0.0 {
+            self.met_coincident = true;
             let other_wins = other.weight > self.site.weight
                 || (other.weight == self.site.weight && j < self.index);
             if other_wins {
@@ -487,6 +498,12 @@ impl<'a> CellClipper<'a> {
             }
         }
     }
+}
+
+/// The clipping tolerance of the cells of `environment`: `1e-12` times its
+/// diameter (vertices closer than this to a bisector count as on it).
+pub(crate) fn clipping_tolerance(environment: &ConvexPolygon) -> f64 {
+    1e-12 * environment.diameter()
 }
 
 /// Each edge k of `environment` (counter-clockwise) as its first vertex and
