@@ -347,24 +347,48 @@ fn assemble<V: Send>(
 struct IndexPositions(Vec<usize>);
 
 impl IndexPositions {
-    /// The positions in `values` (entry k has index `index_of(&values[k])`).
+    /// The positions in `values` (entry k has index `index_of(&values[k])`),
+    /// on several threads from [`PARALLEL_MIN_SITES`] entries on (a million
+    /// stores at random indices took a hundredth of a second on one).
     ///
     /// # Panics
     ///
     /// When the indices are not a permutation of `0..n` (a bug of the
     /// search).
-    fn of<T>(values: &[T], index_of: impl Fn(&T) -> usize) -> Self {
+    fn of<T: Sync>(values: &[T], index_of: impl Fn(&T) -> usize + Sync) -> Self {
+        use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
         let n = values.len();
-        let mut position_of = vec![usize::MAX; n];
-        for (k, value) in values.iter().enumerate() {
+        let unset = || AtomicUsize::new(usize::MAX);
+        let parallel = n >= PARALLEL_MIN_SITES;
+        let position_of: Vec<AtomicUsize> = if parallel {
+            (0..n).into_par_iter().map(|_| unset()).collect()
+        } else {
+            (0..n).map(|_| unset()).collect()
+        };
+        let place = |(k, value): (usize, &T)| {
             let i = index_of(value);
-            assert!(
-                i < n && position_of[i] == usize::MAX,
-                "index {i} missing or twice"
-            );
-            position_of[i] = k;
-        }
-        IndexPositions(position_of)
+            let Some(slot) = position_of.get(i) else {
+                panic!("index {i} out of 0..{n}");
+            };
+            slot.store(k, Relaxed);
+        };
+        // n stores into n slots: every slot is set only if no index came
+        // twice, so that is all there is to check once they are done.
+        let all_set = |slot: &AtomicUsize| slot.load(Relaxed) != usize::MAX;
+        let permutation = if parallel {
+            values.par_iter().enumerate().for_each(place);
+            position_of.par_iter().all(all_set)
+        } else {
+            values.iter().enumerate().for_each(place);
+            position_of.iter().all(all_set)
+        };
+        assert!(permutation, "some index missing, another twice");
+        IndexPositions(
+            position_of
+                .into_iter()
+                .map(AtomicUsize::into_inner)
+                .collect(),
+        )
     }
 }
 

@@ -22,6 +22,10 @@ pub(crate) struct SiteGrid {
     bucket_size: f64,
     columns: usize,
     rows: usize,
+    /// The last column and row, `columns - 1` and `rows - 1`, as floats
+    /// (for [`bucket_of`](Self::bucket_of)).
+    last_column: f64,
+    last_row: f64,
     starts: Vec<u32>,
     items: Vec<u32>,
 }
@@ -41,6 +45,10 @@ pub(crate) const SITES_PER_BUCKET: f64 = 2.5;
 
 /// From this many sites on, [`SiteGrid::new`] buckets them on two threads.
 const PARALLEL_BUCKETING_MIN_SITES: usize = 4096;
+
+/// How many slots ahead [`GridSearch::new`] starts loading the site it
+/// will copy.
+const ORDER_LOOKAHEAD: usize = 16;
 
 /// The grid's slot buffer (pointer and length), written from two threads at
 /// distinct slots.
@@ -106,6 +114,8 @@ impl SiteGrid {
             bucket_size,
             columns,
             rows,
+            last_column: (columns - 1) as f64,
+            last_row: (rows - 1) as f64,
             starts: vec![0; columns * rows + 1],
             items: vec![0; positions.len()],
         };
@@ -174,16 +184,14 @@ impl SiteGrid {
 
     /// The bucket (column, row) holding `p`, clamped to the grid.
     pub(crate) fn bucket_of(&self, p: Vec2) -> (usize, usize) {
-        let clamp = |v: f64, count: usize| {
-            if v.is_nan() {
-                0
-            } else {
-                (v.max(0.0) as usize).min(count - 1)
-            }
-        };
+        // Clamped as floats, then converted: `max` takes a NaN to 0, and in
+        // `0..=last` the conversion through i64 is exact (a few
+        // instructions, where clamping after a saturating cast to usize
+        // took dozens, six times per cell).
+        let clamp = |v: f64, last: f64| v.max(0.0).min(last) as i64 as usize;
         (
-            clamp((p.x - self.origin.x) / self.bucket_size, self.columns),
-            clamp((p.y - self.origin.y) / self.bucket_size, self.rows),
+            clamp((p.x - self.origin.x) / self.bucket_size, self.last_column),
+            clamp((p.y - self.origin.y) / self.bucket_size, self.last_row),
         )
     }
 
@@ -358,7 +366,14 @@ impl<'s> GridSearch<'s> {
     /// The search over `sites`, bucketed by `grid` (built from their
     /// positions), whose largest weight is `max_weight`.
     pub(crate) fn new(grid: SiteGrid, sites: &'s [Site], max_weight: f64) -> Self {
+        // The sites are read at random (slots are in bucket order): each is
+        // asked for ORDER_LOOKAHEAD slots ahead, so that the loads overlap.
         let entry = |slot: usize| {
+            if let Some(&ahead) = grid.items.get(slot + ORDER_LOOKAHEAD) {
+                if let Some(site) = sites.get(ahead as usize) {
+                    prefetch_site(site);
+                }
+            }
             let i = grid.site_at(slot);
             (i, sites[i])
         };
@@ -597,6 +612,53 @@ impl CellSearch for GridSearch<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn points_anywhere_fall_in_the_bucket_their_coordinates_give_clamped() {
+        // Whatever grid 12 sites give, a point's bucket is floor((x -
+        // origin) / size) per axis, clamped to the grid, NaN to 0: points
+        // inside, on bucket edges, beyond every side, infinite and NaN.
+        let positions: Vec<Vec2> = (0..12)
+            .map(|k| Vec2::new((k % 4) as f64 + 0.5, (k / 4) as f64 + 0.5))
+            .collect();
+        let grid = SiteGrid::new(&positions);
+        let truth = |v: f64, count: usize| -> usize {
+            if v.is_nan() || v <= 0.0 {
+                0
+            } else if v >= count as f64 {
+                count - 1
+            } else {
+                (v.floor() as usize).min(count - 1)
+            }
+        };
+        let size = grid.bucket_size();
+        let coordinates = [
+            f64::NAN,
+            f64::NEG_INFINITY,
+            -1e300,
+            -2.5,
+            -0.0,
+            0.0,
+            f64::MIN_POSITIVE,
+            0.999_999,
+            1.0,
+            2.5,
+            3.0,
+            3.999,
+            4.0,
+            1e15,
+            f64::INFINITY,
+        ];
+        for &u in &coordinates {
+            for &v in &coordinates {
+                let p = grid.origin + Vec2::new(u, v) * size;
+                let (cx, cy) = grid.bucket_of(p);
+                let want_x = truth((p.x - grid.origin.x) / size, grid.columns);
+                let want_y = truth((p.y - grid.origin.y) / size, grid.rows);
+                assert_eq!((cx, cy), (want_x, want_y), "at ({u}, {v}) buckets");
+            }
+        }
+    }
 
     #[test]
     fn rings_visit_every_site_exactly_once() {
