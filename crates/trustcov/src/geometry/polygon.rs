@@ -137,6 +137,29 @@ pub fn polygon_signed_area(vertices: &[Vec2]) -> f64 {
     0.5 * twice
 }
 
+/// The index after `k` around a polygon of `len` vertices (`k < len`):
+/// `(k + 1) % len`, without the integer division (tens of cycles each, on
+/// the path of every cell).
+#[inline]
+pub(crate) fn cyclic_next(k: usize, len: usize) -> usize {
+    if k + 1 < len {
+        k + 1
+    } else {
+        0
+    }
+}
+
+/// The index before `k` around a polygon of `len` vertices (`k < len`):
+/// `(k + len - 1) % len`, without the integer division.
+#[inline]
+pub(crate) fn cyclic_previous(k: usize, len: usize) -> usize {
+    if k == 0 {
+        len - 1
+    } else {
+        k - 1
+    }
+}
+
 /// Lower-left and upper-right corners of the bounding box of `points`
 /// (infinite corners for no points).
 pub fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
@@ -174,4 +197,23 @@ pub fn project_into(env: &ConvexPolygon, p: Vec2) -> Vec2 {
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{cyclic_next, cyclic_previous};
+
+    #[test]
+    fn cyclic_neighbors_are_the_modular_ones() {
+        for len in 1..40 {
+            for k in 0..len {
+                assert_eq!(cyclic_next(k, len), (k + 1) % len, "next of {k} in {len}");
+                assert_eq!(
+                    cyclic_previous(k, len),
+                    (k + len - 1) % len,
+                    "previous of {k} in {len}"
+                );
+            }
+        }
+    }
 }

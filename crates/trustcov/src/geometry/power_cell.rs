@@ -2,6 +2,7 @@
 //! neighbors: the function every robot can call with what it knows.
 
 use super::clip::{clip_convex, EdgeLabel, HalfPlane};
+use super::polygon::{cyclic_next, cyclic_previous};
 use super::{ConvexPolygon, Vec2};
 
 /// A site of the power diagram: a robot's position and trust weight.
@@ -344,7 +345,7 @@ impl<'a> CellClipper<'a> {
         ring.clear();
         for k in 0..m {
             let (a, sa, _) = lines[k];
-            let (b, sb, j) = lines[(k + 1) % m];
+            let (b, sb, j) = lines[cyclic_next(k, m)];
             let det = 2.0 * a.cross(b);
             if det.is_nan() || det <= 0.0 {
                 return false;
@@ -360,7 +361,7 @@ impl<'a> CellClipper<'a> {
         // The edge from vertex k - 1 to vertex k lies on line k and runs
         // along it counter-clockwise about the cell.
         for k in 0..m {
-            let edge = ring[k].0 - ring[(k + m - 1) % m].0;
+            let edge = ring[k].0 - ring[cyclic_previous(k, m)].0;
             let along = lines[k].0.cross(edge);
             if along.is_nan() || along <= 0.0 {
                 return false;
@@ -487,7 +488,7 @@ impl<'a> CellClipper<'a> {
         for k in 0..m {
             if let EdgeLabel::Site(j) = self.polygon[k].1 {
                 let start = self.polygon[k].0;
-                let end = self.polygon[(k + 1) % m].0;
+                let end = self.polygon[cyclic_next(k, m)].0;
                 if (end - start).norm_squared() > self.tolerance_squared {
                     neighbors.push(NeighborEdge {
                         site: j,
@@ -527,7 +528,7 @@ fn boundary_normals(environment: &ConvexPolygon) -> Vec<(Vec2, Vec2)> {
 fn merge_close_vertices(polygon: &mut Vec<(Vec2, EdgeLabel)>, tolerance_squared: f64) {
     let mut k = 0;
     while polygon.len() >= 3 && k < polygon.len() {
-        let next = (k + 1) % polygon.len();
+        let next = cyclic_next(k, polygon.len());
         if (polygon[next].0 - polygon[k].0).norm_squared() <= tolerance_squared {
             polygon[k].1 = polygon[next].1;
             polygon.remove(next);

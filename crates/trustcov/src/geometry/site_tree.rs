@@ -823,7 +823,7 @@ fn vertex_uncertainty(clipper: &CellClipper<'_>, tree: &SiteTree, site: Site, k:
             }
         }
     };
-    let (n_a, u_a) = line(edges[(k + m - 1) % m].1);
+    let (n_a, u_a) = line(edges[super::polygon::cyclic_previous(k, m)].1);
     let (n_b, u_b) = line(edges[k].1);
     let sin = n_a.cross(n_b).abs();
     let moved = (u_a + u_b) / sin;
