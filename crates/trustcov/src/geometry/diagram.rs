@@ -883,12 +883,13 @@ impl Drop for Worker<'_, '_> {
 /// Makes the neighbor relation consistent: edges to a coincident site that
 /// does not own the common cell get the owner's label
 /// ([`relabel_coincident`]), and an edge that the cell on its other side did
-/// not find is dropped ([`one_sided_edges`]). Only an edge too short to be
+/// not find is dropped (an edge at the clipping tolerance can be seen
+/// from one side only). Only an edge too short to be
 /// surely seen from both sides can be one-sided, and the search listed
 /// those (`short_edges`, `(i, j)` for an edge of cell i to j), so they are
 /// all that is checked; only when the search met coincident sites
-/// (`met_coincident`, rare) are the labels changed and every edge checked
-/// again.
+/// (`met_coincident`, rare) are the labels changed and the short edges
+/// listed again from the relabelled cells.
 ///
 /// `tolerance` is the clipping tolerance. Returns the indices of the cells
 /// it changed, in increasing order.
@@ -900,18 +901,20 @@ fn make_neighbors_consistent(
     short_edges: &[(usize, usize)],
 ) -> Vec<usize> {
     let mut changed = Vec::new();
-    let drops: Vec<(usize, usize)> = if met_coincident {
+    let relabelled_short_edges;
+    let short_edges = if met_coincident {
         changed = relabel_coincident(diagram, sites);
-        let d = &*diagram;
-        all_one_sided_edges(d, tolerance)
+        relabelled_short_edges = all_short_edges(diagram, tolerance);
+        &relabelled_short_edges[..]
     } else {
-        let d = &*diagram;
         short_edges
-            .iter()
-            .copied()
-            .filter(|&(i, j)| !has_edge_to(d.get(j), i))
-            .collect()
     };
+    let d = &*diagram;
+    let drops: Vec<(usize, usize)> = short_edges
+        .iter()
+        .copied()
+        .filter(|&(i, j)| !has_edge_to(d.get(j), i))
+        .collect();
     // Removing the pairs in any order gives the same cells.
     for &(i, j) in &drops {
         diagram.retain_neighbors(i, |e| e.site != j);
@@ -922,9 +925,19 @@ fn make_neighbors_consistent(
     changed
 }
 
-/// The [`one_sided_edges`] of every cell of `diagram`.
-fn all_one_sided_edges(diagram: &PowerDiagram, tolerance: f64) -> Vec<(usize, usize)> {
-    let one = |i: usize| one_sided_edges(&|j| diagram.get(j), diagram.cell(i), tolerance);
+/// The edges `(i, j)` of every cell i of `diagram` that
+/// [`may_be_one_sided`] (`tolerance` is the clipping tolerance).
+fn all_short_edges(diagram: &PowerDiagram, tolerance: f64) -> Vec<(usize, usize)> {
+    let sure_squared = sure_two_sided_squared(tolerance);
+    let one = |i: usize| -> Vec<(usize, usize)> {
+        diagram
+            .cell(i)
+            .neighbors
+            .iter()
+            .filter(|e| may_be_one_sided(e, sure_squared))
+            .map(|e| (i, e.site))
+            .collect()
+    };
     let join = |mut x: Vec<_>, y: Vec<_>| {
         x.extend(y);
         x
@@ -972,24 +985,6 @@ fn relabel_coincident(diagram: &mut PowerDiagram, sites: &[Site]) -> Vec<usize> 
         }
     }
     changed
-}
-
-/// The edges `(cell.site, j)` of `cell` that cell j (`cell_at(j)`) did not
-/// find (an edge at the clipping tolerance can be seen from one side
-/// only); `tolerance` is the clipping tolerance. Almost always none.
-fn one_sided_edges<'c>(
-    cell_at: &impl Fn(usize) -> Option<CellRef<'c>>,
-    cell: CellRef<'_>,
-    tolerance: f64,
-) -> Vec<(usize, usize)> {
-    let sure_squared = sure_two_sided_squared(tolerance);
-    cell.neighbors
-        .iter()
-        .filter(|edge| {
-            may_be_one_sided(edge, sure_squared) && !has_edge_to(cell_at(edge.site), cell.site)
-        })
-        .map(|edge| (cell.site, edge.site))
-        .collect()
 }
 
 /// Whether `cell` (none: no such cell) has an edge to site `i`.
