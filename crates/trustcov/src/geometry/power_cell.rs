@@ -380,7 +380,7 @@ impl<'a> CellClipper<'a> {
                 normal,
                 offset: normal.dot(a - self.site.position),
             };
-            if self.cut_by(half_plane, EdgeLabel::Boundary(k)) && self.is_empty() {
+            if self.cut_by(half_plane, EdgeLabel::Boundary(k), self.tolerance) && self.is_empty() {
                 break;
             }
         }
@@ -388,22 +388,24 @@ impl<'a> CellClipper<'a> {
     }
 
     /// Clips the current cell by `half_plane`, the new edge labelled
-    /// `label`, when some vertex lies beyond it by more than the tolerance
-    /// (most half-planes offered miss the cell: the vertices are checked
+    /// `label`, when some vertex lies beyond it by more than `tolerance`
+    /// (the clipping tolerance times the length of the half-plane's normal,
+    /// as its signed distances are scaled; most half-planes offered miss
+    /// the cell: the vertices are checked
     /// before a new polygon is built); a cell left with fewer than three
     /// vertices is emptied. Returns whether it clipped; the radius is the
     /// caller's to update.
-    fn cut_by(&mut self, half_plane: HalfPlane, label: EdgeLabel) -> bool {
+    fn cut_by(&mut self, half_plane: HalfPlane, label: EdgeLabel, tolerance: f64) -> bool {
         let cuts = self
             .polygon
             .iter()
-            .any(|(v, _)| half_plane.normal.dot(*v) - half_plane.offset > self.tolerance);
+            .any(|(v, _)| half_plane.normal.dot(*v) - half_plane.offset > tolerance);
         if cuts {
             clip_convex(
                 &self.polygon,
                 half_plane,
                 label,
-                self.tolerance,
+                tolerance,
                 &mut self.scratch,
             );
             std::mem::swap(&mut self.polygon, &mut self.scratch);
@@ -438,13 +440,18 @@ impl<'a> CellClipper<'a> {
             }
             return !self.is_empty();
         }
-        // |x|^2 - w_i <= |x - d|^2 - w_j  <=>  2 d.x <= |d|^2 + w_i - w_j.
+        // |x|^2 - w_i <= |x - d|^2 - w_j  <=>  d.x <= (|d|^2 + w_i - w_j) / 2.
+        // The normal d is not made a unit vector: the signed distances to
+        // this line are |d| times those to the unit one, so the tolerance is
+        // scaled by |d| instead, which spares three divisions per candidate
+        // (the crossings of `clip_convex` are ratios of signed distances,
+        // which the scale does not change).
         let half_plane = HalfPlane {
-            normal: d / distance,
-            offset: 0.5 * (distance + (self.site.weight - other.weight) / distance),
+            normal: d,
+            offset: 0.5 * (d.norm_squared() + self.site.weight - other.weight),
         };
         // Most candidates that pass `may_cut` still miss the cell.
-        if !self.cut_by(half_plane, EdgeLabel::Site(j)) {
+        if !self.cut_by(half_plane, EdgeLabel::Site(j), self.tolerance * distance) {
             return true;
         }
         self.update_radius();
