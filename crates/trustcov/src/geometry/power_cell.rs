@@ -180,10 +180,13 @@ pub(crate) struct CellClipper<'a> {
     /// `tolerance^2`, for the length tests of [`finish_into`](Self::finish_into).
     tolerance_squared: f64,
     radius: f64,
-    /// `(2 radius + tolerance)^2`: a site farther than this (with a weight
-    /// at most the cell's own) cannot cut, see
+    /// At least `(2 radius + tolerance)^2`: a site farther than this (with
+    /// a weight at most the cell's own) cannot cut, see
     /// [`out_of_reach`](Self::out_of_reach).
     reach_squared: f64,
+    /// `tolerance^2 (1 + 1e9)`, the part of the bound `reach_squared` that
+    /// does not depend on the radius (see `update_radius`).
+    reach_floor: f64,
     /// Whether [`finish`](Self::finish) builds the neighbor edges (off when
     /// only the vertices are wanted).
     neighbor_edges: bool,
@@ -207,6 +210,7 @@ impl<'a> CellClipper<'a> {
             tolerance_squared: tolerance * tolerance,
             radius: 0.0,
             reach_squared: 0.0,
+            reach_floor: tolerance * tolerance * (1.0 + 1e9),
             neighbor_edges: true,
             met_coincident: false,
         }
@@ -233,15 +237,20 @@ impl<'a> CellClipper<'a> {
         self.update_radius();
     }
 
+    /// Updates the radius R and the reach of [`out_of_reach`](Self::out_of_reach).
     fn update_radius(&mut self) {
-        self.radius = self
+        let radius_squared = self
             .polygon
             .iter()
             .map(|(v, _)| v.norm_squared())
-            .fold(0.0, f64::max)
-            .sqrt();
-        let reach = 2.0 * self.radius + self.tolerance;
-        self.reach_squared = reach * reach;
+            .fold(0.0, f64::max);
+        self.radius = radius_squared.sqrt();
+        // (2R + tol)^2 = 4R^2 + 4R tol + tol^2 <= 4R^2 (1 + k) + tol^2 (1 + 1/k)
+        // for any k > 0 (as 4R tol <= 4kR^2 + tol^2 / k); with k = 1e-9 the
+        // bound is within a relative 1e-9 of the square, and it does not
+        // wait for the square root: the test of every later candidate
+        // against it is then settled sooner.
+        self.reach_squared = 4.0 * radius_squared * (1.0 + 1e-9) + self.reach_floor;
     }
 
     /// Whether a site at the position of the cell's own site (a coincident
@@ -300,7 +309,8 @@ impl<'a> CellClipper<'a> {
     /// [`may_cut`](Self::may_cut) rejects too: true when a site at squared
     /// distance `distance_squared` with weight `weight` lies beyond the
     /// cell's reach, `d^2 > (2R + tol)^2 + 2 max(0, w_j - w_i)` with a
-    /// relative margin of `1e-9`. Then, with `c = 2R + tol`, `d > c` and
+    /// relative margin of `1e-9` (against a bound of `(2R + tol)^2` from
+    /// above, `reach_squared`). Then, with `c = 2R + tol`, `d > c` and
     /// `d (d - c) >= (d^2 - c^2) / 2 > max(0, w_j - w_i)`, so the bisector
     /// misses the cell by more than round-off.
     #[inline]
