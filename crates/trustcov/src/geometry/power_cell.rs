@@ -400,11 +400,10 @@ impl<'a> CellClipper<'a> {
     /// Clips the current cell by `half_plane`, the new edge labelled
     /// `label`, when some vertex lies beyond it by more than `tolerance`
     /// (the clipping tolerance times the length of the half-plane's normal,
-    /// as its signed distances are scaled; most half-planes offered miss
-    /// the cell: the vertices are checked
-    /// before a new polygon is built); a cell left with fewer than three
-    /// vertices is emptied. Returns whether it clipped; the radius is the
-    /// caller's to update.
+    /// by which its signed distances are scaled). Most half-planes offered
+    /// miss the cell, so the vertices are checked before a new polygon is
+    /// built. A cell left with fewer than three vertices is emptied.
+    /// Returns whether it clipped; the radius is the caller's to update.
     fn cut_by(&mut self, half_plane: HalfPlane, label: EdgeLabel, tolerance: f64) -> bool {
         let cuts = self
             .polygon
