@@ -715,12 +715,7 @@ fn compute_blocks<V: Send>(
                 let span = block.cells.push_with(b, |v, e| clipper.finish_into(v, e));
                 let cell = block.cells.cell(site, span);
                 // The assembly's check, while the edges are in cache.
-                block.short_edges.extend(
-                    cell.neighbors
-                        .iter()
-                        .filter(|e| may_be_one_sided(e, sure_squared))
-                        .map(|e| (site, e.site)),
-                );
+                block.short_edges.extend(short_edges_of(cell, sure_squared));
                 block.values.push(value(cell));
                 (*site_k, *span_k) = (site, span);
             }
@@ -930,13 +925,7 @@ fn make_neighbors_consistent(
 fn all_short_edges(diagram: &PowerDiagram, tolerance: f64) -> Vec<(usize, usize)> {
     let sure_squared = sure_two_sided_squared(tolerance);
     let one = |i: usize| -> Vec<(usize, usize)> {
-        diagram
-            .cell(i)
-            .neighbors
-            .iter()
-            .filter(|e| may_be_one_sided(e, sure_squared))
-            .map(|e| (i, e.site))
-            .collect()
+        short_edges_of(diagram.cell(i), sure_squared).collect()
     };
     let join = |mut x: Vec<_>, y: Vec<_>| {
         x.extend(y);
@@ -996,6 +985,17 @@ fn has_edge_to(cell: Option<CellRef<'_>>, i: usize) -> bool {
 /// for the clipping tolerance `tolerance` (see [`may_be_one_sided`]).
 fn sure_two_sided_squared(tolerance: f64) -> f64 {
     (1e4 * tolerance).powi(2)
+}
+
+/// The edges `(cell.site, j)` of `cell` that [`may_be_one_sided`].
+fn short_edges_of(
+    cell: CellRef<'_>,
+    sure_squared: f64,
+) -> impl Iterator<Item = (usize, usize)> + '_ {
+    cell.neighbors
+        .iter()
+        .filter(move |e| may_be_one_sided(e, sure_squared))
+        .map(move |e| (cell.site, e.site))
 }
 
 /// Whether `edge` is too short (its squared length below `sure_squared`,

@@ -184,9 +184,6 @@ pub(crate) struct CellClipper<'a> {
     /// a weight at most the cell's own) cannot cut, see
     /// [`out_of_reach`](Self::out_of_reach).
     reach_squared: f64,
-    /// `tolerance^2 (1 + 1e9)`, the part of the bound `reach_squared` that
-    /// does not depend on the radius (see `update_radius`).
-    reach_floor: f64,
     /// Whether [`finish`](Self::finish) builds the neighbor edges (off when
     /// only the vertices are wanted).
     neighbor_edges: bool,
@@ -210,7 +207,6 @@ impl<'a> CellClipper<'a> {
             tolerance_squared: tolerance * tolerance,
             radius: 0.0,
             reach_squared: 0.0,
-            reach_floor: tolerance * tolerance * (1.0 + 1e9),
             neighbor_edges: true,
             met_coincident: false,
         }
@@ -250,7 +246,8 @@ impl<'a> CellClipper<'a> {
         // bound is within a relative 1e-9 of the square, and it does not
         // wait for the square root: the test of every later candidate
         // against it is then settled sooner.
-        self.reach_squared = 4.0 * radius_squared * (1.0 + 1e-9) + self.reach_floor;
+        self.reach_squared =
+            4.0 * radius_squared * (1.0 + 1e-9) + self.tolerance_squared * (1.0 + 1e9);
     }
 
     /// Whether a site at the position of the cell's own site (a coincident
