@@ -122,7 +122,10 @@ pub fn evaluate_alive(setup: &Setup, c: &Collected) -> Evaluation {
         updates[i] = e.updates[k];
     }
     Evaluation {
-        diagram: PowerDiagram::from_cells(cells),
+        // The cells of a computed diagram, relabelled: their edges still
+        // run between consecutive vertices, as `from_cells` requires.
+        diagram: PowerDiagram::from_cells(cells)
+            .expect("a computed cell's edges run between consecutive vertices"),
         updates,
     }
 }

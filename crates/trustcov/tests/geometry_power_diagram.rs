@@ -320,7 +320,7 @@ fn two_sites_split_the_box_at_the_power_bisector() {
     let x = 16.0 / 3.0;
     assert!((d.cell(0).area() - 10.0 * x).abs() < 1e-12);
     assert!((d.cell(1).area() - 10.0 * (10.0 - x)).abs() < 1e-12);
-    let edge = d.cell(0).neighbors[0];
+    let edge = d.cell(0).neighbors.get(0).unwrap();
     assert_eq!(edge.site, 1);
     assert!((edge.length() - 10.0).abs() < 1e-12);
     assert!((edge.midpoint() - Vec2::new(x, 5.0)).norm() < 1e-12);

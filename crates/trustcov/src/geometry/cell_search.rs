@@ -119,19 +119,16 @@ impl<'a> SearchScratch<'a> {
         sites: &[Site],
         previous: &PowerDiagram,
     ) -> Option<bool> {
-        let hint = previous.get(i).map_or(&[][..], |c| c.neighbors);
         self.start(i, site);
         self.candidates.clear();
-        self.candidates.extend(
-            hint.iter()
-                .filter(|e| e.site != i && e.site < sites.len())
-                .map(|e| {
-                    (
-                        (sites[e.site].position - site.position).norm_squared(),
-                        e.site,
-                    )
-                }),
-        );
+        if let Some(hint) = previous.get(i) {
+            self.candidates.extend(
+                hint.neighbors
+                    .sites()
+                    .filter(|&j| j != i && j < sites.len())
+                    .map(|j| ((sites[j].position - site.position).norm_squared(), j)),
+            );
+        }
         if self.candidates.is_empty() {
             return None;
         }

@@ -5,7 +5,8 @@
 
 use rayon::prelude::*;
 
-use super::{CellRef, NeighborEdge, PowerCell, Vec2};
+use super::neighbors::{Neighbors, PackedEdge};
+use super::{CellRef, GeometryError, NeighborEdge, PowerCell, Vec2};
 
 /// Where the vertices and edges of one cell are: its block, and its runs
 /// in the block's two buffers.
@@ -18,11 +19,13 @@ pub(crate) struct Span {
     edge_count: u32,
 }
 
-/// The vertices and neighbor edges of a run of cells, back to back.
+/// The vertices and neighbor edges of a run of cells, back to back; each
+/// edge packed, naming its first vertex by its index among its cell's
+/// vertices ([`PackedEdge`]).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct CellBlock {
     vertices: Vec<Vec2>,
-    neighbors: Vec<NeighborEdge>,
+    neighbors: Vec<PackedEdge>,
 }
 
 /// A buffer offset as a span stores it. A block holds the cells of at
@@ -53,10 +56,14 @@ impl CellBlock {
     pub(crate) fn cell(&self, site: usize, span: Span) -> CellRef<'_> {
         let v = span.vertex_start as usize;
         let e = span.edge_start as usize;
+        let vertices = &self.vertices[v..v + span.vertex_count as usize];
         CellRef {
             site,
-            vertices: &self.vertices[v..v + span.vertex_count as usize],
-            neighbors: &self.neighbors[e..e + span.edge_count as usize],
+            vertices,
+            neighbors: Neighbors::packed(
+                &self.neighbors[e..e + span.edge_count as usize],
+                vertices,
+            ),
         }
     }
 
@@ -65,7 +72,7 @@ impl CellBlock {
     pub(crate) fn push_with(
         &mut self,
         index: usize,
-        fill: impl FnOnce(&mut Vec<Vec2>, &mut Vec<NeighborEdge>),
+        fill: impl FnOnce(&mut Vec<Vec2>, &mut Vec<PackedEdge>),
     ) -> Span {
         let (v0, e0) = self.sizes();
         fill(&mut self.vertices, &mut self.neighbors);
@@ -104,20 +111,28 @@ impl PowerDiagram {
     /// A diagram of the given cells, the k-th being the cell of site k
     /// (their `site` fields are not read: the cells handed out carry their
     /// position in `cells` as their site).
-    pub fn from_cells(cells: impl IntoIterator<Item = PowerCell>) -> Self {
+    ///
+    /// Every neighbor edge must run from a vertex of its cell to the next
+    /// one, counter-clockwise, as the edges of every cell this crate
+    /// computes do (the diagram stores an edge as the index of its first
+    /// vertex); [`GeometryError::EdgeOffCell`] names the first that does
+    /// not.
+    pub fn from_cells(cells: impl IntoIterator<Item = PowerCell>) -> Result<Self, GeometryError> {
         let mut blocks: Vec<CellBlock> = Vec::new();
         let mut spans = Vec::new();
         for (k, cell) in cells.into_iter().enumerate() {
+            let packed = pack_edges(&cell.vertices, &cell.neighbors)
+                .map_err(|edge| GeometryError::EdgeOffCell { cell: k, edge })?;
             let b = k / MAX_CELLS_PER_BLOCK;
             if b == blocks.len() {
                 blocks.push(CellBlock::default());
             }
             spans.push(blocks[b].push_with(b, |vertices, neighbors| {
                 vertices.extend_from_slice(&cell.vertices);
-                neighbors.extend_from_slice(&cell.neighbors);
+                neighbors.extend(packed);
             }));
         }
-        PowerDiagram { blocks, spans }
+        Ok(PowerDiagram { blocks, spans })
     }
 
     /// The number of cells (one per site).
@@ -180,30 +195,54 @@ impl PowerDiagram {
         self.cells().map(|c| c.area()).sum()
     }
 
-    /// The neighbor edges of site `i`'s cell, to be changed in place.
-    pub(crate) fn neighbors_mut(&mut self, i: usize) -> &mut [NeighborEdge] {
+    /// The packed neighbor edges of site `i`'s cell, to be changed in
+    /// place.
+    fn neighbors_mut(&mut self, i: usize) -> &mut [PackedEdge] {
         let span = self.spans[i];
         let e = span.edge_start as usize;
         &mut self.blocks[span.block as usize].neighbors[e..e + span.edge_count as usize]
     }
 
-    /// Keeps only the neighbor edges of site `i`'s cell for which `keep`
-    /// holds, in their order.
-    pub(crate) fn retain_neighbors(
-        &mut self,
-        i: usize,
-        mut keep: impl FnMut(&NeighborEdge) -> bool,
-    ) {
+    /// Gives every neighbor edge of site `i`'s cell the neighbor
+    /// `relabel(j)` instead of its neighbor j; returns whether one changed.
+    pub(crate) fn relabel_neighbors(&mut self, i: usize, relabel: impl Fn(usize) -> usize) -> bool {
+        let mut changed = false;
+        for edge in self.neighbors_mut(i) {
+            let j = relabel(edge.site());
+            changed |= j != edge.site();
+            *edge = PackedEdge::new(j, edge.vertex as usize);
+        }
+        changed
+    }
+
+    /// Keeps only the neighbor edges of site `i`'s cell whose neighbor j
+    /// has `keep(j)`, in their order.
+    pub(crate) fn retain_neighbors(&mut self, i: usize, mut keep: impl FnMut(usize) -> bool) {
         let edges = self.neighbors_mut(i);
         let mut kept = 0;
         for k in 0..edges.len() {
-            if keep(&edges[k]) {
+            if keep(edges[k].site()) {
                 edges[kept] = edges[k];
                 kept += 1;
             }
         }
         self.spans[i].edge_count = offset(kept);
     }
+}
+
+/// `edges` packed against the cell's `vertices`: each as the index of the
+/// vertex it starts at, which the next vertex must end (compared exactly);
+/// the index of the first edge that is not such a pair is the error.
+fn pack_edges(vertices: &[Vec2], edges: &[NeighborEdge]) -> Result<Vec<PackedEdge>, usize> {
+    let m = vertices.len();
+    let first_vertex = |e: &NeighborEdge| {
+        (0..m).find(|&k| vertices[k] == e.start && vertices[(k + 1) % m] == e.end)
+    };
+    edges
+        .iter()
+        .enumerate()
+        .map(|(k, e)| first_vertex(e).map(|v| PackedEdge::new(e.site, v)).ok_or(k))
+        .collect()
 }
 
 impl PartialEq for PowerDiagram {
@@ -225,13 +264,17 @@ impl std::fmt::Debug for PowerDiagram {
 mod tests {
     use super::*;
 
+    /// A cell with 3 + k % 4 vertices and k % 3 edges, each from vertex m
+    /// to vertex m + 1 (to site k + m), as computed cells' edges run.
     fn cell(k: usize) -> PowerCell {
-        let vertices = (0..k % 5).map(|m| Vec2::new(k as f64, m as f64)).collect();
+        let vertices: Vec<Vec2> = (0..3 + k % 4)
+            .map(|m| Vec2::new(k as f64, m as f64))
+            .collect();
         let neighbors = (0..k % 3)
             .map(|m| NeighborEdge {
                 site: k + m,
-                start: Vec2::new(m as f64, 0.0),
-                end: Vec2::new(0.0, k as f64),
+                start: vertices[m],
+                end: vertices[(m + 1) % vertices.len()],
             })
             .collect();
         PowerCell {
@@ -245,13 +288,13 @@ mod tests {
     fn cells_stored_flat_come_back_as_given_across_blocks() {
         let n = 2 * MAX_CELLS_PER_BLOCK + 7;
         let given: Vec<PowerCell> = (0..n).map(cell).collect();
-        let diagram = PowerDiagram::from_cells(given.clone());
+        let diagram = PowerDiagram::from_cells(given.clone()).unwrap();
         assert_eq!(diagram.len(), n);
         assert_eq!(diagram.blocks.len(), 3);
         for (k, c) in diagram.cells().enumerate() {
             assert_eq!(c.site, k);
             assert_eq!(c.vertices, &given[k].vertices[..]);
-            assert_eq!(c.neighbors, &given[k].neighbors[..]);
+            assert_eq!(c.neighbors, given[k].neighbors);
         }
         assert!(diagram.get(n).is_none());
         assert_eq!(diagram.get(5), Some(diagram.cell(5)));
@@ -260,17 +303,42 @@ mod tests {
     #[test]
     fn retaining_edges_changes_that_cell_only() {
         let given: Vec<PowerCell> = (0..40).map(cell).collect();
-        let mut diagram = PowerDiagram::from_cells(given.clone());
+        let mut diagram = PowerDiagram::from_cells(given.clone()).unwrap();
         // Cell 5 has edges to 5 and 6; keep the one to 6.
-        diagram.retain_neighbors(5, |e| e.site == 6);
+        diagram.retain_neighbors(5, |j| j == 6);
         for (k, c) in diagram.cells().enumerate() {
             let mut expected = given[k].neighbors.clone();
             if k == 5 {
                 expected.retain(|e| e.site == 6);
                 assert_eq!(expected.len(), 1);
             }
-            assert_eq!(c.neighbors, &expected[..], "cell {k}");
+            assert_eq!(c.neighbors, expected, "cell {k}");
             assert_eq!(c.vertices, &given[k].vertices[..], "cell {k}");
         }
+    }
+
+    #[test]
+    fn relabelling_edges_changes_their_sites_only() {
+        let given: Vec<PowerCell> = (0..40).map(cell).collect();
+        let mut diagram = PowerDiagram::from_cells(given.clone()).unwrap();
+        // Cell 8 has edges to 8 and 9: 9 becomes 3, 8 stays.
+        assert!(diagram.relabel_neighbors(8, |j| if j == 9 { 3 } else { j }));
+        assert!(!diagram.relabel_neighbors(4, |j| j));
+        let mut expected = given[8].neighbors.clone();
+        expected[1].site = 3;
+        assert_eq!(diagram.cell(8).neighbors, expected);
+        assert_eq!(diagram.cell(4).neighbors, given[4].neighbors);
+    }
+
+    #[test]
+    fn an_edge_that_is_not_a_side_of_its_cell_is_named() {
+        let mut given: Vec<PowerCell> = (0..10).map(cell).collect();
+        // Cell 5's second edge (vertex 1 to 2) reversed: no side runs so.
+        let edge = &mut given[5].neighbors[1];
+        std::mem::swap(&mut edge.start, &mut edge.end);
+        assert_eq!(
+            PowerDiagram::from_cells(given),
+            Err(GeometryError::EdgeOffCell { cell: 5, edge: 1 })
+        );
     }
 }

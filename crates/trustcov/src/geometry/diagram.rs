@@ -5,6 +5,7 @@ use rayon::prelude::*;
 
 use super::cell_search::{CellSearch, SearchScratch};
 use super::cells::{CellBlock, Span, MAX_CELLS_PER_BLOCK};
+use super::neighbors::PackedEdge;
 use super::power_cell::clipping_tolerance;
 use super::site_grid::{GridSearch, SiteGrid, SITES_PER_BUCKET};
 use super::site_tree::TreeSearch;
@@ -836,7 +837,7 @@ struct Worker<'e, 't> {
     total: &'t std::sync::Mutex<DiagramStats>,
     /// Buffers for the cells of [`map_cells`], one at a time.
     vertices: Vec<Vec2>,
-    edges: Vec<NeighborEdge>,
+    edges: Vec<PackedEdge>,
     /// Vertices and edges per cell in the last block this thread computed.
     per_cell: (f64, f64),
 }
@@ -912,7 +913,7 @@ fn make_neighbors_consistent(
         .collect();
     // Removing the pairs in any order gives the same cells.
     for &(i, j) in &drops {
-        diagram.retain_neighbors(i, |e| e.site != j);
+        diagram.retain_neighbors(i, |k| k != j);
     }
     changed.extend(drops.iter().map(|&(i, _)| i));
     changed.sort_unstable();
@@ -959,26 +960,15 @@ fn relabel_coincident(diagram: &mut PowerDiagram, sites: &[Site]) -> Vec<usize> 
     for (i, site) in sites.iter().enumerate() {
         owner.entry(key(site)).or_insert(i);
     }
-    let mut changed = Vec::new();
-    for i in 0..diagram.len() {
-        let mut relabelled = false;
-        for edge in diagram.neighbors_mut(i) {
-            if let Some(site) = sites.get(edge.site) {
-                let own = owner[&key(site)];
-                relabelled |= own != edge.site;
-                edge.site = own;
-            }
-        }
-        if relabelled {
-            changed.push(i);
-        }
-    }
-    changed
+    let owner_of = |j: usize| sites.get(j).map_or(j, |site| owner[&key(site)]);
+    (0..diagram.len())
+        .filter(|&i| diagram.relabel_neighbors(i, owner_of))
+        .collect()
 }
 
 /// Whether `cell` (none: no such cell) has an edge to site `i`.
 fn has_edge_to(cell: Option<CellRef<'_>>, i: usize) -> bool {
-    cell.is_some_and(|cell| cell.neighbors.iter().any(|e| e.site == i))
+    cell.is_some_and(|cell| cell.neighbors.sites().any(|j| j == i))
 }
 
 /// The squared length from which an edge is surely seen from both sides,

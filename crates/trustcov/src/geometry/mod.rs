@@ -7,6 +7,7 @@ mod certified;
 mod clip;
 mod diagram;
 mod hilbert;
+mod neighbors;
 mod polygon;
 mod power_cell;
 mod site_grid;
@@ -22,6 +23,7 @@ pub use diagram::{
     power_diagram_with_stats, power_diagram_with_values, validate_sites, DiagramStats, SiteError,
 };
 pub use hilbert::{hilbert_index, hilbert_sort, HILBERT_ORDER};
+pub use neighbors::{NeighborIter, Neighbors};
 pub use polygon::{
     bounding_box, convex_contains, polygon_signed_area, project_into, ConvexPolygon,
 };
@@ -52,6 +54,17 @@ pub enum GeometryError {
     /// A polygon that winds around more than once.
     #[error("the polygon intersects itself")]
     SelfIntersecting,
+    /// A neighbor edge that does not run from a vertex of its cell to the
+    /// next ([`PowerDiagram::from_cells`]).
+    #[error(
+        "cell {cell}: neighbor edge {edge} does not run from a vertex of the cell to the next"
+    )]
+    EdgeOffCell {
+        /// The cell's position in the list.
+        cell: usize,
+        /// The edge's position among the cell's neighbor edges.
+        edge: usize,
+    },
     /// A box whose upper corner is not above and right of its lower corner.
     #[error("the box [{x0}, {x1}] x [{y0}, {y1}] is empty: need x0 < x1 and y0 < y1")]
     EmptyBox {

@@ -2,6 +2,7 @@
 //! neighbors: the function every robot can call with what it knows.
 
 use super::clip::{clip_convex, EdgeLabel, HalfPlane};
+use super::neighbors::{Neighbors, PackedEdge};
 use super::polygon::{cyclic_next, cyclic_previous};
 use super::{ConvexPolygon, Vec2};
 
@@ -77,7 +78,7 @@ impl PowerCell {
         CellRef {
             site: self.site,
             vertices: &self.vertices,
-            neighbors: &self.neighbors,
+            neighbors: Neighbors::from_edges(&self.neighbors),
         }
     }
 }
@@ -93,7 +94,7 @@ pub struct CellRef<'a> {
     /// Vertices counter-clockwise; empty when the cell is empty.
     pub vertices: &'a [Vec2],
     /// The shared boundaries with neighboring cells, counter-clockwise.
-    pub neighbors: &'a [NeighborEdge],
+    pub neighbors: Neighbors<'a>,
 }
 
 impl CellRef<'_> {
@@ -466,22 +467,25 @@ impl<'a> CellClipper<'a> {
 
     /// The finished cell in global coordinates, with its neighbor edges.
     pub(crate) fn finish(&mut self) -> PowerCell {
-        let mut cell = PowerCell {
+        let mut vertices = Vec::new();
+        let mut edges = Vec::new();
+        self.finish_into(&mut vertices, &mut edges);
+        let neighbors = Neighbors::packed(&edges, &vertices).to_vec();
+        PowerCell {
             site: self.index,
-            vertices: Vec::new(),
-            neighbors: Vec::new(),
-        };
-        self.finish_into(&mut cell.vertices, &mut cell.neighbors);
-        cell
+            vertices,
+            neighbors,
+        }
     }
 
     /// [`finish`](Self::finish) into buffers shared with other cells: the
     /// cell's vertices (none when it is empty) are appended to `vertices`
-    /// and its neighbor edges to `neighbors`.
+    /// and its neighbor edges to `neighbors`, packed (each names its first
+    /// vertex by its index among the cell's own vertices).
     pub(crate) fn finish_into(
         &mut self,
         vertices: &mut Vec<Vec2>,
-        neighbors: &mut Vec<NeighborEdge>,
+        neighbors: &mut Vec<PackedEdge>,
     ) {
         merge_close_vertices(&mut self.polygon, self.tolerance_squared);
         if self.polygon.len() < 3 {
@@ -503,11 +507,7 @@ impl<'a> CellClipper<'a> {
                 let start = self.polygon[k].0;
                 let end = self.polygon[cyclic_next(k, m)].0;
                 if (end - start).norm_squared() > self.tolerance_squared {
-                    neighbors.push(NeighborEdge {
-                        site: j,
-                        start: origin + start,
-                        end: origin + end,
-                    });
+                    neighbors.push(PackedEdge::new(j, k));
                 }
             }
         }

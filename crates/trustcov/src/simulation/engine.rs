@@ -309,7 +309,7 @@ impl Simulator {
         let one = |i: usize| {
             if let Some(c) = diagram.get(i + CELL_LOOKAHEAD) {
                 prefetch_slice(c.vertices);
-                prefetch_slice(c.neighbors);
+                c.neighbors.prefetch();
             }
             if let Some(c) = diagram.get(i + NEIGHBOR_LOOKAHEAD) {
                 prefetch_neighbors(state, c);
