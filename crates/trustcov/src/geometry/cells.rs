@@ -232,17 +232,24 @@ impl PowerDiagram {
 
 /// `edges` packed against the cell's `vertices`: each as the index of the
 /// vertex it starts at, which the next vertex must end (compared exactly);
-/// the index of the first edge that is not such a pair is the error.
+/// the index of the first edge that is not such a pair is the error. Each
+/// edge is looked for from where the one before it was found, so that
+/// edges in counter-clockwise order (as computed cells give them) are
+/// packed in one pass over the vertices, however many a cell has.
 fn pack_edges(vertices: &[Vec2], edges: &[NeighborEdge]) -> Result<Vec<PackedEdge>, usize> {
     let m = vertices.len();
-    let first_vertex = |e: &NeighborEdge| {
-        (0..m).find(|&k| vertices[k] == e.start && vertices[(k + 1) % m] == e.end)
-    };
-    edges
-        .iter()
-        .enumerate()
-        .map(|(k, e)| first_vertex(e).map(|v| PackedEdge::new(e.site, v)).ok_or(k))
-        .collect()
+    let side = |k: usize| (vertices[k], vertices[if k + 1 == m { 0 } else { k + 1 }]);
+    let mut from = 0;
+    let mut packed = Vec::with_capacity(edges.len());
+    for (index, e) in edges.iter().enumerate() {
+        let k = (0..m)
+            .map(|step| (from + step) % m)
+            .find(|&k| side(k) == (e.start, e.end))
+            .ok_or(index)?;
+        packed.push(PackedEdge::new(e.site, k));
+        from = k;
+    }
+    Ok(packed)
 }
 
 impl PartialEq for PowerDiagram {
@@ -328,6 +335,39 @@ mod tests {
         expected[1].site = 3;
         assert_eq!(diagram.cell(8).neighbors, expected);
         assert_eq!(diagram.cell(4).neighbors, given[4].neighbors);
+    }
+
+    #[test]
+    fn edges_are_packed_in_any_order_and_on_cells_of_many_vertices() {
+        // A 100,000-gon with an edge on every side, given in order, and a
+        // cell whose edges come in reverse order: both come back as given.
+        let m = 100_000;
+        let ring: Vec<Vec2> = (0..m)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / m as f64;
+                Vec2::new(t.cos(), t.sin())
+            })
+            .collect();
+        let edges: Vec<NeighborEdge> = (0..m)
+            .map(|k| NeighborEdge {
+                site: k + 1,
+                start: ring[k],
+                end: ring[(k + 1) % m],
+            })
+            .collect();
+        let mut reversed = cell(8);
+        reversed.neighbors.reverse();
+        let given = vec![
+            PowerCell {
+                site: 0,
+                vertices: ring,
+                neighbors: edges,
+            },
+            reversed,
+        ];
+        let diagram = PowerDiagram::from_cells(given.clone()).unwrap();
+        assert_eq!(diagram.cell(0).neighbors, given[0].neighbors);
+        assert_eq!(diagram.cell(1).neighbors, given[1].neighbors);
     }
 
     #[test]

@@ -67,7 +67,8 @@ enum Store<'a> {
 /// The shared boundaries of a cell with its neighbors, counter-clockwise:
 /// a borrowed view that hands out each edge as a [`NeighborEdge`] (by value;
 /// see the module's documentation for why the edges are not a slice).
-#[derive(Clone, Copy, Debug)]
+/// Printed with `{:?}`, it is the list of those edges.
+#[derive(Clone, Copy)]
 pub struct Neighbors<'a> {
     store: Store<'a>,
 }
@@ -157,6 +158,12 @@ impl<'a> Neighbors<'a> {
             Store::Whole(edges) => edges[k],
             Store::Packed { edges, vertices } => edges[k].unpack(vertices),
         }
+    }
+}
+
+impl std::fmt::Debug for Neighbors<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.iter()).finish()
     }
 }
 
@@ -270,6 +277,7 @@ mod tests {
             [9, 7]
         );
         assert_eq!(view.iter().len(), 2);
+        assert_eq!(format!("{view:?}"), format!("{expected:?}"));
     }
 
     #[test]
