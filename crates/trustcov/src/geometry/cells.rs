@@ -6,6 +6,7 @@
 use rayon::prelude::*;
 
 use super::neighbors::{Neighbors, PackedEdge};
+use super::polygon::cyclic_next;
 use super::{CellRef, GeometryError, NeighborEdge, PowerCell, Vec2};
 
 /// Where the vertices and edges of one cell are: its block, and its runs
@@ -238,7 +239,7 @@ impl PowerDiagram {
 /// packed in one pass over the vertices, however many a cell has.
 fn pack_edges(vertices: &[Vec2], edges: &[NeighborEdge]) -> Result<Vec<PackedEdge>, usize> {
     let m = vertices.len();
-    let side = |k: usize| (vertices[k], vertices[if k + 1 == m { 0 } else { k + 1 }]);
+    let side = |k: usize| (vertices[k], vertices[cyclic_next(k, m)]);
     let mut from = 0;
     let mut packed = Vec::with_capacity(edges.len());
     for (index, e) in edges.iter().enumerate() {

@@ -6,6 +6,7 @@
 //! edge runs from that vertex to the next one, counter-clockwise, so its
 //! endpoints are the cell's vertices bit for bit).
 
+use super::polygon::cyclic_next;
 use super::{NeighborEdge, Vec2};
 
 /// An edge stored in a [`PowerDiagram`](super::PowerDiagram): the neighbor
@@ -43,11 +44,10 @@ impl PackedEdge {
     #[inline]
     fn unpack(self, vertices: &[Vec2]) -> NeighborEdge {
         let k = self.vertex as usize;
-        let next = if k + 1 == vertices.len() { 0 } else { k + 1 };
         NeighborEdge {
             site: self.site(),
             start: vertices[k],
-            end: vertices[next],
+            end: vertices[cyclic_next(k, vertices.len())],
         }
     }
 }
@@ -104,19 +104,13 @@ impl<'a> Neighbors<'a> {
 
     /// Edge `k`, `None` past the last.
     pub fn get(&self, k: usize) -> Option<NeighborEdge> {
-        match self.store {
-            Store::Whole(edges) => edges.get(k).copied(),
-            Store::Packed { edges, vertices } => edges.get(k).map(|e| e.unpack(vertices)),
-        }
+        (k < self.len()).then(|| self.edge(k))
     }
 
     /// The neighbor of edge `k`, `None` past the last (without reading the
     /// edge's endpoints).
     pub fn site(&self, k: usize) -> Option<usize> {
-        match self.store {
-            Store::Whole(edges) => edges.get(k).map(|e| e.site),
-            Store::Packed { edges, .. } => edges.get(k).map(|e| e.site()),
-        }
+        (k < self.len()).then(|| self.site_of(k))
     }
 
     /// The edges in order.
@@ -131,10 +125,7 @@ impl<'a> Neighbors<'a> {
     /// The neighbors' indices in order (without reading the endpoints).
     pub fn sites(&self) -> impl ExactSizeIterator<Item = usize> + DoubleEndedIterator + 'a {
         let view = *self;
-        (0..view.len()).map(move |k| match view.store {
-            Store::Whole(edges) => edges[k].site,
-            Store::Packed { edges, .. } => edges[k].site(),
-        })
+        (0..view.len()).map(move |k| view.site_of(k))
     }
 
     /// Asks the processor to bring the stored edges into cache (see
@@ -157,6 +148,15 @@ impl<'a> Neighbors<'a> {
         match self.store {
             Store::Whole(edges) => edges[k],
             Store::Packed { edges, vertices } => edges[k].unpack(vertices),
+        }
+    }
+
+    /// The neighbor of edge `k`, which is below [`len`](Self::len).
+    #[inline]
+    fn site_of(&self, k: usize) -> usize {
+        match self.store {
+            Store::Whole(edges) => edges[k].site,
+            Store::Packed { edges, .. } => edges[k].site(),
         }
     }
 }
