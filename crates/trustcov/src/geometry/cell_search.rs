@@ -75,9 +75,17 @@ impl<'a> SearchScratch<'a> {
         self.relaxed = false;
     }
 
-    /// Sorts the first candidates (`candidates`: squared distance and slot)
-    /// nearest first, ties by slot, and offers each, `site_of(slot)` naming
-    /// its index and site; false once the cell is empty.
+    /// Offers the first candidates (`candidates`: squared distance and
+    /// slot), `site_of(slot)` naming each one's index and site: the nearest
+    /// [`NEAREST_SORTED`] first, nearest first and ties by slot, then the
+    /// others in the order their selection leaves them (all in order when
+    /// there are at most [`SORT_ALL_UP_TO`]); false once the cell is empty.
+    /// As for the grid's near candidates (see [`NearFarSplit`]), the nearest
+    /// cut the cell down to about its final size, and most of the others
+    /// are out of reach by then, whatever their order: the tree's first
+    /// candidates (the 15-30 other sites of the smallest node around the
+    /// site with at least 16) were a tenth of the time of clustered sites
+    /// when all were sorted.
     pub(crate) fn offer_nearest_first(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
         let SearchScratch {
             candidates,
@@ -85,7 +93,13 @@ impl<'a> SearchScratch<'a> {
             examined,
             ..
         } = self;
-        candidates.sort_unstable_by_key(|&(d2, slot)| nearest_first_key(d2, slot));
+        let key = |&(d2, slot): &Candidate| nearest_first_key(d2, slot);
+        if candidates.len() > SORT_ALL_UP_TO {
+            candidates.select_nth_unstable_by_key(NEAREST_SORTED - 1, key);
+            candidates[..NEAREST_SORTED].sort_unstable_by_key(key);
+        } else {
+            candidates.sort_unstable_by_key(key);
+        }
         offer_each(clipper, examined, candidates, &site_of)
     }
 
@@ -192,6 +206,14 @@ fn offer_each(
         offer_to(clipper, examined, d2, j, other)
     })
 }
+
+/// How many of the first candidates [`SearchScratch::offer_nearest_first`]
+/// offers in order, nearest first (about a cell's neighbors).
+const NEAREST_SORTED: usize = 8;
+
+/// Up to how many first candidates [`SearchScratch::offer_nearest_first`]
+/// sorts them all.
+const SORT_ALL_UP_TO: usize = 12;
 
 /// A candidate site: its squared distance to the cell's site, and its slot.
 type Candidate = (f64, usize);
