@@ -93,13 +93,7 @@ impl<'a> SearchScratch<'a> {
             examined,
             ..
         } = self;
-        let key = |&(d2, slot): &Candidate| nearest_first_key(d2, slot);
-        if candidates.len() > SORT_ALL_UP_TO {
-            candidates.select_nth_unstable_by_key(NEAREST_SORTED - 1, key);
-            candidates[..NEAREST_SORTED].sort_unstable_by_key(key);
-        } else {
-            candidates.sort_unstable_by_key(key);
-        }
+        nearest_first(candidates);
         offer_each(clipper, examined, candidates, &site_of)
     }
 
@@ -214,6 +208,20 @@ const NEAREST_SORTED: usize = 8;
 /// Up to how many first candidates [`SearchScratch::offer_nearest_first`]
 /// sorts them all.
 const SORT_ALL_UP_TO: usize = 12;
+
+/// Puts the nearest [`NEAREST_SORTED`] of `candidates` first, nearest
+/// first and ties by slot (as [`nearest_first_key`] orders them), the
+/// others after them in the order their selection leaves; all of them in
+/// that order when there are at most [`SORT_ALL_UP_TO`].
+fn nearest_first(candidates: &mut [Candidate]) {
+    let key = |&(d2, slot): &Candidate| nearest_first_key(d2, slot);
+    if candidates.len() > SORT_ALL_UP_TO {
+        candidates.select_nth_unstable_by_key(NEAREST_SORTED - 1, key);
+        candidates[..NEAREST_SORTED].sort_unstable_by_key(key);
+    } else {
+        candidates.sort_unstable_by_key(key);
+    }
+}
 
 /// A candidate site: its squared distance to the cell's site, and its slot.
 type Candidate = (f64, usize);
@@ -340,7 +348,35 @@ pub(crate) fn box_distance_squared(lo: Vec2, hi: Vec2, q: Vec2) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::{nearest_first_key, NearFarSplit};
+    use super::{nearest_first, nearest_first_key, NearFarSplit, NEAREST_SORTED, SORT_ALL_UP_TO};
+
+    #[test]
+    fn the_nearest_candidates_come_first_in_order_and_none_is_lost() {
+        // Pseudo-random distances with ties (a tenth of the values), every
+        // length around the two bounds; the truth is a full sort by
+        // (distance, slot).
+        for len in 0..40 {
+            let mut candidates: Vec<(f64, usize)> = (0..len)
+                .map(|k| (((k * 7919 + 13) % 10) as f64 * 0.25, 1000 - 3 * k))
+                .collect();
+            let mut truth = candidates.clone();
+            truth.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            nearest_first(&mut candidates);
+            let in_order = if len <= SORT_ALL_UP_TO {
+                len
+            } else {
+                NEAREST_SORTED
+            };
+            assert_eq!(
+                candidates[..in_order],
+                truth[..in_order],
+                "{len} candidates"
+            );
+            let mut all = candidates.clone();
+            all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            assert_eq!(all, truth, "{len} candidates: each once");
+        }
+    }
 
     #[test]
     fn the_split_lists_each_kept_candidate_once_on_its_side_in_order() {
