@@ -209,6 +209,9 @@ const NEAREST_SORTED: usize = 8;
 /// sorts them all.
 const SORT_ALL_UP_TO: usize = 12;
 
+// The selection of the nearest needs more candidates than it keeps.
+const _: () = assert!(NEAREST_SORTED <= SORT_ALL_UP_TO);
+
 /// Puts the nearest [`NEAREST_SORTED`] of `candidates` first, nearest
 /// first and ties by slot (as [`nearest_first_key`] orders them), the
 /// others after them in the order their selection leaves; all of them in
@@ -352,9 +355,10 @@ mod tests {
 
     #[test]
     fn the_nearest_candidates_come_first_in_order_and_none_is_lost() {
-        // Pseudo-random distances with ties (a tenth of the values), every
-        // length around the two bounds; the truth is a full sort by
-        // (distance, slot).
+        // Ten distinct distances in a pseudo-random order (so many ties,
+        // broken by slots that fall as the positions rise), every length
+        // around the two bounds; the truth is a full sort by (distance,
+        // slot).
         for len in 0..40 {
             let mut candidates: Vec<(f64, usize)> = (0..len)
                 .map(|k| (((k * 7919 + 13) % 10) as f64 * 0.25, 1000 - 3 * k))
