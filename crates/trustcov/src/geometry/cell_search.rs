@@ -76,16 +76,12 @@ impl<'a> SearchScratch<'a> {
     }
 
     /// Offers the first candidates (`candidates`: squared distance and
-    /// slot), `site_of(slot)` naming each one's index and site: the nearest
-    /// [`NEAREST_SORTED`] first, nearest first and ties by slot, then the
-    /// others in the order their selection leaves them (all in order when
-    /// there are at most [`SORT_ALL_UP_TO`]); false once the cell is empty.
-    /// As for the grid's near candidates (see [`NearFarSplit`]), the nearest
-    /// cut the cell down to about its final size, and most of the others
-    /// are out of reach by then, whatever their order: the tree's first
-    /// candidates (the 15-30 other sites of the smallest node around the
-    /// site with at least 16) were a tenth of the time of clustered sites
-    /// when all were sorted.
+    /// slot) in the order of [`nearest_first`], `site_of(slot)` naming each
+    /// one's index and site; false once the cell is empty. As for the
+    /// grid's near candidates (see [`NearFarSplit`]), the nearest cut the
+    /// cell down to about its final size, and most of the others are out
+    /// of reach by then, whatever their order (a full sort of the tree's
+    /// 15-30 first candidates was a tenth of the time on clustered sites).
     pub(crate) fn offer_nearest_first(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
         let SearchScratch {
             candidates,

@@ -7,7 +7,7 @@
 //! | [`spec`] | the sweep file (`SPEC.toml`) |
 //! | [`plan`] | the runs a spec stands for, in a fixed order |
 //! | [`metrics`] | one run's end-of-run numbers |
-//! | [`execute`] | running (a shard of) the plan, one file per finished run |
+//! | [`execute`](mod@execute) | running (a shard of) the plan, one file per finished run |
 //! | [`merge`] | collecting run files into the CSV |
 //!
 //! Every run is single-threaded (10-robot swarms are far below the engine's
