@@ -4,6 +4,7 @@
 //! per-thread buffers it works in.
 
 use super::power_cell::CellClipper;
+use super::vec2::larger;
 use super::{ConvexPolygon, PowerDiagram, Site, Vec2};
 
 /// A candidate search over an index of sites: the cell of the site in each
@@ -340,8 +341,8 @@ fn nearest_first_key(d2: f64, slot: usize) -> u128 {
 /// The squared distance from `q` to the box `[lo, hi]` (0 inside).
 #[inline]
 pub(crate) fn box_distance_squared(lo: Vec2, hi: Vec2, q: Vec2) -> f64 {
-    let dx = (lo.x - q.x).max(q.x - hi.x).max(0.0);
-    let dy = (lo.y - q.y).max(q.y - hi.y).max(0.0);
+    let dx = larger(larger(lo.x - q.x, q.x - hi.x), 0.0);
+    let dy = larger(larger(lo.y - q.y, q.y - hi.y), 0.0);
     dx * dx + dy * dy
 }
 

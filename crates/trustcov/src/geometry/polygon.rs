@@ -165,11 +165,22 @@ pub(crate) fn cyclic_previous(k: usize, len: usize) -> usize {
 pub fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
     let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
     let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    // Comparisons, not `f64::min` and `f64::max`: the same corners (a NaN
+    // coordinate is passed over either way) in fewer instructions, for the
+    // tree search calls this for every cell it completes.
     for v in points {
-        lo.x = lo.x.min(v.x);
-        lo.y = lo.y.min(v.y);
-        hi.x = hi.x.max(v.x);
-        hi.y = hi.y.max(v.y);
+        if v.x < lo.x {
+            lo.x = v.x;
+        }
+        if v.y < lo.y {
+            lo.y = v.y;
+        }
+        if v.x > hi.x {
+            hi.x = v.x;
+        }
+        if v.y > hi.y {
+            hi.y = v.y;
+        }
     }
     (lo, hi)
 }

@@ -4,6 +4,7 @@
 use super::clip::{clip_convex, EdgeLabel, HalfPlane};
 use super::neighbors::{Neighbors, PackedEdge};
 use super::polygon::{cyclic_next, cyclic_previous};
+use super::vec2::larger;
 use super::{ConvexPolygon, Vec2};
 
 /// A site of the power diagram: a robot's position and trust weight.
@@ -240,7 +241,7 @@ impl<'a> CellClipper<'a> {
             .polygon
             .iter()
             .map(|(v, _)| v.norm_squared())
-            .fold(0.0, f64::max);
+            .fold(0.0, larger);
         self.radius = radius_squared.sqrt();
         // (2R + tol)^2 = 4R^2 + 4R tol + tol^2 <= 4R^2 (1 + k) + tol^2 (1 + 1/k)
         // for any k > 0 (as 4R tol <= 4kR^2 + tol^2 / k); with k = 1e-9 the
@@ -313,7 +314,7 @@ impl<'a> CellClipper<'a> {
     /// misses the cell by more than round-off.
     #[inline]
     pub(crate) fn out_of_reach(&self, distance_squared: f64, weight: f64) -> bool {
-        let heavier = (weight - self.site.weight).max(0.0);
+        let heavier = larger(weight - self.site.weight, 0.0);
         distance_squared * (1.0 - 1e-9) > self.reach_squared + 2.0 * heavier
     }
 

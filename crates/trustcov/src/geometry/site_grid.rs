@@ -8,6 +8,7 @@ use rayon::prelude::*;
 
 use super::cell_search::{box_distance_squared, prefetch_site, CellSearch, SearchScratch};
 use super::site_tree::TreeSearch;
+use super::vec2::{larger, smaller};
 use super::{bounding_box, PowerDiagram, Site, Vec2};
 
 /// Sites bucketed on a uniform grid of square buckets (about
@@ -486,9 +487,9 @@ impl<'s> GridSearch<'s> {
             }
             let c = site.position + v;
             // Room for the round-off of r and of the coordinates.
-            let r = r2.sqrt() * (1.0 + 1e-9) + tol + 1e-15 * c.x.abs().max(c.y.abs());
-            lo = Vec2::new(lo.x.min(c.x - r), lo.y.min(c.y - r));
-            hi = Vec2::new(hi.x.max(c.x + r), hi.y.max(c.y + r));
+            let r = r2.sqrt() * (1.0 + 1e-9) + tol + 1e-15 * larger(c.x.abs(), c.y.abs());
+            lo = Vec2::new(smaller(lo.x, c.x - r), smaller(lo.y, c.y - r));
+            hi = Vec2::new(larger(hi.x, c.x + r), larger(hi.y, c.y + r));
         }
         if !(lo.x <= hi.x && lo.y <= hi.y) {
             // No vertex any site can reach: the cell is final.

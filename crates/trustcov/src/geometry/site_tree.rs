@@ -12,6 +12,7 @@
 use super::cell_search::{box_distance_squared, prefetch_site, CellSearch, SearchScratch};
 use super::clip::EdgeLabel;
 use super::power_cell::CellClipper;
+use super::vec2::{larger, smaller};
 use super::{PowerDiagram, Site, Vec2};
 
 /// The most sites a leaf holds.
@@ -116,8 +117,8 @@ impl Sector {
         for r in points.clone() {
             let d = r - centre;
             let rho = d.norm();
-            rho_min = rho_min.min(rho);
-            rho_max = rho_max.max(rho);
+            rho_min = smaller(rho_min, rho);
+            rho_max = larger(rho_max, rho);
             if rho > 0.0 {
                 sum += d / rho;
             }
@@ -210,8 +211,8 @@ impl Lift {
         for (_, s) in sites {
             let (r, z) = lifted(s);
             let along = slope.dot(r);
-            offset = offset.min(z - along);
-            scale = scale.max(z.abs() + along.abs());
+            offset = smaller(offset, z - along);
+            scale = larger(scale, z.abs() + along.abs());
             let rho2 = (r - centre).norm_squared();
             if rho2 < ring_min {
                 ring_min = rho2;
@@ -280,11 +281,11 @@ impl NodeSums {
         };
         for (_, s) in sites {
             let p = s.position;
-            sums.lo.x = sums.lo.x.min(p.x);
-            sums.lo.y = sums.lo.y.min(p.y);
-            sums.hi.x = sums.hi.x.max(p.x);
-            sums.hi.y = sums.hi.y.max(p.y);
-            sums.max_weight = sums.max_weight.max(s.weight);
+            sums.lo.x = smaller(sums.lo.x, p.x);
+            sums.lo.y = smaller(sums.lo.y, p.y);
+            sums.hi.x = larger(sums.hi.x, p.x);
+            sums.hi.y = larger(sums.hi.y, p.y);
+            sums.max_weight = larger(sums.max_weight, s.weight);
             let r = p - reference;
             let z = r.norm_squared() - s.weight;
             sums.r += r;
@@ -773,7 +774,7 @@ fn may_cut(scratch: &mut SearchScratch<'_>, tree: &SiteTree, site: Site, node: &
     }
     let edges = clipper.edges();
     let relaxed_cut = (0..edges.len()).any(|k| {
-        let tol_v = vertex_uncertainty(clipper, tree, site, k).max(tol);
+        let tol_v = larger(vertex_uncertainty(clipper, tree, site, k), tol);
         cuts_at(edges[k].0, tol_v, 0.0)
     });
     if !relaxed_cut {
@@ -802,7 +803,7 @@ fn vertex_uncertainty(clipper: &CellClipper<'_>, tree: &SiteTree, site: Site, k:
     let edges = clipper.edges();
     let m = edges.len();
     let v = edges[k].0;
-    let displacement = |p: Vec2| std::f64::consts::SQRT_2 * HALF_ULP * p.x.abs().max(p.y.abs());
+    let displacement = |p: Vec2| std::f64::consts::SQRT_2 * HALF_ULP * larger(p.x.abs(), p.y.abs());
     let e_i = displacement(site.position);
     // The unit normal of an edge's line and how far the line moves at v.
     let line = |label: EdgeLabel| -> (Vec2, f64) {
@@ -833,7 +834,7 @@ fn vertex_uncertainty(clipper: &CellClipper<'_>, tree: &SiteTree, site: Site, k:
     if moved.is_nan() {
         diameter
     } else {
-        moved.min(diameter)
+        smaller(moved, diameter)
     }
 }
 

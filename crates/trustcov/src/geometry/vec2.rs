@@ -3,6 +3,30 @@
 use serde::{Deserialize, Serialize};
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
+/// The larger of two numbers, neither of them NaN: one `maxsd`, where
+/// `f64::max`, which also decides for NaN, takes three or four more
+/// instructions (the cells' hot loops call this millions of times).
+#[inline(always)]
+pub(crate) fn larger(a: f64, b: f64) -> f64 {
+    debug_assert!(!a.is_nan() && !b.is_nan());
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The smaller of two numbers, neither of them NaN (see [`larger`]).
+#[inline(always)]
+pub(crate) fn smaller(a: f64, b: f64) -> f64 {
+    debug_assert!(!a.is_nan() && !b.is_nan());
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
 /// A point or a vector of the plane.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Vec2 {
