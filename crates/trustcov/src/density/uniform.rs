@@ -45,10 +45,20 @@ pub fn polygon_area_moments(vertices: &[Vec2], origin: Vec2) -> Moments {
         return Moments::ZERO;
     }
     let base = vertices[0];
-    let size = vertices
-        .iter()
-        .map(|v| (*v - base).x.abs().max((*v - base).y.abs()))
-        .fold(0.0, f64::max);
+    // Comparisons, not `f64::max` (which spends more on NaN, in a function
+    // called for every cell). A vertex with a NaN coordinate does not enter
+    // the size; the moments are then NaN (or zero, a NaN first vertex), as
+    // with `f64::max`.
+    let size = vertices.iter().fold(0.0, |size: f64, v| {
+        let d = *v - base;
+        let (x, y) = (d.x.abs(), d.y.abs());
+        let extent = if y > x { y } else { x };
+        if extent > size {
+            extent
+        } else {
+            size
+        }
+    });
     if !(size.is_finite() && size > 0.0) {
         return Moments::ZERO;
     }

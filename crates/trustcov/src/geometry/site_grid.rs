@@ -185,11 +185,15 @@ impl SiteGrid {
 
     /// The bucket (column, row) holding `p`, clamped to the grid.
     pub(crate) fn bucket_of(&self, p: Vec2) -> (usize, usize) {
-        // Clamped as floats, then converted: `max` takes a NaN to 0, and in
-        // `0..=last` the conversion through i64 is exact (a few
-        // instructions, where clamping after a saturating cast to usize
-        // took dozens, six times per cell).
-        let clamp = |v: f64, last: f64| v.max(0.0).min(last) as i64 as usize;
+        // Clamped as floats, then converted: the first comparison takes a
+        // NaN to 0, and in `0..=last` the conversion through i64 is exact
+        // (a few instructions, where clamping after a saturating cast to
+        // usize took dozens, six times per cell; comparisons, not
+        // `f64::max` and `min`, which spend more on NaN).
+        let clamp = |v: f64, last: f64| {
+            let v = if v > 0.0 { v } else { 0.0 };
+            (if v < last { v } else { last }) as i64 as usize
+        };
         (
             clamp((p.x - self.origin.x) / self.bucket_size, self.last_column),
             clamp((p.y - self.origin.y) / self.bucket_size, self.last_row),
