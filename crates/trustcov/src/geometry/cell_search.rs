@@ -78,7 +78,8 @@ impl<'a> SearchScratch<'a> {
 
     /// Offers the first candidates (`candidates`: squared distance and
     /// slot) in the order of [`nearest_first`], `site_of(slot)` naming each
-    /// one's index and site; false once the cell is empty. As for the
+    /// one's index and site, the nearest clipped by directly
+    /// ([`clip_by_each_nearest`]); false once the cell is empty. As for the
     /// grid's near candidates (see [`NearFarSplit`]), the nearest cut the
     /// cell down to about its final size, and most of the others are out
     /// of reach by then, whatever their order (a full sort of the tree's
@@ -90,12 +91,15 @@ impl<'a> SearchScratch<'a> {
             examined,
             ..
         } = self;
-        nearest_first(candidates);
-        offer_each(clipper, examined, candidates, &site_of)
+        let sorted = nearest_first(candidates);
+        let (nearest, others) = candidates.split_at(sorted);
+        clip_by_each_nearest(clipper, examined, nearest, &site_of)
+            && offer_each(clipper, examined, others, &site_of)
     }
 
     /// Offers the candidates of `split`: its near ones sorted nearest first
-    /// (ties by slot), then its far ones in the order they were listed,
+    /// (ties by slot) and clipped by directly ([`clip_by_each_nearest`]),
+    /// then its far ones in the order they were listed,
     /// `site_of(slot)` naming each one's index and site; false once the
     /// cell is empty.
     pub(crate) fn offer_split(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
@@ -107,7 +111,7 @@ impl<'a> SearchScratch<'a> {
         } = self;
         let (near, far) = split.lists();
         near.sort_unstable_by_key(|&(d2, slot)| nearest_first_key(d2, slot));
-        offer_each(clipper, examined, near, &site_of)
+        clip_by_each_nearest(clipper, examined, near, &site_of)
             && offer_each(clipper, examined, far, &site_of)
     }
 
@@ -198,6 +202,31 @@ fn offer_each(
     })
 }
 
+/// Clips by each of `candidates` in turn, the nearest of a cell's first
+/// candidates (sorted nearest first), `site_of(slot)` naming its index and
+/// site, until the cell is empty (then false). These mostly cut, and the
+/// first of them shrink the cell most: they are clipped by without the
+/// reach tests of [`offer_to`], and the radius those rest on is brought up
+/// to date once after them, instead of after every cut
+/// ([`CellClipper::clip_at_keeping_radius`]). The reach tests only spare
+/// candidates that cannot cut, so the cell is the same to the last bit.
+#[inline]
+fn clip_by_each_nearest(
+    clipper: &mut CellClipper<'_>,
+    examined: &mut usize,
+    candidates: &[Candidate],
+    site_of: &impl Fn(usize) -> (usize, Site),
+) -> bool {
+    let alive = candidates.iter().all(|&(d2, slot)| {
+        let (j, other) = site_of(slot);
+        *examined += 1;
+        clipper.clip_at_keeping_radius(j, other, d2.sqrt());
+        !clipper.is_empty()
+    });
+    clipper.refresh_radius();
+    alive
+}
+
 /// How many of the first candidates [`SearchScratch::offer_nearest_first`]
 /// offers in order, nearest first (about a cell's neighbors).
 const NEAREST_SORTED: usize = 8;
@@ -212,14 +241,17 @@ const _: () = assert!(NEAREST_SORTED <= SORT_ALL_UP_TO);
 /// Puts the nearest [`NEAREST_SORTED`] of `candidates` first, nearest
 /// first and ties by slot (as [`nearest_first_key`] orders them), the
 /// others after them in the order their selection leaves; all of them in
-/// that order when there are at most [`SORT_ALL_UP_TO`].
-fn nearest_first(candidates: &mut [Candidate]) {
+/// that order when there are at most [`SORT_ALL_UP_TO`]. Returns how
+/// many are in order.
+fn nearest_first(candidates: &mut [Candidate]) -> usize {
     let key = |&(d2, slot): &Candidate| nearest_first_key(d2, slot);
     if candidates.len() > SORT_ALL_UP_TO {
         candidates.select_nth_unstable_by_key(NEAREST_SORTED - 1, key);
         candidates[..NEAREST_SORTED].sort_unstable_by_key(key);
+        NEAREST_SORTED
     } else {
         candidates.sort_unstable_by_key(key);
+        candidates.len()
     }
 }
 
@@ -362,12 +394,13 @@ mod tests {
                 .collect();
             let mut truth = candidates.clone();
             truth.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            nearest_first(&mut candidates);
-            let in_order = if len <= SORT_ALL_UP_TO {
+            let in_order = nearest_first(&mut candidates);
+            let expected_in_order = if len <= SORT_ALL_UP_TO {
                 len
             } else {
                 NEAREST_SORTED
             };
+            assert_eq!(in_order, expected_in_order, "{len} candidates");
             assert_eq!(
                 candidates[..in_order],
                 truth[..in_order],

@@ -435,8 +435,21 @@ impl<'a> CellClipper<'a> {
     /// `(p_j - p_i).norm()` computes it, so that the cell is the same to the
     /// last bit).
     pub(crate) fn clip_at(&mut self, j: usize, other: Site, distance: f64) -> bool {
+        if self.clip_at_keeping_radius(j, other, distance) {
+            self.update_radius();
+        }
+        !self.is_empty()
+    }
+
+    /// [`clip_at`](Self::clip_at), leaving the radius R (and the reach of
+    /// [`out_of_reach`](Self::out_of_reach)) as it was: a bound from
+    /// above, as the cell only shrinks, so every test that rests on it
+    /// stays true, if less sharp, until [`refresh_radius`](Self::refresh_radius).
+    /// For runs of candidates that mostly cut, as the nearest do: one
+    /// update after them instead of one per cut. Returns whether it clipped.
+    pub(crate) fn clip_at_keeping_radius(&mut self, j: usize, other: Site, distance: f64) -> bool {
         if j == self.index || self.is_empty() {
-            return !self.is_empty();
+            return false;
         }
         let d = other.position - self.site.position;
         if distance == 0.0 {
@@ -446,7 +459,7 @@ impl<'a> CellClipper<'a> {
             if other_wins {
                 self.polygon.clear();
             }
-            return !self.is_empty();
+            return false;
         }
         // |x|^2 - w_i <= |x - d|^2 - w_j  <=>  d.x <= (|d|^2 + w_i - w_j) / 2.
         // The normal d is not made a unit vector: the signed distances to
@@ -459,11 +472,13 @@ impl<'a> CellClipper<'a> {
             offset: 0.5 * (d.norm_squared() + self.site.weight - other.weight),
         };
         // Most candidates that pass `may_cut` still miss the cell.
-        if !self.cut_by(half_plane, EdgeLabel::Site(j), self.tolerance * distance) {
-            return true;
-        }
+        self.cut_by(half_plane, EdgeLabel::Site(j), self.tolerance * distance)
+    }
+
+    /// Brings the radius R up to date after
+    /// [`clip_at_keeping_radius`](Self::clip_at_keeping_radius).
+    pub(crate) fn refresh_radius(&mut self) {
         self.update_radius();
-        !self.is_empty()
     }
 
     /// The finished cell in global coordinates, with its neighbor edges.
