@@ -82,6 +82,10 @@ fn clip_small(
 }
 
 /// [`clip_convex`] of a polygon of any number of vertices, walking it once.
+/// Its decision per edge is [`clip_small`]'s, written out again: the two
+/// as calls of one `#[inline(always)]` function made the diagram 2%
+/// slower (1e5 sites, one thread, paired), the compiler laying out the
+/// hot loop less well.
 fn clip_any_size(
     input: &[(Vec2, EdgeLabel)],
     half_plane: HalfPlane,
