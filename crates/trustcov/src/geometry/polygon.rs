@@ -166,8 +166,8 @@ pub fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
     let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
     let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
     // Comparisons, not `f64::min` and `f64::max`: the same corners (a NaN
-    // coordinate is passed over either way) in fewer instructions, for the
-    // tree search calls this for every cell it completes.
+    // coordinate is passed over either way) in fewer instructions (the tree
+    // search calls this for every cell it completes).
     for v in points {
         if v.x < lo.x {
             lo.x = v.x;
