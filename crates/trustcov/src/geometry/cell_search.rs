@@ -223,7 +223,7 @@ fn clip_by_each_nearest(
         clipper.clip_at_keeping_radius(j, other, d2.sqrt());
         !clipper.is_empty()
     });
-    clipper.refresh_radius();
+    clipper.update_radius();
     alive
 }
 

@@ -85,7 +85,8 @@ fn clip_small(
 /// Its decision per edge is [`clip_small`]'s, written out again: the two
 /// as calls of one `#[inline(always)]` function made the diagram 2%
 /// slower (1e5 sites, one thread, paired), the compiler laying out the
-/// hot loop less well.
+/// hot loop less well; one walk over a slice of sides, measured on the
+/// stack or on the heap, took 3.7% more instructions than the two.
 fn clip_any_size(
     input: &[(Vec2, EdgeLabel)],
     half_plane: HalfPlane,

@@ -235,8 +235,10 @@ impl<'a> CellClipper<'a> {
         self.update_radius();
     }
 
-    /// Updates the radius R and the reach of [`out_of_reach`](Self::out_of_reach).
-    fn update_radius(&mut self) {
+    /// Updates the radius R and the reach of [`out_of_reach`](Self::out_of_reach)
+    /// (after every clip, or once after a run of
+    /// [`clip_at_keeping_radius`](Self::clip_at_keeping_radius)).
+    pub(crate) fn update_radius(&mut self) {
         let radius_squared = self
             .polygon
             .iter()
@@ -444,7 +446,7 @@ impl<'a> CellClipper<'a> {
     /// [`clip_at`](Self::clip_at), leaving the radius R (and the reach of
     /// [`out_of_reach`](Self::out_of_reach)) as it was: a bound from
     /// above, as the cell only shrinks, so every test that rests on it
-    /// stays true, if less sharp, until [`refresh_radius`](Self::refresh_radius).
+    /// stays true, if less sharp, until [`update_radius`](Self::update_radius).
     /// For runs of candidates that mostly cut, as the nearest do: one
     /// update after them instead of one per cut. Returns whether it clipped.
     pub(crate) fn clip_at_keeping_radius(&mut self, j: usize, other: Site, distance: f64) -> bool {
@@ -473,12 +475,6 @@ impl<'a> CellClipper<'a> {
         };
         // Most candidates that pass `may_cut` still miss the cell.
         self.cut_by(half_plane, EdgeLabel::Site(j), self.tolerance * distance)
-    }
-
-    /// Brings the radius R up to date after
-    /// [`clip_at_keeping_radius`](Self::clip_at_keeping_radius).
-    pub(crate) fn refresh_radius(&mut self) {
-        self.update_radius();
     }
 
     /// The finished cell in global coordinates, with its neighbor edges.
