@@ -457,18 +457,22 @@ impl SiteTree {
     }
 
     /// The smallest node holding `slot` that has at least `size` sites (or
-    /// the root when the tree is smaller).
-    pub(crate) fn node_around(&self, slot: usize, size: usize) -> usize {
+    /// the root when the tree is smaller), and in `siblings` the other child
+    /// of each node on the way down to it, from the root's down (so the
+    /// deepest, nearest the slot, is last).
+    pub(crate) fn node_around(&self, slot: usize, size: usize, siblings: &mut Vec<usize>) -> usize {
+        siblings.clear();
         let mut at = 0;
         while let Some((left, right)) = self.nodes[at].children {
-            let next = if slot < self.nodes[left].end {
-                left
+            let (next, other) = if slot < self.nodes[left].end {
+                (left, right)
             } else {
-                right
+                (right, left)
             };
             if self.nodes[next].end - self.nodes[next].start < size {
                 break;
             }
+            siblings.push(other);
             at = next;
         }
         at
@@ -631,9 +635,29 @@ impl<'s> TreeSearch<'s> {
         seen: std::ops::Range<usize>,
         scratch: &mut SearchScratch<'_>,
     ) {
-        let tree = &self.tree;
         scratch.stack.clear();
         scratch.stack.push(0);
+        self.search_stacked(site, seen, scratch);
+    }
+
+    /// [`complete`](Self::complete) from the nodes on `scratch.stack`
+    /// (searched last one first) instead of the root: with the nodes of
+    /// `seen`, they must hold every site but the cell's own.
+    ///
+    /// From the siblings of the way down to the node of `seen`
+    /// ([`SiteTree::node_around`]) the search visits the nodes the root's
+    /// does in the same order (nearer child first), but without the root's
+    /// tests of the nodes on that way: those hold the cell's site and its
+    /// first candidates, the cell's edges lie on the bisectors of some of
+    /// them, and so their bounds never rule them out. They were a third of
+    /// the nodes a clustered cell examined.
+    fn search_stacked(
+        &self,
+        site: Site,
+        seen: std::ops::Range<usize>,
+        scratch: &mut SearchScratch<'_>,
+    ) {
+        let tree = &self.tree;
         let mut expensive = false;
         while let Some(n) = scratch.stack.pop() {
             if !expensive && scratch.examined >= NEAREST_AFTER {
@@ -845,13 +869,14 @@ impl CellSearch for TreeSearch<'_> {
 
     /// First clipped by the sites of the smallest tree node around its site
     /// with at least [`FIRST_CANDIDATES`] sites, nearest first, then
-    /// [`complete`](TreeSearch::complete)d from the root.
+    /// completed from the other children of the nodes on the way down to it
+    /// ([`TreeSearch::search_stacked`]).
     fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) {
         let tree = &self.tree;
         let (i, site) = tree.slots[slot];
         prefetch_site(&self.sites[i]);
         scratch.start(i, site);
-        let first = &tree.nodes[tree.node_around(slot, FIRST_CANDIDATES)];
+        let first = &tree.nodes[tree.node_around(slot, FIRST_CANDIDATES, &mut scratch.stack)];
         let seen = first.start..first.end;
         scratch.candidates.clear();
         scratch
@@ -861,7 +886,7 @@ impl CellSearch for TreeSearch<'_> {
                 (d2, s)
             }));
         if scratch.offer_nearest_first(|s| tree.slots[s]) {
-            self.complete(site, seen, scratch);
+            self.search_stacked(site, seen, scratch);
         }
     }
 
@@ -1089,12 +1114,33 @@ mod tests {
     }
 
     #[test]
-    fn node_around_holds_the_slot() {
+    fn node_around_holds_the_slot_and_its_siblings_hold_the_rest() {
         let tree = SiteTree::new(&sites(500));
         for slot in [0, 7, 250, 499] {
-            let node = &tree.nodes[tree.node_around(slot, 16)];
+            let mut siblings = vec![usize::MAX]; // forgotten
+            let node = &tree.nodes[tree.node_around(slot, 16, &mut siblings)];
             assert!(node.start <= slot && slot < node.end);
             assert!(node.end - node.start >= 16);
+            // The siblings and the node partition the slots: the search
+            // from them meets every site once.
+            let mut ranges: Vec<(usize, usize)> = siblings
+                .iter()
+                .map(|&n| (tree.nodes[n].start, tree.nodes[n].end))
+                .chain([(node.start, node.end)])
+                .collect();
+            ranges.sort_unstable();
+            assert_eq!(ranges[0].0, 0, "slot {slot}");
+            assert!(ranges.windows(2).all(|w| w[0].1 == w[1].0), "slot {slot}");
+            assert_eq!(ranges.last().unwrap().1, tree.len(), "slot {slot}");
+            // Deepest last: every sibling's node is smaller than the one before.
+            let sizes: Vec<usize> = siblings
+                .iter()
+                .map(|&n| tree.nodes[n].end - tree.nodes[n].start)
+                .collect();
+            assert!(
+                sizes.windows(2).all(|w| w[0] > w[1]),
+                "slot {slot}: {sizes:?}"
+            );
         }
         let empty = SiteTree::new(&[]);
         assert_eq!(empty.len(), 0);
