@@ -3,6 +3,7 @@
 import datetime
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -58,6 +59,56 @@ def main():
                   f"{r['best_s'] / n * 1e6:.2f} | {r['peak_mib']:.0f} | {rw} | {rc} | {r['nonempty_cells']:,} |")
     if cli_note:
         print(f"\n{cli_note}")
+    targets(rows, cli_note)
+
+
+# Issue 10's run: trustcov's 1e6 diagram + moments were to take under 0.7 s
+# where CGAL's insertion took 0.94 s, so the target as a ratio is 0.7 / 0.94.
+ISSUE_1E6_SECONDS = 0.7
+ISSUE_1E6_CGAL_SECONDS = 0.94
+
+
+def targets(rows, cli_note):
+    """Prints issue 10's targets against this run's figures (those that the
+    run measured): each as the issue writes it and, for the 1e6 time, also
+    as the ratio to CGAL that it was set from, which carries over to other
+    machines."""
+    def row(dist, n, label):
+        return next((r for r in rows if (r["dist"], r["n"], r["label"]) == (dist, n, label)), None)
+
+    lines = []
+    tc, cgal = row("uniform", 100_000, "trustcov"), row("uniform", 100_000, "cgal")
+    if tc and cgal:
+        ratio = tc["best_s"] / cgal["best_s"]
+        lines.append(("1e5 uniform: diagram + moments at most 0.8x CGAL",
+                      f"{ratio:.2f}x ({tc['best_s']:.4f} s against {cgal['best_s']:.4f} s)", ratio <= 0.8))
+    tc, cgal = row("uniform", 1_000_000, "trustcov"), row("uniform", 1_000_000, "cgal")
+    if tc:
+        lines.append(("1e6 uniform: diagram + moments under 0.7 s", f"{tc['best_s']:.3f} s",
+                      tc["best_s"] < ISSUE_1E6_SECONDS))
+        if cgal:
+            ratio, wanted = tc["best_s"] / cgal["best_s"], ISSUE_1E6_SECONDS / ISSUE_1E6_CGAL_SECONDS
+            lines.append((f"the same as a ratio: under {wanted:.2f}x CGAL (0.7 s against the issue's 0.94 s)",
+                          f"{ratio:.2f}x (CGAL {cgal['best_s']:.3f} s)", ratio < wanted))
+        lines.append(("1e6 uniform: peak memory under 1.5 GB", f"{tc['peak_mib']:.0f} MiB",
+                      tc["peak_mib"] * 2 ** 20 < 1.5e9))
+    rss = re.search(r"peak memory ([\d.]+) GiB", cli_note or "")
+    if rss:
+        gib = float(rss.group(1))
+        lines.append(("`trustcov diagram` of 1e6 sites under 2 GB", f"{gib:.2f} GiB", gib * 2 ** 30 < 2e9))
+    for dist in ("uniform", "clustered"):
+        per_cell = [r["best_s"] / r["n"] for r in rows if r["dist"] == dist and r["label"] == "trustcov"]
+        if len(per_cell) >= 2:
+            spread = max(per_cell) / min(per_cell)
+            lines.append((f"{dist}: time per cell flat within 1.5x over the sizes run",
+                          f"{spread:.2f}x", spread <= 1.5))
+    if not lines:
+        return
+    print("\n## Issue 10's targets in this run\n")
+    print("| target | this run | met |")
+    print("|---|---|---|")
+    for target, measured, met in lines:
+        print(f"| {target} | {measured} | {'yes' if met else 'no'} |")
 
 
 if __name__ == "__main__":
