@@ -250,6 +250,8 @@ struct NodeSums {
     lo: Vec2,
     hi: Vec2,
     max_weight: f64,
+    /// The input index of the first site of weight `max_weight`.
+    heaviest: usize,
     reference: Vec2,
     /// The sums of `r = p - reference` and `z = |r|^2 - w`.
     r: Vec2,
@@ -270,6 +272,7 @@ impl NodeSums {
             lo: Vec2::new(f64::INFINITY, f64::INFINITY),
             hi: Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
             max_weight: f64::NEG_INFINITY,
+            heaviest: sites[0].0,
             reference,
             r: Vec2::ZERO,
             z: 0.0,
@@ -279,13 +282,16 @@ impl NodeSums {
             xz: 0.0,
             yz: 0.0,
         };
-        for (_, s) in sites {
+        for &(i, ref s) in sites {
             let p = s.position;
             sums.lo.x = smaller(sums.lo.x, p.x);
             sums.lo.y = smaller(sums.lo.y, p.y);
             sums.hi.x = larger(sums.hi.x, p.x);
             sums.hi.y = larger(sums.hi.y, p.y);
-            sums.max_weight = larger(sums.max_weight, s.weight);
+            if s.weight > sums.max_weight {
+                sums.max_weight = s.weight;
+                sums.heaviest = i;
+            }
             let r = p - reference;
             let z = r.norm_squared() - s.weight;
             sums.r += r;
@@ -317,13 +323,14 @@ impl NodeSums {
 }
 
 /// One node: the sites in slots `start..end`, their bounding box, their
-/// largest weight and the plane below their lifts; `children` are node
-/// indices (none for a leaf).
+/// largest weight (and the input index of a site that has it) and the
+/// plane below their lifts; `children` are node indices (none for a leaf).
 #[derive(Clone, Debug)]
 pub(crate) struct Node {
     pub(crate) lo: Vec2,
     pub(crate) hi: Vec2,
     pub(crate) max_weight: f64,
+    pub(crate) heaviest: usize,
     pub(crate) lift: Lift,
     pub(crate) start: usize,
     pub(crate) end: usize,
@@ -420,6 +427,7 @@ impl SiteTree {
             lo: Vec2::ZERO,
             hi: Vec2::ZERO,
             max_weight: 0.0,
+            heaviest: 0,
             lift: Lift {
                 origin: Vec2::ZERO,
                 slope: Vec2::ZERO,
@@ -552,13 +560,14 @@ fn build(
 ) {
     let m = slots.len();
     let sums = NodeSums::of(slots);
-    let (lo, hi, max_weight) = (sums.lo, sums.hi, sums.max_weight);
+    let (lo, hi, max_weight, heaviest) = (sums.lo, sums.hi, sums.max_weight, sums.heaviest);
     let lift = Lift::fit(slots, &sums);
     let (this, rest) = nodes.split_at_mut(1);
     this[0] = Node {
         lo,
         hi,
         max_weight,
+        heaviest,
         lift,
         start,
         end: start + m,
@@ -638,6 +647,49 @@ impl<'s> TreeSearch<'s> {
         scratch.stack.clear();
         scratch.stack.push(0);
         self.search_stacked(site, seen, scratch);
+    }
+
+    /// Clips the cell of `site` (just started) by the heaviest site of each
+    /// node on `scratch.stack` (the siblings of the way down to the cell's
+    /// first candidates, [`SiteTree::node_around`]), smallest first, whose
+    /// box and largest weight allow a site that covers `site` (`|p_j -
+    /// p_i|^2 < w_j - w_i`: at p_i itself, j is nearer in power distance
+    /// than i); false once the cell is empty. Far nodes never pass the test,
+    /// so only a few nodes next to the cell's first candidates give a site.
+    ///
+    /// Where weights are large against the squared spacing of the sites,
+    /// most cells are empty, each hidden by a heavy site some spacings away
+    /// that is often not among its nearest sites: such a cell used to stay
+    /// open until the search met that site in another node. (The peer
+    /// benchmark's clustered sites weigh up to 0.5 / n, 180 times the
+    /// squared spacing at the blob's centre: the heaviest cover some 13
+    /// spacings around them.) Clipped first, the heavy sites empty many
+    /// of those cells at once. At 1e5 clustered sites, 22,000 of the 77,000
+    /// empty cells are emptied by them alone; the cells searched past their
+    /// first candidates fell from 57,000 to 34,000, the candidates per cell
+    /// from 27.4 to 21.4. A heavy site is offered again when the search
+    /// meets it, and cuts nothing more then; each cell is the same up to
+    /// round-off.
+    fn clip_by_heavy_neighbors(&self, site: Site, scratch: &mut SearchScratch<'_>) -> bool {
+        let tree = &self.tree;
+        let SearchScratch {
+            stack,
+            clipper,
+            examined,
+            ..
+        } = scratch;
+        for &n in stack.iter().rev() {
+            let node = &tree.nodes[n];
+            let heavier = node.max_weight - site.weight;
+            if heavier > 0.0 && node.distance_squared(site.position) < heavier {
+                let other = self.sites[node.heaviest];
+                let d2 = (other.position - site.position).norm_squared();
+                *examined += 1;
+                clipper.clip_at_keeping_radius(node.heaviest, other, d2.sqrt());
+            }
+        }
+        clipper.update_radius();
+        !clipper.is_empty()
     }
 
     /// [`complete`](Self::complete) from the nodes on `scratch.stack`
@@ -867,8 +919,10 @@ impl CellSearch for TreeSearch<'_> {
         self.tree.len()
     }
 
-    /// First clipped by the sites of the smallest tree node around its site
-    /// with at least [`FIRST_CANDIDATES`] sites, nearest first, then
+    /// First clipped by the heaviest sites of the nodes next to it that can
+    /// hide it ([`TreeSearch::clip_by_heavy_neighbors`]), then by the sites
+    /// of the smallest tree node around its site with at least
+    /// [`FIRST_CANDIDATES`] sites, nearest first, then
     /// completed from the other children of the nodes on the way down to it
     /// ([`TreeSearch::search_stacked`]).
     fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) {
@@ -885,7 +939,9 @@ impl CellSearch for TreeSearch<'_> {
                 let d2 = (tree.slots[s].1.position - site.position).norm_squared();
                 (d2, s)
             }));
-        if scratch.offer_nearest_first(|s| tree.slots[s]) {
+        if self.clip_by_heavy_neighbors(site, scratch)
+            && scratch.offer_nearest_first(|s| tree.slots[s])
+        {
             self.search_stacked(site, seen, scratch);
         }
     }
@@ -923,6 +979,88 @@ mod tests {
                 )
             })
             .collect()
+    }
+
+    /// `n` sites spread evenly over a disc of radius 0.05 about (0.5, 0.5),
+    /// with weights up to 100 times the squared spacing of the sites (as
+    /// the peer benchmark's clustered sites, whose heaviest weights are
+    /// some 180 times it): most cells are empty, each hidden by a heavy
+    /// site a few spacings away.
+    fn heavy_blob(n: usize) -> Vec<Site> {
+        let spacing_squared = std::f64::consts::PI * 0.05 * 0.05 / n as f64;
+        (0..n)
+            .map(|k| {
+                let t = k as f64;
+                let r = 0.05 * (t * 0.7548).fract().sqrt();
+                let a = std::f64::consts::TAU * (t * 0.5698).fract();
+                let p = Vec2::new(0.5 + r * a.cos(), 0.5 + r * a.sin());
+                Site::new(p, 100.0 * spacing_squared * (t * 0.2871).fract())
+            })
+            .collect()
+    }
+
+    /// The neighbors of `cell` along edges longer than `1e-8`, sorted.
+    fn long_edge_neighbors(cell: &crate::geometry::PowerCell) -> Vec<usize> {
+        let mut sites: Vec<usize> = cell
+            .neighbors
+            .iter()
+            .filter(|e| e.length() > 1e-8)
+            .map(|e| e.site)
+            .collect();
+        sites.sort_unstable();
+        sites
+    }
+
+    #[test]
+    fn heavy_neighbors_hide_many_cells_and_every_cell_is_the_brute_force_one() {
+        // The truth: each cell clipped by every other site, in index order
+        // (`power_cell`), with the neighbor along each edge; the tree's
+        // cells, whose heaviest neighbors are clipped by first, must have
+        // the same polygons and the same neighbors (a heavy site's label
+        // lost or swapped would show here).
+        let n = 1_500;
+        let sites = heavy_blob(n);
+        let q = crate::ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).unwrap();
+        let search = TreeSearch::new(&sites);
+        let mut scratch = SearchScratch::new(&q);
+        let (mut hidden, mut hidden_by_heavy_neighbors) = (0, 0);
+        for slot in 0..n {
+            let (i, site) = search.tree.slots[slot];
+            scratch.start(i, site);
+            search
+                .tree
+                .node_around(slot, FIRST_CANDIDATES, &mut scratch.stack);
+            if !search.clip_by_heavy_neighbors(site, &mut scratch) {
+                hidden_by_heavy_neighbors += 1;
+            }
+            search.cell(slot, &mut scratch);
+            let cell = scratch.clipper.finish();
+            let others: Vec<(usize, Site)> =
+                (0..n).filter(|&j| j != i).map(|j| (j, sites[j])).collect();
+            let truth = crate::geometry::power_cell(i, site, &others, &q);
+            assert_eq!(cell.is_empty(), truth.is_empty(), "cell {i}");
+            if truth.is_empty() {
+                hidden += 1;
+                continue;
+            }
+            let (u, v) = (&cell.vertices, &truth.vertices);
+            assert_eq!(u.len(), v.len(), "cell {i}");
+            let same = (0..v.len())
+                .any(|shift| (0..u.len()).all(|k| u[k].distance(v[(k + shift) % v.len()]) < 1e-12));
+            assert!(same, "cell {i}: {u:?} against {v:?}");
+            assert_eq!(
+                long_edge_neighbors(&cell),
+                long_edge_neighbors(&truth),
+                "cell {i}"
+            );
+        }
+        // The layout is the hard case the heavy neighbors are for: most
+        // cells hidden, and many of them by those alone.
+        assert!(hidden > n / 2, "{hidden} hidden cells of {n}");
+        assert!(
+            hidden_by_heavy_neighbors > hidden / 4,
+            "{hidden_by_heavy_neighbors} of {hidden} hidden by the heavy neighbors alone"
+        );
     }
 
     /// Sites whose lifts about any origin lie on one plane: weights
