@@ -83,7 +83,8 @@ impl<'a> SearchScratch<'a> {
     /// grid's near candidates (see [`NearFarSplit`]), the nearest cut the
     /// cell down to about its final size, and most of the others are out
     /// of reach by then, whatever their order (a full sort of the tree's
-    /// 15-30 first candidates was a tenth of the time on clustered sites).
+    /// first candidates, 15-30 of them when its first nodes had at least 16
+    /// sites, was a tenth of the time on clustered sites).
     pub(crate) fn offer_nearest_first(&mut self, site_of: impl Fn(usize) -> (usize, Site)) -> bool {
         let SearchScratch {
             candidates,

@@ -611,9 +611,14 @@ fn split_at_median(slots: &mut [(usize, Site)], half: usize, coordinate: impl Fn
     });
 }
 
-/// The number of sites around a cell's own site that are clipped first,
-/// nearest first, before the tree is searched.
-const FIRST_CANDIDATES: usize = 16;
+/// The smallest node around a cell's own site with at least this many
+/// sites gives the cell's first candidates, clipped by nearest first before
+/// the tree is searched (nodes of 8-15 sites). It was 16 until the heavy
+/// neighbors came first ([`TreeSearch::clip_by_heavy_neighbors`]): they
+/// do much of what the larger first nodes did for clustered sites, and
+/// with them 8 is faster (paired, clustered sites on 2 threads: 0.975 at
+/// 1e5, 0.960 at 1e6).
+const FIRST_CANDIDATES: usize = 8;
 
 /// The candidate search of [`power_diagram`](super::power_diagram) on a
 /// [`SiteTree`].
