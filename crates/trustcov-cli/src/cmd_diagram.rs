@@ -8,7 +8,8 @@ use clap::ValueEnum;
 use trustcov::density::{Density, DensitySpec, Uniform};
 use trustcov::geometry::{power_diagram, validate_sites};
 use trustcov::io::{
-    fmt_number, parse_sites_csv_with_lines, write_diagram, AtomicFile, DiagramDocument,
+    fmt_number, parse_sites_csv_with_lines, read_data_text, read_spec_text, write_diagram,
+    AtomicFile, DiagramDocument, DATA_MAX_BYTES,
 };
 use trustcov::{ConvexPolygon, Vec2};
 
@@ -107,19 +108,29 @@ pub fn execute(args: DiagramArgs) -> Result<(), CliError> {
             let mut stdout = std::io::BufWriter::with_capacity(1 << 20, std::io::stdout().lock());
             write(&mut stdout)
                 .and_then(|_| stdout.flush())
-                .map_err(|e| CliError::Internal(format!("cannot write standard output: {e}")))
+                .map_err(crate::stdout::write_error)
         }
     }
 }
 
+/// The sites file's text, read with the size cap of data files
+/// ([`DATA_MAX_BYTES`]); standard input is capped the same way.
 fn read_input(path: &Path) -> Result<String, CliError> {
     if path.as_os_str() == "-" {
         let mut text = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
-            .map_err(|e| CliError::Input(format!("cannot read standard input: {e}")))?;
+        std::io::Read::read_to_string(
+            &mut std::io::Read::take(std::io::stdin(), DATA_MAX_BYTES + 1),
+            &mut text,
+        )
+        .map_err(|e| CliError::Input(format!("cannot read standard input: {e}")))?;
+        if text.len() as u64 > DATA_MAX_BYTES {
+            return Err(CliError::Input(format!(
+                "standard input: more than {DATA_MAX_BYTES} bytes, the most trustcov reads as sites"
+            )));
+        }
         Ok(text)
     } else {
-        std::fs::read_to_string(path)
+        read_data_text(path)
             .map_err(|e| CliError::Input(format!("cannot read {}: {e}", path.display())))
     }
 }
@@ -191,7 +202,7 @@ fn load_density(
 ) -> Result<Arc<dyn Density>, CliError> {
     let (spec, base_dir) = match (toml_path, raster) {
         (Some(path), _) => {
-            let text = std::fs::read_to_string(path)
+            let text = read_spec_text(path)
                 .map_err(|e| CliError::Input(format!("cannot read {}: {e}", path.display())))?;
             #[derive(serde::Deserialize)]
             #[serde(deny_unknown_fields)]

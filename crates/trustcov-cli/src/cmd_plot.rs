@@ -1,8 +1,9 @@
 //! `trustcov plot DIR`: regenerate figures and report of an output folder.
 
 use crate::error::CliError;
+use crate::stdout::outln;
 use std::path::PathBuf;
-use trustcov::simulation::output::{FolderUpdate, OutputError};
+use trustcov::simulation::output::{check_recorded_files, FolderUpdate, OutputError};
 
 /// Arguments of `trustcov plot`.
 #[derive(clap::Args, Debug)]
@@ -72,6 +73,7 @@ pub fn execute(args: PlotArgs) -> Result<(), CliError> {
             args.dir.display()
         )));
     }
+    check_recorded_files(&args.dir).map_err(output_error)?;
     trustcov_viz::check_folder(&args.dir).map_err(viz_error)?;
     // All or nothing: the figures are drawn into a mirror of the folder and
     // moved in only when every one was written.
@@ -82,12 +84,13 @@ pub fn execute(args: PlotArgs) -> Result<(), CliError> {
         trustcov_viz::plot_dir(update.path(), &options).map_err(|e| match viz_error(e) {
             CliError::Input(m) => CliError::Input(m.replace(&mirror, &here)),
             CliError::Internal(m) => CliError::Internal(m.replace(&mirror, &here)),
+            other => other,
         })?;
     let files = update.commit(&files).map_err(output_error)?;
     let report = files.iter().rev().find(|f| f.ends_with("report.html"));
-    println!("wrote {} files", files.len());
+    outln!("wrote {} files", files.len())?;
     if let Some(r) = report {
-        println!("report: {}", r.display());
+        outln!("report: {}", r.display())?;
     }
     Ok(())
 }

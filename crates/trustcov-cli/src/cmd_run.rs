@@ -3,6 +3,7 @@
 use crate::args;
 use crate::error::CliError;
 use crate::source::{self, Source};
+use crate::stdout::{out, outln};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -28,7 +29,7 @@ pub struct RunArgs {
     pub scenario: String,
     /// Output folder (default `out/NAME` for a built-in, `out/STEM` for a
     /// file). Replaced only when the run succeeds, and only when it is empty or
-    /// holds an earlier output of the same scenario (see `--force`).
+    /// holds nothing but an earlier run of the same scenario (see `--force`).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Trust law: point (eq. 14), boundary (eq. 9), fixed, oracle, resilient
@@ -72,8 +73,9 @@ pub struct RunOptions {
     /// Refuse runs of more steps than this (t_end / dt); default 1e7.
     #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = args::step_count)]
     pub max_steps: Option<u64>,
-    /// Replace the output folder even when it holds files trustcov did not
-    /// write, or the output of another scenario.
+    /// Write into the output folder even when it holds files trustcov did not
+    /// write (they are kept; only trustcov's own files are replaced), or the
+    /// output of another scenario (of the same command).
     #[arg(long)]
     pub force: bool,
     /// Robots to highlight in the weights and w - h plots, numbered from 1 as
@@ -211,41 +213,49 @@ fn run_to_folder(
     Ok(summary)
 }
 
-fn print_summary(s: &Summary, dir: &Path) {
+fn print_summary(s: &Summary, dir: &Path) -> Result<(), CliError> {
     let m = &s.metrics;
     let x = &s.final_state.w_minus_h;
     let lo = x.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    println!(
+    outln!(
         "{}: {} law, {} robots, {} steps of {} s, t = {} s",
-        s.scenario, s.law, s.n, s.steps, s.dt, s.final_state.t
-    );
-    println!(
+        s.scenario,
+        s.law,
+        s.n,
+        s.steps,
+        s.dt,
+        s.final_state.t
+    )?;
+    outln!(
         "  w - h         {lo:.4} .. {hi:.4} (spread {:.2e})",
         m.w_minus_h_spread_final
-    );
-    println!(
+    )?;
+    outln!(
         "  cost W        {:.6} -> {:.6} (largest one-step increase {:.2e})",
-        m.cost_W_initial, m.cost_W_final, m.cost_W_max_increase
-    );
-    println!("  cost H        {:.6}", m.cost_H_final);
-    println!("  sensing cost  {:.6}", m.sensing_cost_final);
-    println!("  max |p - C|   {:.2e}", m.max_centroid_distance_final);
-    println!(
+        m.cost_W_initial,
+        m.cost_W_final,
+        m.cost_W_max_increase
+    )?;
+    outln!("  cost H        {:.6}", m.cost_H_final)?;
+    outln!("  sensing cost  {:.6}", m.sensing_cost_final)?;
+    outln!("  max |p - C|   {:.2e}", m.max_centroid_distance_final)?;
+    outln!(
         "  empty cells   {} step(s); converged: {}",
         m.empty_cell_steps,
         if m.converged { "yes" } else { "no" }
-    );
-    println!("  outputs       {}", dir.display());
-    print_report_line(dir, "  report        ");
+    )?;
+    outln!("  outputs       {}", dir.display())?;
+    print_report_line(dir, "  report        ")
 }
 
 /// Points at the HTML report when the run drew one.
-fn print_report_line(dir: &Path, label: &str) {
+fn print_report_line(dir: &Path, label: &str) -> Result<(), CliError> {
     let report = dir.join("report.html");
     if report.exists() {
-        println!("{label}{} (open it in a browser)", report.display());
+        outln!("{label}{} (open it in a browser)", report.display())?;
     }
+    Ok(())
 }
 
 fn drawing_line(quiet: bool) {
@@ -272,7 +282,7 @@ pub fn execute_run(args: RunArgs) -> Result<(), CliError> {
     }
     pending.commit()?;
     if !o.quiet {
-        print_summary(&summary, &dir);
+        print_summary(&summary, &dir)?;
     }
     Ok(())
 }
@@ -331,23 +341,29 @@ pub fn execute_compare(args: CompareArgs) -> Result<(), CliError> {
     }
     pending.commit()?;
     if !o.quiet {
-        println!(
+        outln!(
             "{} compared under {} laws:",
             table.scenario,
             table.runs.len()
-        );
-        println!(
+        )?;
+        outln!(
             "  {:<9} {:>16} {:>16} {:>12}",
-            "law", "sensing cost S", "cost W", "spread w-h"
-        );
+            "law",
+            "sensing cost S",
+            "cost W",
+            "spread w-h"
+        )?;
         for e in &table.runs {
-            println!(
+            outln!(
                 "  {:<9} {:>16.6} {:>16.6} {:>12.2e}",
-                e.law, e.sensing_cost_final, e.cost_W_final, e.w_minus_h_spread_final
-            );
+                e.law,
+                e.sensing_cost_final,
+                e.cost_W_final,
+                e.w_minus_h_spread_final
+            )?;
         }
-        println!("  outputs   {}", dir.display());
-        print_report_line(&dir, "  report    ");
+        outln!("  outputs   {}", dir.display())?;
+        print_report_line(&dir, "  report    ")?;
     }
     Ok(())
 }
@@ -356,13 +372,13 @@ pub fn execute_compare(args: CompareArgs) -> Result<(), CliError> {
 pub fn execute_list() -> Result<(), CliError> {
     for name in Scenario::builtin_names() {
         let s = Scenario::builtin(name).map_err(|e| CliError::Internal(e.to_string()))?;
-        println!("{name:<16} {}", s.description);
+        outln!("{name:<16} {}", s.description)?;
     }
     for (name, path) in source::examples() {
         let description = Scenario::load(&path.to_string_lossy())
             .map(|s| s.description)
             .unwrap_or_else(|e| format!("(does not load: {e})"));
-        println!("{name:<16} {description} [{}]", path.display());
+        outln!("{name:<16} {description} [{}]", path.display())?;
     }
     Ok(())
 }
@@ -372,9 +388,9 @@ pub fn execute_scenario(args: ScenarioArgs) -> Result<(), CliError> {
     match args.action {
         ScenarioAction::Show { name } => {
             if let Some(text) = Scenario::builtin_toml(&name) {
-                print!("{text}");
+                out!("{text}")?;
             } else {
-                print!("{}", source::load(&name)?.scenario.to_toml());
+                out!("{}", source::load(&name)?.scenario.to_toml())?;
             }
             Ok(())
         }

@@ -1,6 +1,7 @@
 //! `trustcov sweep SPEC.toml` and `trustcov sweep merge DIR... --out DIR`.
 
 use crate::error::CliError;
+use crate::stdout::outln;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -84,13 +85,13 @@ pub fn execute(args: SweepArgs) -> Result<(), CliError> {
     })
     .map_err(cli_err)?;
     bar.finish_and_clear();
-    println!(
+    outln!(
         "{}: {} runs in this shard, {} executed, {} already done",
         out.display(),
         done.in_shard,
         done.executed,
         done.skipped
-    );
+    )?;
     if shard == Shard::ALL {
         let merged = sweep::collect(&[out.as_path()]).map_err(cli_err)?;
         finish(&merged, &out)?;
@@ -102,7 +103,7 @@ fn finish(merged: &sweep::Merged, out: &Path) -> Result<(), CliError> {
     merged.write(out).map_err(cli_err)?;
     let figures = trustcov_viz::sweep_figures::write_sweep_figures(merged, out)
         .map_err(|e| CliError::Internal(e.to_string()))?;
-    println!(
+    outln!(
         "{}: {} runs merged; {}",
         out.join("results.csv").display(),
         merged.runs.len(),
@@ -111,6 +112,6 @@ fn finish(merged: &sweep::Merged, out: &Path) -> Result<(), CliError> {
             .map(|p| p.display().to_string())
             .collect::<Vec<_>>()
             .join(", ")
-    );
+    )?;
     Ok(())
 }

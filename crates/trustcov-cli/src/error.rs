@@ -9,7 +9,15 @@ pub enum CliError {
     /// Something failed that is not the input's fault (disk full, ...): exit code 1.
     #[error("{0}")]
     Internal(String),
+    /// Standard output is a pipe whose reader has gone (`| head -1`): the
+    /// command stops without a message and exits with 141 (128 + SIGPIPE),
+    /// as a tool killed by SIGPIPE reports.
+    #[error("standard output is closed")]
+    BrokenPipe,
 }
+
+/// The exit code of a command whose standard output was closed.
+pub const BROKEN_PIPE_EXIT: i32 = 128 + 13;
 
 impl CliError {
     /// The process exit code for this error.
@@ -17,6 +25,7 @@ impl CliError {
         match self {
             CliError::Input(_) => 2,
             CliError::Internal(_) => 1,
+            CliError::BrokenPipe => BROKEN_PIPE_EXIT,
         }
     }
 }

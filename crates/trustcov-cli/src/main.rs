@@ -9,10 +9,13 @@ mod cmd_run;
 mod cmd_swarm;
 mod cmd_sweep;
 mod error;
+mod signals;
 mod source;
+mod stdout;
 
 use clap::{Parser, Subcommand};
 use error::CliError;
+use std::io::Write;
 
 // Every simulation step allocates one vertex list and one neighbour list per
 // cell on rayon's threads and frees the previous step's; mimalloc's
@@ -68,23 +71,10 @@ enum Command {
     Sweep(cmd_sweep::SweepArgs),
 }
 
-/// On SIGINT, SIGTERM or SIGHUP: remove every temporary file and folder of
-/// this process (after a folder being moved into place has landed), then
-/// exit with 130 as shells do for an interrupted command.
-fn install_signal_cleanup() {
-    let result = ctrlc::set_handler(|| {
-        trustcov::io::cleanup::remove_registered();
-        std::process::exit(130);
-    });
-    if let Err(e) = result {
-        eprintln!("warning: cannot install the signal handler: {e}");
-    }
-}
-
 fn main() {
     keep_freed_memory();
     let cli = Cli::parse();
-    install_signal_cleanup();
+    signals::install_cleanup();
     let result: Result<(), CliError> = match cli.command {
         Command::Diagram(args) => cmd_diagram::execute(args),
         Command::Run(args) => cmd_run::execute_run(args),
@@ -96,7 +86,10 @@ fn main() {
         Command::Sweep(args) => cmd_sweep::execute(args),
     };
     if let Err(err) = result {
-        eprintln!("error: {err}");
+        if !matches!(err, CliError::BrokenPipe) {
+            // Not eprintln!, which panics when standard error is closed too.
+            let _ = writeln!(std::io::stderr(), "error: {err}");
+        }
         std::process::exit(err.exit_code());
     }
 }

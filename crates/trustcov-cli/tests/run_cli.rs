@@ -314,7 +314,7 @@ fn an_existing_folder_is_replaced_only_on_success() {
         .assert()
         .code(2);
     assert!(out.join("marker").exists());
-    // ... and is with it.
+    // ... and is written with it, its own file kept.
     trustcov()
         .arg("run")
         .arg(&file)
@@ -322,7 +322,7 @@ fn an_existing_folder_is_replaced_only_on_success() {
         .arg(&out)
         .assert()
         .success();
-    assert!(!out.join("marker").exists());
+    assert_eq!(std::fs::read_to_string(out.join("marker")).unwrap(), "old");
     assert!(out.join("summary.json").exists());
 }
 

@@ -221,7 +221,8 @@ fn sigterm_during_a_long_run_leaves_no_temporary_folder() {
         .unwrap();
     assert!(killed.success());
     let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(130));
+    // 128 + 15, as a shell reports a command stopped by SIGTERM.
+    assert_eq!(status.code(), Some(143));
     assert_eq!(entries(tmp.path()), Vec::<String>::new());
 }
 

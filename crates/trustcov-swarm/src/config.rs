@@ -134,7 +134,7 @@ impl SwarmScenario {
             (t.to_string(), name_or_path.to_string(), None)
         } else {
             let path = std::path::Path::new(name_or_path);
-            let text = std::fs::read_to_string(path).map_err(|e| {
+            let text = trustcov::io::read_spec_text(path).map_err(|e| {
                 input(format!(
                     "scenario `{name_or_path}`: {e} (not a built-in: {})",
                     Scenario::builtin_names().join(", ")

@@ -67,7 +67,7 @@ pub fn validate_team_name(name: &str) -> Result<(), SwarmError> {
 impl Team {
     /// Reads a team file.
     pub fn load(path: &Path) -> Result<Team, SwarmError> {
-        let text = std::fs::read_to_string(path)
+        let text = trustcov::io::read_spec_text(path)
             .map_err(|e| input(format!("team file {}: {e}", path.display())))?;
         let f: TeamFile = toml::from_str(&text)
             .map_err(|e| input(format!("team file {}: {e}", path.display())))?;
@@ -107,7 +107,7 @@ impl Team {
 /// Reads a key file (64 hex digits). The error never contains the file's
 /// content.
 pub fn load_key(path: &Path) -> Result<SigningKey, SwarmError> {
-    let text = std::fs::read_to_string(path)
+    let text = trustcov::io::read_spec_text(path)
         .map_err(|e| input(format!("key file {}: {e}", path.display())))?;
     let bytes = from_hex32(&text).ok_or_else(|| {
         input(format!(

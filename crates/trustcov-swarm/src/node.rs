@@ -128,7 +128,7 @@ mod exact_f64 {
 impl ResumeState {
     /// Reads and checks a resume file.
     pub fn load(path: &std::path::Path) -> Result<ResumeState, SwarmError> {
-        let text = std::fs::read_to_string(path)
+        let text = trustcov::io::read_spec_text(path)
             .map_err(|e| input(format!("--resume-state {}: {e}", path.display())))?;
         let r: ResumeState = serde_json::from_str(&text)
             .map_err(|e| input(format!("--resume-state {}: {e}", path.display())))?;

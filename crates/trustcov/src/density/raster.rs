@@ -313,7 +313,7 @@ impl Density for Raster {
 /// signature, `P2`/`P5`), CSV otherwise. Image samples become `sample /
 /// maxval`; CSV values are taken as they are.
 pub fn read_raster_file(path: &Path) -> Result<RasterGrid, DensityError> {
-    let bytes = std::fs::read(path).map_err(|source| DensityError::Io {
+    let bytes = crate::io::read_data_bytes(path).map_err(|source| DensityError::Io {
         path: path.to_path_buf(),
         source,
     })?;

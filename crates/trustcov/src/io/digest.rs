@@ -53,9 +53,10 @@ pub struct FileDigest {
     pub fnv1a64: String,
 }
 
-/// The digest of a file's bytes.
+/// The digest of a file's bytes; anything but a regular file (a FIFO, a
+/// device) is an error, so that a planted FIFO cannot hang the check.
 pub fn digest_file(path: &Path) -> std::io::Result<FileDigest> {
-    let mut file = std::fs::File::open(path)?;
+    let mut file = super::bounded::open_regular(path)?;
     let mut h = Fnv1a64::default();
     let mut buf = vec![0u8; 1 << 16];
     loop {

@@ -1,10 +1,19 @@
 //! Writing output folders safely.
 //!
-//! - **Nothing foreign is deleted.** A destination is replaced only when it is
+//! - **Nothing foreign is deleted.** A destination is written only when it is
 //!   missing, empty, or a trustcov output folder (it holds the marker file
 //!   [`MARKER`], or `summary.json` / `compare.json` from older versions) of
-//!   the same scenario; anything else is refused unless forced. The current
-//!   folder, its ancestors and mount points are never replaced.
+//!   the same scenario and kind that holds nothing but trustcov's own files
+//!   (the names in [`RUN_FOLDER_FILES`] and [`COMPARE_FOLDER_FILES`], and a
+//!   comparison's run folders named after their laws). Any other entry,
+//!   hidden or not, file or folder, is foreign: the destination is then
+//!   refused, naming some of them. With `force`, trustcov's own files are
+//!   replaced and every foreign entry is kept where it is; another
+//!   scenario's folder of the same kind is taken over the same way. A folder
+//!   of another kind (a run into a comparison, either into a sweep) and a
+//!   foreign entry where trustcov must write one of its own names are
+//!   refused even with `force`. The current folder, its ancestors and mount
+//!   points are never written.
 //! - **One writer per folder.** A lock file `.NAME.lock` next to the
 //!   destination (an advisory `flock` on Unix, released by the system if the
 //!   process dies) makes a second run on the same folder fail at once.
@@ -13,7 +22,14 @@
 //!   place only when every file was written; the temporary folder is
 //!   registered with [`crate::io::cleanup`] so that a signal removes it, and
 //!   temporary folders of processes that are no longer running are removed by
-//!   the next run.
+//!   the next run. When foreign entries are kept (`force`), the folder cannot
+//!   be swapped whole: trustcov's old files are moved out and the new ones in,
+//!   name by name, and the foreign entries are never moved, so that no crash
+//!   at any point can lose them (moving them into the temporary folder would
+//!   put them where a cleanup deletes whole folders). The exchange runs under
+//!   [`cleanup::critical_section`], so a signal waits for it; only a SIGKILL
+//!   or a power cut in those few renames could leave a mix of old and new
+//!   trustcov files, which `plot`'s digest check then refuses.
 //! - **Figures added all at once.** [`FolderUpdate`] writes new files for an
 //!   existing folder into a mirror of it and moves them in only when all
 //!   were written.
@@ -37,6 +53,165 @@ use std::path::{Path, PathBuf};
 
 /// The marker file written into every folder trustcov writes.
 pub const MARKER: &str = ".trustcov-output";
+
+/// Every file name trustcov writes into a run folder: the marker, the records
+/// and the figures and report `trustcov plot` draws. Anything else in a run
+/// folder was not written by trustcov.
+pub const RUN_FOLDER_FILES: [&str; 15] = [
+    MARKER,
+    "summary.json",
+    "trajectory.csv",
+    "metrics.csv",
+    "final_state.csv",
+    "report.html",
+    "animation.gif",
+    "configuration.svg",
+    "configuration.png",
+    "cost.svg",
+    "cost.png",
+    "weights.svg",
+    "weights.png",
+    "w_minus_h.svg",
+    "w_minus_h.png",
+];
+
+/// Every file name trustcov writes at the top of a compare folder (beside
+/// one run folder per law, named after the law).
+pub const COMPARE_FOLDER_FILES: [&str; 7] = [
+    MARKER,
+    "compare.json",
+    "report.html",
+    "compare_configuration.svg",
+    "compare_configuration.png",
+    "compare_cost.svg",
+    "compare_cost.png",
+];
+
+/// Every name `trustcov sweep merge` writes into its folder (marker kind
+/// `sweep-merge`): the merged table, its figures and report.
+pub const MERGE_FOLDER_FILES: [&str; 7] = [
+    MARKER,
+    "results.csv",
+    "report.html",
+    "sweep_sensing_cost.svg",
+    "sweep_sensing_cost.png",
+    "sweep_spread.svg",
+    "sweep_spread.png",
+];
+
+/// The kinds of output folder whose contents trustcov knows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Layout {
+    /// A run folder.
+    Run,
+    /// A compare folder.
+    Compare,
+    /// A folder of `sweep merge`.
+    Merge,
+    /// A folder trustcov did not write, or of a kind whose files this module
+    /// does not know: nothing in it is trustcov's.
+    Foreign,
+}
+
+impl Layout {
+    fn of(owner: Option<&Marker>) -> Layout {
+        match owner.map(|m| m.kind.as_str()) {
+            Some("run") => Layout::Run,
+            Some("compare") => Layout::Compare,
+            Some("sweep-merge") => Layout::Merge,
+            _ => Layout::Foreign,
+        }
+    }
+}
+
+/// What an entry of a folder of some [`Layout`] is, by its name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Role {
+    /// A file trustcov writes there.
+    File,
+    /// A folder trustcov writes there, laid out as given.
+    Folder(Layout),
+    /// Not a name trustcov writes there.
+    Foreign,
+}
+
+fn role_of_name(layout: Layout, name: &std::ffi::OsStr) -> Role {
+    let Some(name) = name.to_str() else {
+        return Role::Foreign;
+    };
+    let (files, laws): (&[&str], bool) = match layout {
+        Layout::Run => (&RUN_FOLDER_FILES, false),
+        Layout::Compare => (&COMPARE_FOLDER_FILES, true),
+        Layout::Merge => (&MERGE_FOLDER_FILES, false),
+        Layout::Foreign => return Role::Foreign,
+    };
+    if files.contains(&name) {
+        Role::File
+    } else if laws && crate::model::TrustLaw::ALL.iter().any(|l| l.name() == name) {
+        Role::Folder(Layout::Run)
+    } else {
+        Role::Foreign
+    }
+}
+
+/// The role of an existing entry: its name's, if it is of the right type
+/// (a regular file where trustcov writes files, a real folder for folders).
+fn role_of_entry(layout: Layout, name: &std::ffi::OsStr, t: std::fs::FileType) -> Role {
+    match role_of_name(layout, name) {
+        Role::File if t.is_file() => Role::File,
+        Role::Folder(inner) if t.is_dir() => Role::Folder(inner),
+        _ => Role::Foreign,
+    }
+}
+
+/// The entries of `dir` (laid out as `layout`) that trustcov did not write,
+/// as paths relative to `dir` under `prefix`, in name order; a foreign
+/// folder is one entry (its contents are not listed).
+fn foreign_entries(dir: &Path, layout: Layout, prefix: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut entries: Vec<_> = std::fs::read_dir(dir)?.collect::<Result<_, _>>()?;
+    entries.sort_by_key(|e| e.file_name());
+    let mut out = Vec::new();
+    for e in entries {
+        let name = e.file_name();
+        match role_of_entry(layout, &name, e.file_type()?) {
+            Role::File => {}
+            Role::Folder(inner) => {
+                out.extend(foreign_entries(&e.path(), inner, &prefix.join(&name))?);
+            }
+            Role::Foreign => out.push(prefix.join(&name)),
+        }
+    }
+    Ok(out)
+}
+
+/// Whether an output laid out as `layout` may write the path `rel` (a file
+/// or a folder of its own there).
+fn may_write(layout: Layout, rel: &Path) -> bool {
+    let mut layout = layout;
+    let mut parts = rel.iter().peekable();
+    while let Some(part) = parts.next() {
+        match role_of_name(layout, part) {
+            Role::Foreign => return false,
+            Role::File => return parts.peek().is_none(),
+            Role::Folder(inner) => layout = inner,
+        }
+    }
+    true
+}
+
+/// Up to four paths, quoted, for messages (`, ...` when there are more).
+fn some_paths(paths: &[PathBuf]) -> String {
+    let mut s = paths
+        .iter()
+        .take(4)
+        .map(|p| format!("`{}`", p.display()))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if paths.len() > 4 {
+        s.push_str(&format!(", ... ({} in all)", paths.len()));
+    }
+    s
+}
 
 /// A file or folder that could not be written, or a destination refused.
 #[derive(Debug, thiserror::Error)]
@@ -90,6 +265,16 @@ impl Marker {
             self.source == other.source
         } else {
             self.scenario == other.scenario
+        }
+    }
+
+    /// The kind for messages: `a run`, `a comparison`, `a sweep`.
+    fn kind_name(&self) -> String {
+        match self.kind.as_str() {
+            "run" => "a run".into(),
+            "compare" => "a comparison".into(),
+            "sweep" => "a sweep".into(),
+            other => format!("a `{other}` output"),
         }
     }
 
@@ -231,17 +416,117 @@ pub fn write_compare_file(dir: &Path, summary: &CompareSummary) -> Result<(), Ou
     write_json(&dir.join("compare.json"), &summary)
 }
 
+/// Checks the `files` table of the records of the output folder `dir`
+/// before anything reads the files it names: `summary.json` of a run folder
+/// must record exactly its data files ([`RUN_DATA_FILES`], and
+/// [`FINAL_STATE_FILE`] when the run wrote it), and `compare.json` exactly
+/// the `summary.json` of each of its runs, whose folders must be named
+/// after their laws. A missing table, or a key naming any other path
+/// (`../x`, an absolute path), is refused naming the key, so that the digest
+/// check that follows covers every data file and reads nothing else.
+pub fn check_recorded_files(dir: &Path) -> Result<(), OutputError> {
+    let compare = dir.join("compare.json");
+    if !compare.is_file() {
+        return check_run_files(dir);
+    }
+    let record = read_record(&compare)?;
+    let runs = record
+        .get("runs")
+        .and_then(|r| r.as_array())
+        .ok_or_else(|| OutputError::refused(&compare, "`runs` is missing or not a list"))?;
+    let mut expected = Vec::new();
+    for (k, run) in runs.iter().enumerate() {
+        let law = run.get("law").and_then(|v| v.as_str()).unwrap_or("");
+        let sub = run.get("dir").and_then(|v| v.as_str()).unwrap_or("");
+        let known = crate::model::TrustLaw::ALL.iter().any(|l| l.name() == law);
+        if !known || sub != law {
+            return Err(OutputError::refused(
+                &compare,
+                format!(
+                    "runs[{k}].dir = {sub:?}: each run's folder is named after its law ({}), here {law:?}",
+                    crate::model::TrustLaw::ALL.map(|l| l.name()).join(", ")
+                ),
+            ));
+        }
+        expected.push(format!("{sub}/summary.json"));
+    }
+    check_keys(&compare, &record, &expected, &[])?;
+    for run in runs {
+        let sub = run.get("dir").and_then(|v| v.as_str()).unwrap_or("");
+        check_run_files(&dir.join(sub))?;
+    }
+    Ok(())
+}
+
+/// [`check_recorded_files`] for a run folder.
+fn check_run_files(dir: &Path) -> Result<(), OutputError> {
+    let path = dir.join("summary.json");
+    let record = read_record(&path)?;
+    check_keys(&path, &record, &RUN_DATA_FILES, &[FINAL_STATE_FILE])
+}
+
+/// A JSON record, read with the cap of spec files; a missing or malformed
+/// one is left to the reader that follows, which names what is wrong.
+fn read_record(path: &Path) -> Result<serde_json::Value, OutputError> {
+    let text = crate::io::read_spec_text(path).map_err(|e| OutputError::refused(path, e))?;
+    Ok(serde_json::from_str(&text).unwrap_or(serde_json::Value::Null))
+}
+
+/// Checks that the `files` table of `record` (read from `path`) has every
+/// key of `required`, and no key outside `required` and `optional`.
+fn check_keys(
+    path: &Path,
+    record: &serde_json::Value,
+    required: &[impl AsRef<str>],
+    optional: &[&str],
+) -> Result<(), OutputError> {
+    if record.is_null() {
+        return Ok(());
+    }
+    let names = required
+        .iter()
+        .map(|r| format!("`{}`", r.as_ref()))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let Some(files) = record.get("files").and_then(|f| f.as_object()) else {
+        return Err(OutputError::refused(
+            path,
+            format!(
+                "`files` is missing: it records the length and hash of {names}, without which the data files cannot be checked (the record is from an older trustcov, or was edited); run it again"
+            ),
+        ));
+    };
+    if let Some(bad) = files.keys().find(|k| {
+        !required.iter().any(|r| r.as_ref() == k.as_str()) && !optional.contains(&k.as_str())
+    }) {
+        return Err(OutputError::refused(
+            path,
+            format!("files.{bad:?}: not a data file of this folder; `files` names only {names}"),
+        ));
+    }
+    if let Some(missing) = required.iter().find(|r| !files.contains_key(r.as_ref())) {
+        return Err(OutputError::refused(
+            path,
+            format!(
+                "files.{:?} is missing; `files` must name {names}",
+                missing.as_ref()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Who wrote an existing folder, if trustcov did: its marker, or for folders
 /// of older versions the scenario name in `summary.json` / `compare.json`.
 /// `None`: not a trustcov folder.
 pub fn folder_owner(dir: &Path) -> Option<Marker> {
-    if let Ok(text) = std::fs::read_to_string(dir.join(MARKER)) {
+    if let Ok(text) = crate::io::read_spec_text(&dir.join(MARKER)) {
         if let Ok(m) = serde_json::from_str::<Marker>(&text) {
             return Some(m);
         }
     }
     for (file, kind) in [("summary.json", "run"), ("compare.json", "compare")] {
-        if let Ok(text) = std::fs::read_to_string(dir.join(file)) {
+        if let Ok(text) = crate::io::read_spec_text(&dir.join(file)) {
             #[derive(Deserialize)]
             struct Named {
                 scenario: String,
@@ -258,30 +543,7 @@ pub fn folder_owner(dir: &Path) -> Option<Marker> {
     None
 }
 
-/// Up to three entry names of a folder, for messages.
-fn some_entries(dir: &Path) -> String {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .map(|rd| {
-            rd.filter_map(Result::ok)
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .collect()
-        })
-        .unwrap_or_default();
-    names.sort();
-    let more = names.len() > 3;
-    names.truncate(3);
-    let mut s = names
-        .iter()
-        .map(|n| format!("`{n}`"))
-        .collect::<Vec<_>>()
-        .join(", ");
-    if more {
-        s.push_str(", ...");
-    }
-    s
-}
-
-const HOW: &str = "use --force to replace it, or choose another folder with --out";
+const HOW: &str = "choose another folder with --out, or give --force to replace trustcov's files in it (files trustcov did not write are kept)";
 
 /// The parent folder and file name of a destination; refuses `.`, `..`, `/`.
 fn split_dest(dest: &Path) -> Result<(PathBuf, String), OutputError> {
@@ -301,12 +563,17 @@ fn split_dest(dest: &Path) -> Result<(PathBuf, String), OutputError> {
     Ok((parent, name))
 }
 
-/// Checks that an existing `dest` may be replaced by a folder of `owner`.
-fn check_replaceable(dest: &Path, owner: &Marker, force: bool) -> Result<(), OutputError> {
+/// Checks that an existing `dest` may receive a folder of `owner`; returns
+/// the foreign entries it holds (to keep: only with `force`).
+fn check_replaceable(
+    dest: &Path,
+    owner: &Marker,
+    force: bool,
+) -> Result<Vec<PathBuf>, OutputError> {
     let meta = match std::fs::symlink_metadata(dest) {
         Ok(m) => m,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return Err(OutputError::refused(dest, e)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(OutputError::refused(dest, unusable(dest, &e))),
     };
     if meta.file_type().is_symlink() {
         return Err(OutputError::refused(
@@ -344,31 +611,100 @@ fn check_replaceable(dest: &Path, owner: &Marker, force: bool) -> Result<(), Out
             ));
         }
     }
-    let empty = std::fs::read_dir(dest)
-        .map_err(|e| OutputError::refused(dest, e))?
-        .next()
-        .is_none();
-    if empty || force {
+    let previous = folder_owner(dest);
+    if let Some(previous) = &previous {
+        check_same_kind(dest, previous, owner)?;
+        if !previous.same_scenario(owner) && !force {
+            return Err(OutputError::refused(
+                dest,
+                format!(
+                    "holds the output of {}, not of {}; {HOW}",
+                    previous.describe(),
+                    owner.describe()
+                ),
+            ));
+        }
+    }
+    let foreign = foreign_entries(dest, Layout::of(previous.as_ref()), Path::new(""))
+        .map_err(|e| OutputError::refused(dest, e))?;
+    if foreign.is_empty() {
+        return Ok(foreign);
+    }
+    let whose = if previous.is_some() {
+        "holds files trustcov did not write"
+    } else {
+        "is not empty and was not written by trustcov"
+    };
+    if !force {
+        return Err(OutputError::refused(
+            dest,
+            format!(
+                "{whose} ({}); trustcov will not delete them: move them away, {HOW}",
+                some_paths(&foreign)
+            ),
+        ));
+    }
+    let new_layout = Layout::of(Some(owner));
+    let in_the_way: Vec<PathBuf> = foreign
+        .iter()
+        .filter(|p| may_write(new_layout, p))
+        .cloned()
+        .collect();
+    if !in_the_way.is_empty() {
+        return Err(OutputError::refused(
+            dest,
+            format!(
+                "{whose}, and {} stand where trustcov writes its own files; trustcov will not replace them, even with --force: move them away or choose another folder with --out",
+                some_paths(&in_the_way)
+            ),
+        ));
+    }
+    Ok(foreign)
+}
+
+/// Refuses a folder of another kind than `owner`'s (a run's files into a
+/// comparison, ...): with or without force, the two would mix.
+fn check_same_kind(dest: &Path, previous: &Marker, owner: &Marker) -> Result<(), OutputError> {
+    if previous.kind == owner.kind {
         return Ok(());
     }
-    match folder_owner(dest) {
-        Some(previous) if previous.same_scenario(owner) => Ok(()),
-        Some(previous) => Err(OutputError::refused(
+    Err(OutputError::refused(
+        dest,
+        format!(
+            "holds the output of {} of {}, and this writes {}: trustcov does not mix the two in one folder, even with --force; choose another folder with --out",
+            previous.kind_name(),
+            previous.describe(),
+            owner.kind_name()
+        ),
+    ))
+}
+
+/// Refuses a destination inside a comparison (`CMP/point`): replacing one
+/// of its runs would leave `compare.json` describing another.
+fn check_not_inside_comparison(dest: &Path, parent: &Path) -> Result<(), OutputError> {
+    match folder_owner(parent) {
+        Some(m) if m.kind == "compare" => Err(OutputError::refused(
             dest,
             format!(
-                "holds the output of {}, not of {}; {HOW}",
-                previous.describe(),
-                owner.describe()
+                "is inside the comparison {} ({}); run the comparison again, or choose another folder with --out",
+                parent.display(),
+                m.describe()
             ),
         )),
-        None => Err(OutputError::refused(
-            dest,
-            format!(
-                "is not empty and was not written by trustcov (it holds {}); trustcov will not delete it: {HOW}",
-                some_entries(dest)
-            ),
-        )),
+        _ => Ok(()),
     }
+}
+
+/// Why a destination that cannot even be examined is unusable: a path
+/// through a file (`file/sub`, or a link to a file with a final `/`) says
+/// so instead of the bare "Not a directory".
+fn unusable(dest: &Path, e: &std::io::Error) -> String {
+    #[cfg(unix)]
+    if e.raw_os_error() == Some(libc::ENOTDIR) {
+        return "is not a folder: the path leads through a file, or is a link to a file; choose another folder with --out".into();
+    }
+    let _ = dest;
+    format!("cannot be used: {e}")
 }
 
 fn nanos() -> u128 {
@@ -436,7 +772,7 @@ impl FolderLock {
     fn acquire(parent: &Path, name: &str, dest: &Path) -> Result<FolderLock, OutputError> {
         let path = parent.join(format!(".{name}.lock"));
         let busy = |path: &Path| {
-            let holder = std::fs::read_to_string(path).unwrap_or_default();
+            let holder = crate::io::read_text_bounded(path, 64).unwrap_or_default();
             let who = match holder.trim().parse::<u32>() {
                 Ok(pid) => format!("another trustcov (process {pid})"),
                 Err(_) => "another trustcov".to_string(),
@@ -561,8 +897,8 @@ impl PendingFolder {
     /// name `dest`.
     pub fn begin(dest: &Path, owner: &Marker, force: bool) -> Result<PendingFolder, OutputError> {
         let (parent, name) = split_dest(dest)?;
-        std::fs::create_dir_all(&parent)
-            .map_err(|e| OutputError::refused(dest, format!("cannot create its folder: {e}")))?;
+        create_parent(dest, &parent)?;
+        check_not_inside_comparison(dest, &parent)?;
         let lock = FolderLock::acquire(&parent, &name, dest)?;
         check_replaceable(dest, owner, force)?;
         remove_stale_temporaries(&parent, &name);
@@ -593,11 +929,16 @@ impl PendingFolder {
     }
 
     /// Writes the marker and moves the temporary folder into place, replacing
-    /// the destination (checked again: it may have changed meanwhile).
+    /// the destination (checked again: it may have changed meanwhile). When
+    /// the destination holds foreign entries (kept under `force`), trustcov's
+    /// files are exchanged name by name around them instead.
     pub fn commit(mut self) -> Result<(), OutputError> {
         write_marker(&self.tmp, &self.owner)?;
-        check_replaceable(&self.dest, &self.owner, self.force)?;
+        let foreign = check_replaceable(&self.dest, &self.owner, self.force)?;
         let old = sibling(&self.parent, &self.name, "old");
+        if !foreign.is_empty() {
+            return self.exchange_around_foreign(&old);
+        }
         let (tmp, dest) = (&self.tmp, &self.dest);
         let moved_old = cleanup::critical_section(|| -> Result<bool, OutputError> {
             let had_old = dest.exists();
@@ -621,6 +962,116 @@ impl PendingFolder {
         }
         Ok(())
     }
+}
+
+impl PendingFolder {
+    /// Moves trustcov's files out of the destination into `old` and the new
+    /// ones in from the temporary folder, leaving every foreign entry where
+    /// it is (see the module documentation).
+    fn exchange_around_foreign(mut self, old: &Path) -> Result<(), OutputError> {
+        let previous = Layout::of(folder_owner(&self.dest).as_ref());
+        let layout = Layout::of(Some(&self.owner));
+        let (tmp, dest) = (&self.tmp, &self.dest);
+        cleanup::critical_section(|| exchange(Some(tmp), dest, old, previous, layout)).map_err(
+            |e| {
+                OutputError::new(
+                    dest,
+                    format!(
+                        "could not exchange trustcov's files around the ones it keeps: {e} (trustcov's earlier files are in {})",
+                        old.display()
+                    ),
+                )
+            },
+        )?;
+        self.committed = true;
+        let _ = std::fs::remove_dir_all(&self.tmp);
+        cleanup::unregister(&self.tmp);
+        let _ = std::fs::remove_dir_all(old);
+        Ok(())
+    }
+}
+
+/// Moves the entries of `dest` that trustcov wrote (by `previous`, its
+/// layout) into the new folder `old` and those of `new` (laid out as
+/// `layout`) into `dest`, recursing into trustcov's folders; foreign entries
+/// of `dest` are not touched. Ownership is decided entry by entry as it is
+/// moved, so a file created meanwhile is kept too.
+fn exchange(
+    new: Option<&Path>,
+    dest: &Path,
+    old: &Path,
+    previous: Layout,
+    layout: Layout,
+) -> std::io::Result<()> {
+    std::fs::create_dir(old)?;
+    let mut merged = Vec::new();
+    for e in std::fs::read_dir(dest)? {
+        let e = e?;
+        let name = e.file_name();
+        match role_of_entry(previous, &name, e.file_type()?) {
+            Role::Foreign => {}
+            Role::File => std::fs::rename(e.path(), old.join(&name))?,
+            Role::Folder(inner) => {
+                let sub_new = new
+                    .map(|n| n.join(&name))
+                    .filter(|p| std::fs::symlink_metadata(p).is_ok_and(|m| m.is_dir()));
+                let sub_layout = match role_of_name(layout, &name) {
+                    Role::Folder(l) => l,
+                    _ => Layout::Foreign,
+                };
+                exchange(
+                    sub_new.as_deref(),
+                    &e.path(),
+                    &old.join(&name),
+                    inner,
+                    sub_layout,
+                )?;
+                if sub_new.is_none() {
+                    // Kept (not empty) when foreign entries remain in it.
+                    let _ = std::fs::remove_dir(e.path());
+                }
+                merged.push(name);
+            }
+        }
+    }
+    let Some(new) = new else {
+        return Ok(());
+    };
+    for e in std::fs::read_dir(new)? {
+        let name = e?.file_name();
+        if merged.contains(&name) {
+            continue;
+        }
+        let target = dest.join(&name);
+        if std::fs::symlink_metadata(&target).is_ok() {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::AlreadyExists,
+                format!("{} is in the way", target.display()),
+            ));
+        }
+        std::fs::rename(new.join(&name), target)?;
+    }
+    Ok(())
+}
+
+/// Creates the folder that will hold `dest`; a path through a file is
+/// refused saying so.
+fn create_parent(dest: &Path, parent: &Path) -> Result<(), OutputError> {
+    std::fs::create_dir_all(parent).map_err(|e| {
+        let through_file = parent
+            .ancestors()
+            .any(|a| std::fs::symlink_metadata(a).is_ok_and(|m| !m.is_dir() && !m.is_symlink()))
+            || e.kind() == std::io::ErrorKind::AlreadyExists;
+        let message = if through_file {
+            format!(
+                "cannot be created: {} is not a folder (the path leads through a file); choose another folder with --out",
+                parent.display()
+            )
+        } else {
+            format!("cannot create its folder {}: {e}", parent.display())
+        };
+        OutputError::refused(dest, message)
+    })
 }
 
 impl Drop for PendingFolder {

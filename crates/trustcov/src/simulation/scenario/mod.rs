@@ -117,7 +117,7 @@ impl Scenario {
     /// density, a positions CSV) are made absolute (relative to the file's
     /// folder). Files it names are read here, once.
     pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        let text = crate::io::read_spec_text(path).map_err(|source| ScenarioError::Io {
             path: path.display().to_string(),
             source,
         })?;

@@ -609,7 +609,7 @@ fn positions(
 }
 
 fn read_csv(ctx: &Ctx, path: &std::path::Path) -> Result<LoadedCsv, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+    let text = crate::io::read_data_text(path).map_err(|source| ScenarioError::Io {
         path: path.display().to_string(),
         source,
     })?;

@@ -98,7 +98,7 @@ impl LoadedSpec {
     /// Reads and parses a sweep file; unknown keys and parameters are errors
     /// naming the line.
     pub fn read(path: &Path) -> Result<LoadedSpec, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SweepError::Input {
+        let text = crate::io::read_spec_text(path).map_err(|e| SweepError::Input {
             origin: path.display().to_string(),
             line: None,
             message: e.to_string(),
