@@ -301,11 +301,14 @@ fn odd_destinations_are_exit_2_with_a_clear_message_and_left_alone() {
     std::fs::write(&file, b"keep me").unwrap();
     std::os::unix::fs::symlink(&file, tmp.path().join("link_out")).unwrap();
     std::os::unix::fs::symlink(tmp.path().join("nowhere"), tmp.path().join("dangling")).unwrap();
+    std::fs::create_dir(tmp.path().join("dir")).unwrap();
+    std::os::unix::fs::symlink(tmp.path().join("dir"), tmp.path().join("link_dir")).unwrap();
     let cases = [
-        ("link_out/", "link to a file"),
+        ("link_dir/", "symbolic link"),
+        ("link_out/", "symbolic link"),
         ("link_out", "symbolic link"),
         ("file.txt", "not a folder"),
-        ("file.txt/", "link to a file"),
+        ("file.txt/", "not a folder"),
         ("dangling", "symbolic link"),
         ("dangling/", "symbolic link"),
         ("file.txt/sub", "leads through a file"),
@@ -330,14 +333,18 @@ fn odd_destinations_are_exit_2_with_a_clear_message_and_left_alone() {
             let err = stderr_of(&o);
             assert_eq!(o.status.code(), Some(2), "{cmd} --out {out}: {err}");
             assert!(
-                err.contains(says) && err.contains(out),
+                err.contains(says) && err.contains(out.trim_end_matches('/')),
                 "{cmd} --out {out}: {err}"
             );
         }
     }
     assert_eq!(std::fs::read(&file).unwrap(), b"keep me");
     assert!(!tmp.path().join("nowhere").exists());
-    assert_eq!(entries(tmp.path()), ["dangling", "file.txt", "link_out"]);
+    assert_eq!(
+        entries(tmp.path()),
+        ["dangling", "dir", "file.txt", "link_dir", "link_out"]
+    );
+    assert!(entries(&tmp.path().join("dir")).is_empty());
 }
 
 #[test]

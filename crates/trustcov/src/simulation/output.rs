@@ -4,8 +4,9 @@
 //!   missing, empty, or a trustcov output folder (it holds the marker file
 //!   [`MARKER`], or `summary.json` / `compare.json` from older versions) of
 //!   the same scenario and kind that holds nothing but trustcov's own files
-//!   (the names in [`RUN_FOLDER_FILES`] and [`COMPARE_FOLDER_FILES`], and a
-//!   comparison's run folders named after their laws). Any other entry,
+//!   (the names in [`RUN_FOLDER_FILES`], [`COMPARE_FOLDER_FILES`] and
+//!   [`MERGE_FOLDER_FILES`], and a comparison's run folders named after
+//!   their laws). Any other entry,
 //!   hidden or not, file or folder, is foreign: the destination is then
 //!   refused, naming some of them. With `force`, trustcov's own files are
 //!   replaced and every foreign entry is kept where it is; another
@@ -896,6 +897,9 @@ impl PendingFolder {
     /// creates the temporary folder. Errors are [`OutputError::refused`] and
     /// name `dest`.
     pub fn begin(dest: &Path, owner: &Marker, force: bool) -> Result<PendingFolder, OutputError> {
+        // Without a final `/`, which would make the system follow a final
+        // symbolic link (`link/` to a file, a dangling `link/`) in the checks.
+        let dest = &dest.components().collect::<PathBuf>();
         let (parent, name) = split_dest(dest)?;
         create_parent(dest, &parent)?;
         check_not_inside_comparison(dest, &parent)?;
