@@ -2,16 +2,60 @@
 //! folders exit with code 2 and a message naming the file.
 
 use assert_cmd::Command;
+use std::path::Path;
 use trustcov_viz::testing::{write_compare_fixture, write_run_fixture, FixtureSpec};
 
 fn trustcov() -> Command {
     Command::cargo_bin("trustcov").unwrap()
 }
 
+/// Records the length and hash of a fixture's data files in its records
+/// (`files`), as `run` and `compare` do: `plot` requires them.
+fn seal(dir: &Path) {
+    let edit = |path: &Path, names: &[String]| {
+        let mut v: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+        let files: serde_json::Map<String, serde_json::Value> = names
+            .iter()
+            .map(|n| {
+                let d = trustcov::io::digest_file(&path.parent().unwrap().join(n)).unwrap();
+                (n.clone(), serde_json::to_value(d).unwrap())
+            })
+            .collect();
+        v["files"] = files.into();
+        std::fs::write(path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    };
+    let compare = dir.join("compare.json");
+    if !compare.exists() {
+        let names = ["trajectory.csv".to_string(), "metrics.csv".to_string()];
+        return edit(&dir.join("summary.json"), &names);
+    }
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&compare).unwrap()).unwrap();
+    let mut names = Vec::new();
+    for run in v["runs"].as_array().unwrap() {
+        let sub = run["dir"].as_str().unwrap();
+        seal(&dir.join(sub));
+        names.push(format!("{sub}/summary.json"));
+    }
+    edit(&compare, &names);
+}
+
+/// [`write_run_fixture`], sealed.
+fn run_fixture(dir: &Path, spec: &FixtureSpec) {
+    write_run_fixture(dir, spec).unwrap();
+    seal(dir);
+}
+
+/// [`write_compare_fixture`], sealed.
+fn compare_fixture(dir: &Path, spec: &FixtureSpec) {
+    write_compare_fixture(dir, spec).unwrap();
+    seal(dir);
+}
+
 #[test]
 fn plot_regenerates_a_run_folder() {
     let tmp = tempfile::tempdir().unwrap();
-    write_run_fixture(tmp.path(), &FixtureSpec::paper_a_like(4, 10)).unwrap();
+    run_fixture(tmp.path(), &FixtureSpec::paper_a_like(4, 10));
     let out = trustcov()
         .args(["plot", "--max-frames", "5"])
         .arg(tmp.path())
@@ -40,7 +84,7 @@ fn plot_regenerates_a_run_folder() {
 #[test]
 fn no_animation_skips_the_gif_and_highlight_is_one_based() {
     let tmp = tempfile::tempdir().unwrap();
-    write_run_fixture(tmp.path(), &FixtureSpec::paper_a_like(4, 6)).unwrap();
+    run_fixture(tmp.path(), &FixtureSpec::paper_a_like(4, 6));
     trustcov()
         .args(["plot", "--no-animation", "--highlight", "3"])
         .arg(tmp.path())
@@ -56,7 +100,7 @@ fn no_animation_skips_the_gif_and_highlight_is_one_based() {
 #[test]
 fn plot_detects_a_compare_folder() {
     let tmp = tempfile::tempdir().unwrap();
-    write_compare_fixture(tmp.path(), &FixtureSpec::paper_a_like(4, 6)).unwrap();
+    compare_fixture(tmp.path(), &FixtureSpec::paper_a_like(4, 6));
     trustcov()
         .args(["plot", "--no-animation"])
         .arg(tmp.path())
@@ -84,12 +128,14 @@ fn bad_folders_exit_2_naming_the_file() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("not found"));
 
-    write_run_fixture(tmp.path(), &FixtureSpec::paper_a_like(3, 4)).unwrap();
+    run_fixture(tmp.path(), &FixtureSpec::paper_a_like(3, 4));
     std::fs::write(
         tmp.path().join("trajectory.csv"),
         "t,robot,x,y,w,h,mass,cx,cy\n0,0,1,1,1,1,1,,\n0,zero,1,1,1,1,1,,\n",
     )
     .unwrap();
+    // Recorded as the run's own: the parse error, not the digest, speaks.
+    seal(tmp.path());
     let out = trustcov()
         .args(["plot", "--no-animation"])
         .arg(tmp.path())
@@ -159,7 +205,7 @@ fn plot_fails_and_changes_nothing(root: &std::path::Path, dir: &std::path::Path)
 fn a_failure_midway_leaves_the_folder_as_it_was() {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("run");
-    write_run_fixture(&dir, &FixtureSpec::paper_a_like(4, 6)).unwrap();
+    run_fixture(&dir, &FixtureSpec::paper_a_like(4, 6));
     // The configuration and cost figures come first; `w_minus_h.png` is a
     // folder, so drawing fails after several figures were made.
     std::fs::create_dir(dir.join("w_minus_h.png")).unwrap();
@@ -200,7 +246,7 @@ fn a_failure_midway_leaves_the_folder_as_it_was() {
 fn a_compare_folder_is_updated_all_or_nothing() {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("cmp");
-    write_compare_fixture(&dir, &FixtureSpec::paper_a_like(4, 6)).unwrap();
+    compare_fixture(&dir, &FixtureSpec::paper_a_like(4, 6));
     // The first law's figures are drawn, then the top-level report fails.
     std::fs::create_dir(dir.join("report.html")).unwrap();
     plot_fails_and_changes_nothing(root.path(), &dir);
