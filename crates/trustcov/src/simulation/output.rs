@@ -1233,6 +1233,100 @@ mod tests {
         assert_eq!(folder_owner(&dest), Some(owner("y")));
     }
 
+    fn write_all(dir: &Path, files: &[(&str, &str)]) {
+        for (rel, text) in files {
+            let path = dir.join(rel);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(path, text).unwrap();
+        }
+    }
+
+    #[test]
+    fn foreign_entries_are_every_name_trustcov_does_not_write_there() {
+        let root = tempfile::tempdir().unwrap();
+        let d = root.path();
+        write_all(
+            d,
+            &[
+                (MARKER, "{}"),
+                ("compare.json", "{}"),
+                ("point/summary.json", "{}"),
+                ("point/notes.txt", "mine"),
+                ("summary.json", "not at the top of a comparison"),
+                (".bashrc", "mine"),
+                ("sub/x", "mine"),
+            ],
+        );
+        // A link named like a record is not trustcov's: it writes files.
+        std::os::unix::fs::symlink(d.join(".bashrc"), d.join("point/metrics.csv")).unwrap();
+        let got = foreign_entries(d, Layout::Compare, Path::new("")).unwrap();
+        let want: Vec<PathBuf> = [
+            ".bashrc",
+            "point/metrics.csv",
+            "point/notes.txt",
+            "sub",
+            "summary.json",
+        ]
+        .iter()
+        .map(PathBuf::from)
+        .collect();
+        assert_eq!(got, want);
+        // Of those, a comparison writes only `point/metrics.csv` itself.
+        let in_the_way: Vec<&PathBuf> = got
+            .iter()
+            .filter(|p| may_write(Layout::Compare, p))
+            .collect();
+        assert_eq!(in_the_way, [&PathBuf::from("point/metrics.csv")]);
+        assert!(may_write(Layout::Run, Path::new("report.html")));
+        assert!(!may_write(Layout::Run, Path::new("report.html/x")));
+        assert!(!may_write(Layout::Foreign, Path::new("report.html")));
+    }
+
+    #[test]
+    fn an_exchange_moves_only_trustcovs_files_and_keeps_the_rest_in_place() {
+        let root = tempfile::tempdir().unwrap();
+        let (new, dest, old) = (
+            root.path().join("new"),
+            root.path().join("dest"),
+            root.path().join("old"),
+        );
+        write_all(
+            &dest,
+            &[
+                ("compare.json", "old"),
+                ("point/summary.json", "old"),
+                ("point/notes.txt", "mine"),
+                ("fixed/summary.json", "old"),
+                ("fixed/mine.txt", "mine"),
+                ("oracle/summary.json", "old"),
+                (".bashrc", "mine"),
+            ],
+        );
+        write_all(
+            &new,
+            &[
+                ("compare.json", "new"),
+                ("point/summary.json", "new"),
+                ("boundary/summary.json", "new"),
+            ],
+        );
+        exchange(Some(&new), &dest, &old, Layout::Compare, Layout::Compare).unwrap();
+        let read = |p: &Path| std::fs::read_to_string(p).unwrap();
+        assert_eq!(read(&dest.join("compare.json")), "new");
+        assert_eq!(read(&dest.join("point/summary.json")), "new");
+        assert_eq!(read(&dest.join("boundary/summary.json")), "new");
+        assert_eq!(read(&dest.join("point/notes.txt")), "mine");
+        assert_eq!(read(&dest.join("fixed/mine.txt")), "mine");
+        assert_eq!(read(&dest.join(".bashrc")), "mine");
+        // The old run folders without foreign files are gone; `fixed` stays
+        // for the user's file only.
+        assert!(!dest.join("oracle").exists());
+        assert!(!dest.join("fixed/summary.json").exists());
+        assert_eq!(read(&old.join("fixed/summary.json")), "old");
+        assert_eq!(read(&old.join("oracle/summary.json")), "old");
+        assert_eq!(read(&old.join("compare.json")), "old");
+    }
+
     #[test]
     fn a_folder_update_moves_all_files_in_or_none() {
         let root = tempfile::tempdir().unwrap();
