@@ -67,10 +67,15 @@ pub fn execute(args: SwarmArgs) -> Result<(), CliError> {
              or run it directly with `cargo run --release -p trustcov-swarm -- ...`"
         ))
     })?;
-    let status = std::process::Command::new(&program)
+    let mut child = std::process::Command::new(&program)
         .args(forwarded(args.args))
-        .status()
+        .spawn()
         .map_err(|e| CliError::Internal(format!("cannot start {}: {e}", program.display())))?;
+    // A SIGTERM sent to `trustcov` alone must stop the swarm too, not orphan it.
+    crate::signals::forward_to(child.id());
+    let status = child
+        .wait()
+        .map_err(|e| CliError::Internal(format!("{}: {e}", program.display())))?;
     // A child stopped by a signal has no code: report it as 128 + signal, as shells do.
     #[cfg(unix)]
     let code = {

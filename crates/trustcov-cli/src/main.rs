@@ -71,9 +71,38 @@ enum Command {
     Sweep(cmd_sweep::SweepArgs),
 }
 
+/// The command line, or the process ends: a usage error as clap reports it
+/// (exit 2); `--help` and `--version` printed through [`stdout`] when
+/// standard output is not a terminal, so that a closed pipe or a full disk is
+/// reported as for any other output (clap itself ignores write errors).
+fn parse_arguments() -> Cli {
+    use std::io::IsTerminal;
+    match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if e.use_stderr() || std::io::stdout().is_terminal() => e.exit(),
+        Err(e) => {
+            let code = match stdout::out!("{}", e.render()) {
+                Ok(()) => 0,
+                Err(err) => report(&err),
+            };
+            std::process::exit(code);
+        }
+    }
+}
+
+/// Prints `err` on standard error (nothing for a closed standard output) and
+/// returns its exit code.
+fn report(err: &CliError) -> i32 {
+    if !matches!(err, CliError::BrokenPipe) {
+        // Not eprintln!, which panics when standard error is closed too.
+        let _ = writeln!(std::io::stderr(), "error: {err}");
+    }
+    err.exit_code()
+}
+
 fn main() {
     keep_freed_memory();
-    let cli = Cli::parse();
+    let cli = parse_arguments();
     signals::install_cleanup();
     let result: Result<(), CliError> = match cli.command {
         Command::Diagram(args) => cmd_diagram::execute(args),
@@ -86,11 +115,7 @@ fn main() {
         Command::Sweep(args) => cmd_sweep::execute(args),
     };
     if let Err(err) = result {
-        if !matches!(err, CliError::BrokenPipe) {
-            // Not eprintln!, which panics when standard error is closed too.
-            let _ = writeln!(std::io::stderr(), "error: {err}");
-        }
-        std::process::exit(err.exit_code());
+        std::process::exit(report(&err));
     }
 }
 

@@ -6,7 +6,10 @@
 //!
 //! On Unix the handler only writes the signal's number to a pipe (the one
 //! thing a signal handler may safely do here); a thread waiting on the pipe
-//! does the cleanup and exits. Elsewhere `ctrlc` handles Ctrl-C (exit 130).
+//! does the cleanup and exits. While a child program runs in trustcov's place
+//! (`trustcov swarm`, see [`forward_to`]), the signal is passed on to it
+//! instead, and trustcov exits with the child's code when it ends. Elsewhere
+//! `ctrlc` handles Ctrl-C (exit 130).
 
 /// Installs the handlers; a failure is a warning (the command still runs).
 pub fn install_cleanup() {
@@ -15,12 +18,27 @@ pub fn install_cleanup() {
     }
 }
 
+/// From now on, passes the signals on to the child process `pid` instead of
+/// exiting (the caller waits for the child and exits with its code).
+pub fn forward_to(pid: u32) {
+    #[cfg(unix)]
+    unix::CHILD.store(
+        i32::try_from(pid).unwrap_or(0),
+        std::sync::atomic::Ordering::SeqCst,
+    );
+    #[cfg(not(unix))]
+    let _ = pid;
+}
+
 #[cfg(unix)]
 mod unix {
     use std::sync::atomic::{AtomicI32, Ordering};
 
     /// The write end of the pipe the handler writes the signal number to.
     static PIPE_WRITE: AtomicI32 = AtomicI32::new(-1);
+
+    /// The child the signals are passed on to (0: none).
+    pub static CHILD: AtomicI32 = AtomicI32::new(0);
 
     /// The signals that stop trustcov with a cleanup.
     pub const SIGNALS: [libc::c_int; 3] = [libc::SIGINT, libc::SIGTERM, libc::SIGHUP];
@@ -67,19 +85,25 @@ mod unix {
         Ok(())
     }
 
-    /// Waits for a signal's number on the pipe, cleans up and exits.
+    /// Waits for a signal's number on the pipe, then passes it on to the
+    /// child if there is one, else cleans up and exits.
     fn wait_and_exit(read_fd: libc::c_int) {
         let mut byte = 0u8;
         loop {
             // SAFETY: read(2) of one byte into a local.
             let r = unsafe { libc::read(read_fd, (&mut byte as *mut u8).cast(), 1) };
-            if r == 1 {
-                break;
-            }
             if r < 0 && std::io::Error::last_os_error().kind() == std::io::ErrorKind::Interrupted {
                 continue;
             }
-            return;
+            if r != 1 {
+                return;
+            }
+            let child = CHILD.load(Ordering::SeqCst);
+            if child <= 0 {
+                break;
+            }
+            // SAFETY: kill(2) of our own child with the signal we received.
+            unsafe { libc::kill(child, libc::c_int::from(byte)) };
         }
         trustcov::io::cleanup::remove_registered();
         std::process::exit(128 + i32::from(byte));

@@ -732,3 +732,78 @@ fn entries_of(tree: &BTreeMap<PathBuf, Vec<u8>>) -> Vec<String> {
     v.sort();
     v
 }
+
+/// The ids of the running children of process `pid` (from `/proc`).
+fn children_of(pid: u32) -> Vec<u32> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(stat) = std::fs::read_to_string(e.path().join("stat")) else {
+            continue;
+        };
+        // `pid (comm) state ppid ...`; comm may hold spaces, so split after `)`.
+        let Some((_, rest)) = stat.rsplit_once(')') else {
+            continue;
+        };
+        let fields: Vec<&str> = rest.split_whitespace().collect();
+        if fields.len() > 1 && fields[1] == pid.to_string() && fields[0] != "Z" {
+            out.extend(e.file_name().to_str().and_then(|s| s.parse::<u32>().ok()));
+        }
+    }
+    out
+}
+
+/// Whether process `pid` is running (not gone, not a zombie).
+fn running(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .ok()
+        .and_then(|s| {
+            s.rsplit_once(')')
+                .map(|(_, r)| r.trim_start().starts_with('Z'))
+        })
+        == Some(false)
+}
+
+#[test]
+fn sigterm_to_trustcov_swarm_stops_the_swarm_it_started() {
+    let swarm = assert_cmd::cargo::cargo_bin("trustcov").with_file_name("trustcov-swarm");
+    if !swarm.is_file() {
+        eprintln!("skipped: {} is not built", swarm.display());
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let mut wrapper = std::process::Command::new(assert_cmd::cargo::cargo_bin("trustcov"))
+        .current_dir(tmp.path())
+        .args(["swarm", "run", "paper-a", "--t-end", "100000", "--out", "o"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut launcher = Vec::new();
+    for _ in 0..3000 {
+        launcher = children_of(wrapper.id());
+        if !launcher.is_empty() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert_eq!(launcher.len(), 1, "trustcov-swarm did not start");
+    std::thread::sleep(Duration::from_millis(500));
+    let killed = std::process::Command::new("kill")
+        .args(["-TERM", &wrapper.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = wrapper.wait().unwrap();
+    // The launcher got the signal and ended before trustcov exited.
+    assert!(
+        !running(launcher[0]),
+        "trustcov-swarm {} still runs",
+        launcher[0]
+    );
+    assert!(!status.success(), "{status:?}");
+    assert!(
+        entries(tmp.path()).iter().all(|e| !e.contains(".tmp-")),
+        "{:?}",
+        entries(tmp.path())
+    );
+}
