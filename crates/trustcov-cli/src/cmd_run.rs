@@ -191,7 +191,7 @@ fn progress_bar(total: u64, quiet: bool, label: &str) -> ProgressBar {
 
 fn plot_warning(what: &str, r: Result<Vec<PathBuf>, trustcov_viz::VizError>) {
     if let Err(e) = r {
-        eprintln!("warning: the {what} figures could not be drawn: {e}");
+        crate::stdout::errln!("warning: the {what} figures could not be drawn: {e}");
     }
 }
 
@@ -260,7 +260,7 @@ fn print_report_line(dir: &Path, label: &str) -> Result<(), CliError> {
 
 fn drawing_line(quiet: bool) {
     if !quiet {
-        eprintln!("drawing figures and the report...");
+        crate::stdout::errln!("drawing figures and the report...");
     }
 }
 

@@ -15,7 +15,6 @@ mod stdout;
 
 use clap::{Parser, Subcommand};
 use error::CliError;
-use std::io::Write;
 
 // Every simulation step allocates one vertex list and one neighbour list per
 // cell on rayon's threads and frees the previous step's; mimalloc's
@@ -94,8 +93,7 @@ fn parse_arguments() -> Cli {
 /// returns its exit code.
 fn report(err: &CliError) -> i32 {
     if !matches!(err, CliError::BrokenPipe) {
-        // Not eprintln!, which panics when standard error is closed too.
-        let _ = writeln!(std::io::stderr(), "error: {err}");
+        stdout::errln!("error: {err}");
     }
     err.exit_code()
 }

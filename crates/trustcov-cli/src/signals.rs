@@ -14,7 +14,7 @@
 /// Installs the handlers; a failure is a warning (the command still runs).
 pub fn install_cleanup() {
     if let Err(e) = install() {
-        eprintln!("warning: cannot install the signal handler: {e}");
+        crate::stdout::errln!("warning: cannot install the signal handler: {e}");
     }
 }
 

@@ -6,6 +6,8 @@
 //! and exits with 141 without a message, as a Unix tool killed by SIGPIPE
 //! reports under `pipefail`. Any other failure (a full disk: `> /dev/full`)
 //! is an internal error, one line on standard error and exit code 1.
+//! Notes on standard error go through [`errln!`], which ignores a failed
+//! write (there is nowhere left to report it) instead of panicking.
 
 use crate::error::CliError;
 use std::io::Write;
@@ -45,4 +47,12 @@ macro_rules! outln {
     };
 }
 
-pub(crate) use {out, outln};
+/// `eprintln!` that ignores a failed write instead of panicking.
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
+pub(crate) use {errln, out, outln};

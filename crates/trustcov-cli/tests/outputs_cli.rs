@@ -463,6 +463,16 @@ fn a_closed_stdout_exits_141_silently_and_a_full_one_exits_1_with_one_line() {
             "{err}"
         );
     }
+    // A closed standard error loses the notes, not the run.
+    let o = std::process::Command::new(assert_cmd::cargo::cargo_bin("trustcov"))
+        .current_dir(tmp.path())
+        .args(["run", "paper-a", "--t-end", "0.1", "--out", "noted"])
+        .stdout(Stdio::null())
+        .stderr(closed_pipe())
+        .status()
+        .unwrap();
+    assert_eq!(o.code(), Some(0));
+    assert!(tmp.path().join("noted/report.html").is_file());
     // The run's folder was written whole before its summary was printed.
     let args = [
         "run",
