@@ -3,18 +3,18 @@
 //! - **Nothing foreign is deleted.** A destination is written only when it is
 //!   missing, empty, or a trustcov output folder (it holds the marker file
 //!   [`MARKER`], or `summary.json` / `compare.json` from older versions) of
-//!   the same scenario and kind that holds nothing but trustcov's own files
-//!   (the names in [`RUN_FOLDER_FILES`], [`COMPARE_FOLDER_FILES`] and
+//!   the same scenario and kind that holds nothing but trustcov's own files:
+//!   the names in [`RUN_FOLDER_FILES`], [`COMPARE_FOLDER_FILES`] and
 //!   [`MERGE_FOLDER_FILES`], and a comparison's run folders named after
-//!   their laws). Any other entry,
-//!   hidden or not, file or folder, is foreign: the destination is then
-//!   refused, naming some of them. With `force`, trustcov's own files are
-//!   replaced and every foreign entry is kept where it is; another
-//!   scenario's folder of the same kind is taken over the same way. A folder
-//!   of another kind (a run into a comparison, either into a sweep) and a
-//!   foreign entry where trustcov must write one of its own names are
-//!   refused even with `force`. The current folder, its ancestors and mount
-//!   points are never written.
+//!   their laws. Any other entry, hidden or not, file or folder, is foreign:
+//!   the destination is then refused, naming some of them. With `force`,
+//!   trustcov's own files are replaced and every foreign entry is kept where
+//!   it is; another scenario's folder of the same kind is taken over the
+//!   same way. A folder of another kind (a run into a comparison, either
+//!   into a sweep), a folder inside a comparison, and a foreign entry where
+//!   trustcov must write one of its own names are refused even with `force`.
+//!   The current folder, its ancestors, mount points, symbolic links and
+//!   paths through a file are never written.
 //! - **One writer per folder.** A lock file `.NAME.lock` next to the
 //!   destination (an advisory `flock` on Unix, released by the system if the
 //!   process dies) makes a second run on the same folder fail at once.
@@ -892,9 +892,10 @@ pub struct PendingFolder {
 
 impl PendingFolder {
     /// Checks that `dest` may be written by `owner` (see the module
-    /// documentation; `force` replaces a foreign or other scenario's folder),
-    /// takes its lock, removes stale temporary folders of dead processes and
-    /// creates the temporary folder. Errors are [`OutputError::refused`] and
+    /// documentation; `force` writes around foreign entries, keeping them,
+    /// and takes over another scenario's folder of the same kind), takes its
+    /// lock, removes stale temporary folders of dead processes and creates
+    /// the temporary folder. Errors are [`OutputError::refused`] and
     /// name `dest`.
     pub fn begin(dest: &Path, owner: &Marker, force: bool) -> Result<PendingFolder, OutputError> {
         // Without a final `/`, which would make the system follow a final
