@@ -304,13 +304,13 @@ fn odd_destinations_are_exit_2_with_a_clear_message_and_left_alone() {
     std::fs::create_dir(tmp.path().join("dir")).unwrap();
     std::os::unix::fs::symlink(tmp.path().join("dir"), tmp.path().join("link_dir")).unwrap();
     let cases = [
-        ("link_dir/", "symbolic link"),
-        ("link_out/", "symbolic link"),
-        ("link_out", "symbolic link"),
+        ("link_dir/", "give the folder it points to"),
+        ("link_out/", "symbolic link to a file"),
+        ("link_out", "symbolic link to a file"),
         ("file.txt", "not a folder"),
         ("file.txt/", "not a folder"),
-        ("dangling", "symbolic link"),
-        ("dangling/", "symbolic link"),
+        ("dangling", "or to nothing"),
+        ("dangling/", "or to nothing"),
         ("file.txt/sub", "leads through a file"),
         ("link_out/sub", "leads through a file"),
     ];

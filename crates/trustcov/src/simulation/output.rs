@@ -577,9 +577,14 @@ fn check_replaceable(
         Err(e) => return Err(OutputError::refused(dest, unusable(dest, &e))),
     };
     if meta.file_type().is_symlink() {
+        let to_folder = std::fs::metadata(dest).is_ok_and(|m| m.is_dir());
         return Err(OutputError::refused(
             dest,
-            "is a symbolic link; give the folder it points to, or another folder",
+            if to_folder {
+                "is a symbolic link; give the folder it points to, or another folder"
+            } else {
+                "is a symbolic link to a file, or to nothing, not a folder; choose another folder with --out"
+            },
         ));
     }
     if !meta.is_dir() {
