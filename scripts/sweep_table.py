@@ -3,26 +3,55 @@
 
     python3 scripts/sweep_table.py out/sweeps/robustness/results.csv [METRIC]
 
-One table per scenario: a row per condition (sensor and adversary), a
-column per law, each cell the mean +- standard deviation of METRIC over the
-seeds (default `sensing_cost`; any metric column of results.csv works, e.g.
-`honest_sensing_cost` or `w_minus_h_spread`) and the number of seeds. Uses
-only the standard library, so it runs anywhere the CSV is.
+One table per scenario (the `scenario` column, or else the sweep's base
+scenario, read from the plan.json beside results.csv): a row per condition
+(sensor, adversary and any other swept parameter but the law), a column per
+law, each cell the mean +- standard deviation of METRIC over the seeds
+(default `sensing_cost`; any metric column of results.csv works, e.g.
+`honest_sensing_cost` or `w_minus_h_spread`) and the number of seeds. A
+parameter the sweep did not vary is the base scenario's, and is not named.
+Uses only the standard library, so it runs anywhere the CSV is.
 """
 
 import csv
+import json
+import os
+import re
 import statistics
 import sys
 from collections import OrderedDict
 
 
-def condition(row):
-    """The row label: the sensor model, then the adversary if there is one."""
-    sensor = row.get("sensor", "quadratic")
-    adversary = row.get("adversary", "none")
-    if adversary != "none":
-        return f"liar: {adversary}" if sensor == "quadratic" else f"{sensor}, liar: {adversary}"
-    return "none" if sensor == "quadratic" else sensor
+def base_scenario(csv_path):
+    """The sweep's base scenario, from the spec recorded in the plan.json
+    beside results.csv; None when there is no such file."""
+    plan = os.path.join(os.path.dirname(os.path.abspath(csv_path)), "plan.json")
+    try:
+        with open(plan, encoding="utf-8") as f:
+            spec = json.load(f).get("spec") or ""
+    except (OSError, ValueError):
+        return None
+    m = re.search(r'^base\s*=\s*"((?:[^"\\]|\\.)*)"', spec, re.MULTILINE)
+    return m.group(1) if m else None
+
+
+def parameters(header):
+    """The swept parameter columns: between `run` and `seed`."""
+    return header[1:header.index("seed")] if "seed" in header else []
+
+
+def condition(row, params):
+    """The row label: the sensor model, the adversary if there is one, then
+    every other swept parameter but the law and the scenario."""
+    parts = []
+    if "sensor" in params and row["sensor"] != "quadratic":
+        parts.append(row["sensor"])
+    if "adversary" in params and row["adversary"] != "none":
+        parts.append(f"liar: {row['adversary']}")
+    parts += [f"{p}={row[p]}" for p in params if p not in ("scenario", "law", "sensor", "adversary")]
+    if parts:
+        return ", ".join(parts)
+    return "none" if "sensor" in params or "adversary" in params else "base scenario's"
 
 
 def main(argv):
@@ -30,22 +59,27 @@ def main(argv):
         sys.exit(__doc__)
     metric = argv[2] if len(argv) == 3 else "sensing_cost"
     with open(argv[1], newline="") as f:
-        rows = list(csv.DictReader(f))
+        reader = csv.DictReader(f)
+        rows = list(reader)
+        header = reader.fieldnames or []
     if not rows:
         sys.exit(f"{argv[1]}: no runs")
-    if metric not in rows[0]:
-        sys.exit(f"{argv[1]}: no column {metric!r} (columns: {', '.join(rows[0])})")
+    if metric not in header or metric in ("run", "seed") or metric in parameters(header):
+        sys.exit(f"{argv[1]}: no metric column {metric!r} (columns: {', '.join(header)})")
+    params = parameters(header)
+    base = base_scenario(argv[1]) or "base scenario"
     # scenario -> condition -> law -> values, in the order of first appearance.
     table = OrderedDict()
     laws = []
     for r in rows:
-        law = r.get("law", "point")
+        law = r["law"] if "law" in params else "base scenario's law"
         if law not in laws:
             laws.append(law)
-        cell = table.setdefault(r.get("scenario", "base"), OrderedDict()).setdefault(condition(r), {})
+        scenario = r["scenario"] if "scenario" in params else base
+        cell = table.setdefault(scenario, OrderedDict()).setdefault(condition(r, params), {})
         cell.setdefault(law, []).append(float(r[metric]))
     for scenario, conditions in table.items():
-        print(f"{scenario}: mean final {metric} +- standard deviation over seeds (n = seeds)\n")
+        print(f"{scenario}: mean final {metric} ± standard deviation over seeds (n = seeds)\n")
         print("| condition | " + " | ".join(laws) + " |")
         print("|---|" + "---|" * len(laws))
         for name, by_law in conditions.items():

@@ -215,3 +215,97 @@ fn strict_inputs_exit_2_name_the_line_and_write_nothing() {
         None,
     );
 }
+
+#[test]
+fn huge_seed_ranges_and_grids_are_refused_at_once_naming_the_field_and_the_count() {
+    for (spec, needle, line) in [
+        // 1e9 runs: refused without listing the seeds
+        (
+            "base = \"paper-a\"\nseeds = { from = 1, to = 1000000000 }\n",
+            "1000000000 runs (1 configurations x 1000000000 seeds)",
+            Some(2),
+        ),
+        // the largest TOML integer: no overflow, no panic
+        (
+            "base = \"paper-a\"\nseeds = { from = 0, to = 9223372036854775807 }\n",
+            "9223372036854775808 runs",
+            Some(2),
+        ),
+        // 1,000,001 runs: one past the limit
+        (
+            "base = \"paper-a\"\nseeds = { from = 0, to = 1000000 }\n",
+            "1000001 runs",
+            Some(2),
+        ),
+        // configurations x seeds past the limit (2 x 3 x 200,000)
+        (
+            "base = \"paper-a\"\nseeds = { from = 1, to = 200000 }\n[grid]\nlaw = [\"point\", \"fixed\"]\nt_end = [1.0, 2.0, 3.0]\n",
+            "1200000 runs (6 configurations x 200000 seeds)",
+            Some(2),
+        ),
+        // a grid whose product overflows 64 bits
+        (
+            &format!(
+                "base = \"paper-a\"\nseeds = [1]\n[grid]\n{}",
+                (0..8)
+                    .map(|k| {
+                        let key = ["law", "sensor", "sigma", "adversary", "t_end", "resilient_f", "momentum", "scenario"][k];
+                        let vals: Vec<String> = (0..300).map(|i| format!("\"v{i}\"")).collect();
+                        format!("{key} = [{}]\n", vals.join(", "))
+                    })
+                    .collect::<String>()
+            ),
+            "more than 2^64 runs",
+            Some(2),
+        ),
+        // bad ranges
+        (
+            "base = \"paper-a\"\nseeds = { from = 5, to = 3 }\n",
+            "from = 5 is greater than to = 3",
+            Some(2),
+        ),
+        (
+            "base = \"paper-a\"\nseeds = { from = -3, to = 3 }\n",
+            "-3 is negative",
+            Some(2),
+        ),
+        ("base = \"paper-a\"\nseeds = [1, -1]\n", "-1 is negative", Some(2)),
+        ("base = \"paper-a\"\nseeds = [1, 2.5]\n", "`2.5` is not a seed", Some(2)),
+        ("base = \"paper-a\"\nseeds = { from = 1 }\n", "`seeds.to` is missing", Some(2)),
+        ("base = \"paper-a\"\nseeds = []\n", "`seeds` is empty", Some(2)),
+    ] {
+        let started = std::time::Instant::now();
+        refused(spec, needle, line);
+        assert!(started.elapsed().as_secs() < 10, "{needle}: too slow");
+    }
+}
+
+#[test]
+fn repeated_values_in_any_list_are_refused_naming_the_field_line_and_value() {
+    refused(
+        "base = \"paper-a\"\nseeds = [1, 1, 1]\n",
+        "`seeds` lists 1 twice",
+        Some(2),
+    );
+    refused(
+        "base = \"paper-a\"\nseeds = [1, 2]\n[grid]\nlaw = [\"point\", \"point\"]\n",
+        "`grid.law` lists `point` twice",
+        Some(4),
+    );
+    refused(
+        "base = \"paper-a\"\nseeds = [1, 2]\n[grid]\nsigma = [0.05, 0.050]\n",
+        "`grid.sigma` lists `0.05` twice",
+        Some(4),
+    );
+    refused(
+        "base = \"paper-a\"\nseeds = [1]\n[[case]]\nlaw = \"point\"\n[[case]]\nlaw = \"fixed\"\n[[case]]\nlaw = \"point\"\n",
+        "`case[2]` repeats `case[0]`",
+        Some(7),
+    );
+    // a case that overrides every value of a grid list makes equal configurations
+    refused(
+        "base = \"paper-a\"\nseeds = [1]\n[grid]\nlaw = [\"point\", \"fixed\"]\n[[case]]\nlaw = \"oracle\"\n",
+        "configurations 1 and 2 are the same (law=oracle): `case[0].law` overrides every value of `grid.law`",
+        Some(6),
+    );
+}

@@ -726,6 +726,75 @@ impl Drop for FolderUpdate {
     }
 }
 
+/// The lock of an output folder held on its own, by a command that adds to
+/// the folder in place instead of replacing it (a sweep writing its run
+/// files): the same `.NAME.lock` that [`PendingFolder`] and [`FolderUpdate`]
+/// take, so that no two trustcov processes write one folder at once.
+#[derive(Debug)]
+pub struct DestinationLock {
+    _lock: FolderLock,
+}
+
+/// Takes the lock of the destination `dest`, creating its parent folder.
+/// Refuses `.`, `..` and `/` (by the last component), and a folder another
+/// trustcov process is writing; errors are [`OutputError::refused`].
+pub fn lock_destination(dest: &Path) -> Result<DestinationLock, OutputError> {
+    let (parent, name) = split_dest(dest)?;
+    std::fs::create_dir_all(&parent)
+        .map_err(|e| OutputError::refused(dest, format!("cannot create its folder: {e}")))?;
+    Ok(DestinationLock {
+        _lock: FolderLock::acquire(&parent, &name, dest)?,
+    })
+}
+
+/// Checks where an output folder is, whatever it holds, for a command that
+/// writes into it in place: refuses a symbolic link, something that is not a
+/// folder, the current folder or one of its ancestors, and a mount point or
+/// the root. A missing `dest` passes. Errors are [`OutputError::refused`].
+pub fn check_location(dest: &Path) -> Result<(), OutputError> {
+    let meta = match std::fs::symlink_metadata(dest) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(OutputError::refused(dest, e)),
+    };
+    if meta.file_type().is_symlink() {
+        return Err(OutputError::refused(
+            dest,
+            "is a symbolic link; give the folder it points to, or another folder",
+        ));
+    }
+    if !meta.is_dir() {
+        return Err(OutputError::refused(
+            dest,
+            "exists and is not a folder; choose another folder with --out",
+        ));
+    }
+    let canonical = std::fs::canonicalize(dest).map_err(|e| OutputError::refused(dest, e))?;
+    if let Ok(cwd) = std::env::current_dir().and_then(std::fs::canonicalize) {
+        if cwd.starts_with(&canonical) {
+            return Err(OutputError::refused(
+                dest,
+                "is the current folder or contains it; give a subfolder of its own (e.g. --out out/NAME)",
+            ));
+        }
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        let is_mount = match canonical.parent().map(std::fs::metadata) {
+            Some(Ok(p)) => p.dev() != meta.dev() || p.ino() == meta.ino(),
+            _ => true,
+        };
+        if is_mount {
+            return Err(OutputError::refused(
+                dest,
+                "is a mount point (or the root); give a folder inside it",
+            ));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

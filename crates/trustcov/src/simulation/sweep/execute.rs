@@ -1,14 +1,17 @@
 //! Running a plan (or one shard of it): rayon over runs, each run
 //! single-threaded, one run file per finished run written atomically. Run
-//! files already present for the same spec are skipped, so an interrupted
-//! sweep resumes where it stopped.
+//! files already present and matching the plan (spec hash, index,
+//! configuration, seed) are skipped, so an interrupted sweep resumes where
+//! it stopped.
 
+use super::folder::SweepFolder;
 use super::metrics::{run_metrics, RunMetrics};
 use super::plan::{Config, Plan, PlannedRun};
 use super::SweepError;
 use crate::io::write_atomically;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 /// `--shard k/N`: the runs whose index is `k - 1` modulo `N`.
@@ -47,12 +50,31 @@ impl std::str::FromStr for Shard {
 /// `plan.json` in a sweep folder: which spec its run files belong to.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlanFile {
-    /// The spec's hash.
+    /// The spec's hash ([`LoadedSpec::hash`](super::LoadedSpec::hash) of
+    /// `spec`).
     pub spec_hash: String,
     /// Number of runs in the whole plan.
     pub total: usize,
     /// The swept parameters, in column order.
     pub columns: Vec<String>,
+    /// The spec in canonical form
+    /// ([`LoadedSpec::canonical`](super::LoadedSpec::canonical)), from which
+    /// `sweep merge` rebuilds the plan to check every run file; absent in
+    /// folders of older versions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spec: Option<String>,
+}
+
+impl PlanFile {
+    /// The plan file of `plan`.
+    pub fn of(plan: &Plan) -> PlanFile {
+        PlanFile {
+            spec_hash: plan.spec.hash(),
+            total: plan.len(),
+            columns: plan.columns.clone(),
+            spec: Some(plan.spec.canonical()),
+        }
+    }
 }
 
 /// `runs/<id>.json`: one finished run.
@@ -93,31 +115,108 @@ fn io_err(path: &Path) -> impl Fn(std::io::Error) -> SweepError + '_ {
     }
 }
 
-/// Reads a run file if it is there and belongs to `hash` and `index`.
-pub fn read_run_file(path: &Path, hash: &str, index: usize) -> Option<RunFile> {
-    let text = std::fs::read_to_string(path).ok()?;
-    let r: RunFile = serde_json::from_str(&text).ok()?;
-    (r.spec_hash == hash && r.index == index).then_some(r)
+/// The largest run file or `plan.json` read (far above what trustcov
+/// writes: a run file is under 1 KiB, a plan is its spec's size).
+pub const MAX_SWEEP_FILE_BYTES: u64 = 16 << 20;
+
+/// Reads a sweep's own JSON file: `Ok(None)` when missing; a file that is
+/// not a regular file or is larger than [`MAX_SWEEP_FILE_BYTES`] is an
+/// error message (never read whole).
+pub fn read_sweep_file(path: &Path) -> Result<Option<String>, String> {
+    let meta = match std::fs::symlink_metadata(path) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(e.to_string()),
+    };
+    if !meta.is_file() {
+        return Err("is not a regular file".into());
+    }
+    if meta.len() > MAX_SWEEP_FILE_BYTES {
+        return Err(format!(
+            "has {} bytes, more than a sweep file may have ({MAX_SWEEP_FILE_BYTES})",
+            meta.len()
+        ));
+    }
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_SWEEP_FILE_BYTES).read_to_string(&mut text))
+        .map_err(|e| e.to_string())?;
+    Ok(Some(text))
 }
 
-/// Runs the shard `shard` of `plan` into `out` on `threads` threads
-/// (`0`: rayon's default). `on_done(done, total)` is called after every
-/// finished run (from worker threads).
+/// What a run's file holds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunFileState {
+    /// No file: the run has not finished.
+    Missing,
+    /// The finished run, matching its place in the plan.
+    Done(RunFile),
+    /// A file that is not this run's (why, for messages).
+    Wrong(String),
+}
+
+/// Reads run `run`'s file in `dir` and checks it against the plan: the
+/// spec's hash, the index, the configuration and the seed must all be the
+/// plan's.
+pub fn check_run_file(dir: &Path, hash: &str, run: &PlannedRun) -> RunFileState {
+    let path = run_path(dir, &run.id());
+    let text = match read_sweep_file(&path) {
+        Ok(None) => return RunFileState::Missing,
+        Ok(Some(t)) => t,
+        Err(e) => return RunFileState::Wrong(e),
+    };
+    let r: RunFile = match serde_json::from_str(&text) {
+        Ok(r) => r,
+        Err(e) => return RunFileState::Wrong(format!("is not a run file: {e}")),
+    };
+    let describe = |c: &Config, seed: u64| {
+        let mut s: Vec<String> = c.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        s.push(format!("seed={seed}"));
+        s.join(" ")
+    };
+    if r.spec_hash != hash {
+        RunFileState::Wrong(format!(
+            "belongs to another spec (hash {}, the plan's is {hash})",
+            r.spec_hash
+        ))
+    } else if r.index != run.index {
+        RunFileState::Wrong(format!(
+            "holds run {} instead of run {}",
+            r.index, run.index
+        ))
+    } else if r.config != run.config || r.seed != run.seed {
+        RunFileState::Wrong(format!(
+            "holds {} but the plan's run {} is {}",
+            describe(&r.config, r.seed),
+            run.index,
+            describe(&run.config, run.seed)
+        ))
+    } else {
+        RunFileState::Done(r)
+    }
+}
+
+/// Runs the shard `shard` of `plan` into the opened sweep folder `folder`
+/// on `threads` threads (`0`: rayon's default); runs whose file already
+/// matches the plan are skipped, any other file of a run is replaced.
+/// `on_done(done, total)` is called after every finished run (from worker
+/// threads).
 pub fn execute(
     plan: &Plan,
-    out: &Path,
+    folder: &SweepFolder,
     shard: Shard,
     threads: usize,
     on_done: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Executed, SweepError> {
+    let out = folder.path();
     let hash = plan.spec.hash();
-    let plan_file = PlanFile {
-        spec_hash: hash.clone(),
-        total: plan.runs.len(),
-        columns: plan.columns.clone(),
-    };
     let plan_path = out.join("plan.json");
-    if let Ok(text) = std::fs::read_to_string(&plan_path) {
+    let existing = read_sweep_file(&plan_path).map_err(|message| SweepError::Input {
+        origin: plan_path.display().to_string(),
+        line: None,
+        message,
+    })?;
+    if let Some(text) = existing {
         match serde_json::from_str::<PlanFile>(&text) {
             Ok(p) if p.spec_hash == hash => {}
             _ => {
@@ -131,30 +230,34 @@ pub fn execute(
             }
         }
     }
-    let runs_dir = out.join("runs");
-    std::fs::create_dir_all(&runs_dir).map_err(io_err(&runs_dir))?;
-    let json = serde_json::to_string_pretty(&plan_file).expect("plan serializes");
+    let mut json = serde_json::to_string_pretty(&PlanFile::of(plan)).expect("plan serializes");
+    json.push('\n');
     write_atomically(&plan_path, json.as_bytes()).map_err(io_err(&plan_path))?;
-    let mine: Vec<&PlannedRun> = plan
-        .runs
-        .iter()
-        .filter(|r| shard.contains(r.index))
-        .collect();
-    let pending: Vec<&PlannedRun> = mine
+    let mine: Vec<usize> = (0..plan.len()).filter(|&i| shard.contains(i)).collect();
+    let pending: Vec<usize> = mine
         .iter()
         .copied()
-        .filter(|r| read_run_file(&run_path(out, &r.id()), &hash, r.index).is_none())
+        .filter(|&i| {
+            !matches!(
+                check_run_file(out, &hash, &plan.run(i)),
+                RunFileState::Done(_)
+            )
+        })
         .collect();
     let skipped = mine.len() - pending.len();
     let total = mine.len();
     let done = std::sync::atomic::AtomicUsize::new(skipped);
     on_done(skipped, total);
-    let one = |r: &&PlannedRun| -> Result<(), SweepError> {
-        let setup = plan.scenario(r)?.prepare().map_err(|e| SweepError::Input {
-            origin: plan.spec.origin.clone(),
-            line: None,
-            message: e.to_string(),
-        })?;
+    let one = |&index: &usize| -> Result<(), SweepError> {
+        let r = plan.run(index);
+        let setup = plan
+            .scenario(&r)?
+            .prepare()
+            .map_err(|e| SweepError::Input {
+                origin: plan.spec.origin.clone(),
+                line: None,
+                message: e.to_string(),
+            })?;
         let file = RunFile {
             spec_hash: hash.clone(),
             index: r.index,

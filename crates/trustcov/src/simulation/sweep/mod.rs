@@ -8,19 +8,22 @@
 //! | [`plan`] | the runs a spec stands for, in a fixed order |
 //! | [`metrics`] | one run's end-of-run numbers |
 //! | [`execute`](mod@execute) | running (a shard of) the plan, one file per finished run |
-//! | [`merge`] | collecting run files into the CSV |
+//! | [`folder`] | the folders a sweep writes: checks, lock, atomic install |
+//! | [`merge`] | collecting run files into the CSV, checked against the plan |
 //!
 //! Every run is single-threaded (10-robot swarms are far below the engine's
 //! parallel threshold) and depends only on its scenario and seed, so the
 //! results are the same for any thread count or sharding.
 
 pub mod execute;
+pub mod folder;
 pub mod merge;
 pub mod metrics;
 pub mod plan;
 pub mod spec;
 
 pub use execute::{execute, Executed, Shard};
+pub use folder::SweepFolder;
 pub use merge::{collect, Merged};
 pub use metrics::{run_metrics, RunMetrics};
 pub use plan::Plan;

@@ -4,13 +4,13 @@
 //! with every seed. Run `k` is configuration `k / seeds` with seed number
 //! `k % seeds`; its id is `k` with six digits.
 
-use super::spec::LoadedSpec;
+use super::spec::{value_text, LoadedSpec};
 use super::SweepError;
 use crate::simulation::adversary::AdversaryKind;
 use crate::simulation::adversary::AdversarySpec;
 use crate::simulation::scenario::sensor_spec::{DriftSpec, SensorKind, SensorSpec, StepSpec};
 use crate::simulation::scenario::{Overrides, Scenario, ScenarioError};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 /// One configuration: parameter name -> value as written (`"point"`, `0.05`).
 pub type Config = BTreeMap<String, String>;
@@ -33,28 +33,38 @@ impl PlannedRun {
     }
 }
 
-/// Every run of a spec, and the swept parameters (the CSV's columns).
+/// Every run of a spec, and the swept parameters (the CSV's columns). The
+/// runs are not listed: run `k` is made from its configuration and seed on
+/// demand ([`Plan::run`]), so a plan's memory grows with its
+/// configurations and seeds, not with their product.
 #[derive(Clone, Debug)]
 pub struct Plan {
     /// The spec.
     pub spec: LoadedSpec,
     /// The parameters that vary or are set, in column order.
     pub columns: Vec<String>,
-    /// The runs, in index order.
-    pub runs: Vec<PlannedRun>,
-}
-
-fn value_text(v: &toml::Value) -> String {
-    match v {
-        toml::Value::String(s) => s.clone(),
-        other => other.to_string(),
-    }
+    /// The configurations (the `[set]` values included), in plan order.
+    pub configs: Vec<Config>,
+    /// The seeds of every configuration, in order.
+    pub seeds: Vec<u64>,
 }
 
 impl Plan {
     /// Expands `spec` and checks that every configuration makes a valid
     /// scenario (errors name the spec's line).
     pub fn new(spec: LoadedSpec) -> Result<Plan, SweepError> {
+        let plan = Plan::expand(spec)?;
+        for index in (0..plan.len()).step_by(plan.seeds.len()) {
+            plan.scenario(&plan.run(index))?;
+        }
+        Ok(plan)
+    }
+
+    /// Expands `spec` into its configurations and seeds without loading any
+    /// scenario (what `sweep merge` needs to check run files); refuses two
+    /// configurations that are the same (a `[[case]]` overriding every value
+    /// of a `[grid]` list).
+    pub fn expand(spec: LoadedSpec) -> Result<Plan, SweepError> {
         let s = &spec.spec;
         let mut configs: Vec<Config> = vec![Config::new()];
         for (k, values) in &s.grid {
@@ -90,33 +100,52 @@ impl Plan {
             }
         }
         columns.sort_by_key(|k| super::spec::PARAMETERS.iter().position(|p| p == k));
+        let set: Config = s
+            .set
+            .iter()
+            .map(|(k, v)| (k.clone(), value_text(v)))
+            .collect();
+        let configs: Vec<Config> = configs
+            .into_iter()
+            .map(|c| {
+                let mut full = set.clone();
+                full.extend(c);
+                full
+            })
+            .collect();
+        refuse_same_configurations(&spec, &configs)?;
         let seeds = s.seeds.list();
-        let mut runs = Vec::new();
-        for (ci, c) in configs.iter().enumerate() {
-            let mut full: Config = s
-                .set
-                .iter()
-                .map(|(k, v)| (k.clone(), value_text(v)))
-                .collect();
-            full.extend(c.clone());
-            for (si, &seed) in seeds.iter().enumerate() {
-                runs.push(PlannedRun {
-                    index: ci * seeds.len() + si,
-                    config: full.clone(),
-                    seed,
-                });
-            }
-        }
-        let plan = Plan {
+        Ok(Plan {
             spec,
             columns,
-            runs,
-        };
-        // every configuration must give a valid scenario
-        for r in plan.runs.iter().step_by(seeds.len()) {
-            plan.scenario(r)?;
+            configs,
+            seeds,
+        })
+    }
+
+    /// Number of runs (configurations x seeds).
+    pub fn len(&self) -> usize {
+        self.configs.len() * self.seeds.len()
+    }
+
+    /// Whether the plan has no runs (never, for a parsed spec).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Run `index` (below [`Plan::len`]).
+    pub fn run(&self, index: usize) -> PlannedRun {
+        let n = self.seeds.len();
+        PlannedRun {
+            index,
+            config: self.configs[index / n].clone(),
+            seed: self.seeds[index % n],
         }
-        Ok(plan)
+    }
+
+    /// Every run, in index order.
+    pub fn runs(&self) -> impl Iterator<Item = PlannedRun> + '_ {
+        (0..self.len()).map(|i| self.run(i))
     }
 
     /// The scenario of a run: the base (or `scenario`), the parameters and
@@ -216,6 +245,47 @@ impl Plan {
         })?;
         Ok(s)
     }
+}
+
+/// Refuses two equal configurations, naming a `[[case]]` key that
+/// overrides a `[grid]` list (the only way the lists, each free of repeats,
+/// can give the same configuration twice).
+fn refuse_same_configurations(spec: &LoadedSpec, configs: &[Config]) -> Result<(), SweepError> {
+    let mut seen: HashMap<&Config, usize> = HashMap::new();
+    for (i, c) in configs.iter().enumerate() {
+        let Some(&j) = seen.get(c) else {
+            seen.insert(c, i);
+            continue;
+        };
+        let s = &spec.spec;
+        let overriding = s.case.iter().enumerate().find_map(|(ci, case)| {
+            case.keys()
+                .find(|k| s.grid.contains_key(*k))
+                .map(|k| (ci, k.clone()))
+        });
+        let (line, why) = match &overriding {
+            Some((ci, k)) => (
+                spec.line(&format!("case[{ci}]"), k),
+                format!(": `case[{ci}].{k}` overrides every value of `grid.{k}`"),
+            ),
+            None => (None, String::new()),
+        };
+        let text = c
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect::<Vec<_>>()
+            .join(" ");
+        return Err(SweepError::Input {
+            origin: spec.origin.clone(),
+            line,
+            message: format!(
+                "configurations {} and {} are the same ({text}){why}; each configuration may appear once, or its runs would be counted as separate samples",
+                j + 1,
+                i + 1
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The sensor presets: `quadratic`, `noisy:SIGMA`, `power:EXPONENT`, and
