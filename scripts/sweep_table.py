@@ -40,18 +40,25 @@ def parameters(header):
     return header[1:header.index("seed")] if "seed" in header else []
 
 
-def condition(row, params):
+def condition(row, varying):
     """The row label: the sensor model, the adversary if there is one, then
-    every other swept parameter but the law and the scenario."""
+    every other varying parameter but the law and the scenario."""
     parts = []
-    if "sensor" in params and row["sensor"] != "quadratic":
+    if "sensor" in varying and row["sensor"] != "quadratic":
         parts.append(row["sensor"])
-    if "adversary" in params and row["adversary"] != "none":
+    if "adversary" in varying and row["adversary"] != "none":
         parts.append(f"liar: {row['adversary']}")
-    parts += [f"{p}={row[p]}" for p in params if p not in ("scenario", "law", "sensor", "adversary")]
+    parts += [f"{p}={row[p]}" for p in varying if p not in ("scenario", "law", "sensor", "adversary")]
     if parts:
         return ", ".join(parts)
-    return "none" if "sensor" in params or "adversary" in params else "base scenario's"
+    return "none" if "sensor" in varying or "adversary" in varying else "base scenario's"
+
+
+def value(text):
+    """A metric cell as a number (`converged`: true = 1, false = 0)."""
+    if text in ("true", "false"):
+        return 1.0 if text == "true" else 0.0
+    return float(text)
 
 
 def main(argv):
@@ -67,6 +74,10 @@ def main(argv):
     if metric not in header or metric in ("run", "seed") or metric in parameters(header):
         sys.exit(f"{argv[1]}: no metric column {metric!r} (columns: {', '.join(header)})")
     params = parameters(header)
+    # A parameter with one value in every row (a [set] value) goes in the
+    # heading, not in the row labels.
+    varying = [p for p in params if len({r[p] for r in rows}) > 1]
+    fixed = ", ".join(f"{p} = {rows[0][p]}" for p in params if p not in varying and p not in ("scenario", "law"))
     base = base_scenario(argv[1]) or "base scenario"
     # scenario -> condition -> law -> values, in the order of first appearance.
     table = OrderedDict()
@@ -76,10 +87,14 @@ def main(argv):
         if law not in laws:
             laws.append(law)
         scenario = r["scenario"] if "scenario" in params else base
-        cell = table.setdefault(scenario, OrderedDict()).setdefault(condition(r, params), {})
-        cell.setdefault(law, []).append(float(r[metric]))
+        cell = table.setdefault(scenario, OrderedDict()).setdefault(condition(r, varying), {})
+        try:
+            cell.setdefault(law, []).append(value(r[metric]))
+        except ValueError:
+            sys.exit(f"{argv[1]}: run {r['run']}: {metric} = {r[metric]!r} is not a number")
     for scenario, conditions in table.items():
-        print(f"{scenario}: mean final {metric} ± standard deviation over seeds (n = seeds)\n")
+        title = f"{scenario} ({fixed})" if fixed else scenario
+        print(f"{title}: mean final {metric} ± standard deviation over seeds (n = seeds)\n")
         print("| condition | " + " | ".join(laws) + " |")
         print("|---|" + "---|" * len(laws))
         for name, by_law in conditions.items():
@@ -97,4 +112,9 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    main(sys.argv)
+    try:
+        main(sys.argv)
+    except BrokenPipeError:
+        # A closed pipe (`| head`) ends the output quietly, as Unix tools do.
+        sys.stderr.close()
+        sys.exit(0)
