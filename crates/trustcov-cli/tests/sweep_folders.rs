@@ -185,6 +185,18 @@ fn sweep_refuses_symlinks_foreign_folders_and_folders_of_another_kind_or_spec() 
         std::fs::read(sweep_dir.join("notes.txt")).unwrap(),
         b"keep me"
     );
+    // its `runs` replaced by a link to a folder of the user's: refused, and
+    // nothing is written through the link
+    let elsewhere = tmp.path().join("elsewhere");
+    std::fs::create_dir(&elsewhere).unwrap();
+    std::fs::rename(sweep_dir.join("runs"), tmp.path().join("runs.saved")).unwrap();
+    std::os::unix::fs::symlink(&elsewhere, sweep_dir.join("runs")).unwrap();
+    let before = snapshot(tmp.path());
+    let o = run_sweep(&other, &sweep_dir, tmp.path());
+    assert_refused(&o, "is not a folder (a symbolic link or a file)");
+    assert_eq!(snapshot(tmp.path()), before);
+    std::fs::remove_file(sweep_dir.join("runs")).unwrap();
+    std::fs::rename(tmp.path().join("runs.saved"), sweep_dir.join("runs")).unwrap();
     // `trustcov run` does not take a sweep folder either
     let before = snapshot(&sweep_dir);
     let o = trustcov()

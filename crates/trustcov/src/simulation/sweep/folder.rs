@@ -176,12 +176,25 @@ impl SweepFolder {
                 }
             }
         }
+        let runs = dir.join("runs");
+        let has_runs = match std::fs::symlink_metadata(&runs) {
+            Ok(m) if m.is_dir() => true,
+            // A link would send the run files into a folder trustcov does not own.
+            Ok(_) => {
+                return Err(refused(
+                    &runs,
+                    "is not a folder (a symbolic link or a file); the run files go into a folder of their own: move it away",
+                ))
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => false,
+            Err(e) => return Err(io_err(&runs)(e)),
+        };
+        // The marker first: a folder is never left with run files and no marker.
         let mut text = serde_json::to_string_pretty(&mine).expect("marker serializes");
         text.push('\n');
         let marker_path = dir.join(MARKER);
         write_atomically(&marker_path, text.as_bytes()).map_err(io_err(&marker_path))?;
-        let runs = dir.join("runs");
-        if !runs.is_dir() {
+        if !has_runs {
             std::fs::create_dir(&runs).map_err(io_err(&runs))?;
         }
         remove_dead_temporaries(dir);
