@@ -396,4 +396,34 @@ mod tests {
         assert!(is_run_file_name("000012.json"));
         assert!(!is_run_file_name("notes.json") && !is_run_file_name(".json"));
     }
+
+    #[test]
+    fn only_the_sweeps_temporaries_of_dead_processes_are_removed() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::create_dir(d.join("runs")).unwrap();
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        child.wait().unwrap();
+        let (dead, live) = (child.id(), std::process::id());
+        let removed = [
+            format!("runs/.000003.json.tmp-{dead}"),
+            format!(".plan.json.tmp-{dead}"),
+            format!(".report.html.tmp-{dead}"),
+        ];
+        let kept = [
+            format!("runs/.000004.json.tmp-{live}"),
+            format!(".notes.txt.tmp-{dead}"),
+            format!("runs/.notes.json.tmp-{dead}"),
+            "runs/000005.json".to_string(),
+        ];
+        for f in removed.iter().chain(&kept) {
+            std::fs::write(d.join(f), "x").unwrap();
+        }
+        let staging = d.join(format!(".results.tmp-{dead}-123"));
+        std::fs::create_dir(&staging).unwrap();
+        std::fs::write(staging.join("results.csv"), "x").unwrap();
+        assert_eq!(remove_dead_temporaries(d), removed.len() + 1);
+        assert!(removed.iter().all(|f| !d.join(f).exists()) && !staging.exists());
+        assert!(kept.iter().all(|f| d.join(f).exists()));
+    }
 }
