@@ -338,6 +338,19 @@ fn temporary_of(entry: &str) -> Option<(&str, u32)> {
     Some((name, pid.parse().ok()?))
 }
 
+/// Whether process `pid` has ended but not been reaped by its parent (a
+/// zombie, read from `/proc` on Linux): it writes nothing more, although a
+/// signal 0 still reaches it.
+fn is_zombie(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .ok()
+        .and_then(|s| {
+            s.rsplit_once(')')
+                .map(|(_, rest)| rest.trim_start().starts_with('Z'))
+        })
+        .unwrap_or(false)
+}
+
 /// Whether `name` is a run file's name (`NNNNNN.json`).
 fn is_run_file_name(name: &str) -> bool {
     name.strip_suffix(".json")
@@ -350,7 +363,8 @@ fn is_run_file_name(name: &str) -> bool {
 /// were removed. Those of a running process, and every other file, are
 /// left alone.
 pub fn remove_dead_temporaries(dir: &Path) -> usize {
-    let dead = |pid: u32| pid != std::process::id() && !cleanup::process_alive(pid);
+    let dead =
+        |pid: u32| pid != std::process::id() && (!cleanup::process_alive(pid) || is_zombie(pid));
     let mut removed = remove_stale_temporaries(dir, STAGING);
     for (folder, ours) in [
         (
@@ -425,5 +439,27 @@ mod tests {
         assert_eq!(remove_dead_temporaries(d), removed.len() + 1);
         assert!(removed.iter().all(|f| !d.join(f).exists()) && !staging.exists());
         assert!(kept.iter().all(|f| d.join(f).exists()));
+    }
+
+    #[test]
+    fn the_temporaries_of_an_ended_but_unreaped_process_are_removed() {
+        if !Path::new("/proc/self/stat").exists() {
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("runs")).unwrap();
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        let pid = child.id();
+        let start = std::time::Instant::now();
+        while !is_zombie(pid) && start.elapsed().as_secs() < 20 {
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        assert!(is_zombie(pid) && cleanup::process_alive(pid));
+        let tmp = dir.path().join(format!("runs/.000001.json.tmp-{pid}"));
+        std::fs::write(&tmp, "x").unwrap();
+        assert_eq!(remove_dead_temporaries(dir.path()), 1);
+        assert!(!tmp.exists());
+        child.wait().unwrap();
+        assert!(!is_zombie(std::process::id()));
     }
 }

@@ -293,7 +293,7 @@ impl LoadedSpec {
                     "",
                     "seeds",
                     format!(
-                        "and the grid give {total} runs ({configs} configurations x {seeds} seeds); a sweep has at most {MAX_RUNS} runs: split it into several sweeps"
+                        "would give {total} runs ({configs} configurations x {seeds} seeds); a sweep has at most {MAX_RUNS} runs: split it into several sweeps"
                     ),
                 ));
             }
