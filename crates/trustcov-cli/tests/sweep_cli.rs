@@ -309,3 +309,59 @@ fn repeated_values_in_any_list_are_refused_naming_the_field_line_and_value() {
         Some(6),
     );
 }
+
+#[test]
+fn sweep_table_script_heads_its_tables_with_the_scenario_and_keeps_conditions_apart() {
+    let Ok(probe) = std::process::Command::new("python3")
+        .arg("--version")
+        .output()
+    else {
+        return;
+    };
+    if !probe.status.success() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "base = \"paper-a\"\nseeds = [1, 2]\n[set]\nsigma = 0.05\n[grid]\nlaw = [\"point\", \"resilient\"]\nadversary = [\"none\", \"constant\"]\nt_end = [1.0, 2.0]\n",
+    );
+    let out = tmp.path().join("out");
+    sweep(&spec, &out, &["--quiet"]);
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/sweep_table.py");
+    let o = std::process::Command::new("python3")
+        .arg(&script)
+        .arg(out.join("results.csv"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(
+        lines[0].starts_with("paper-a (sigma = 0.05): mean final sensing_cost"),
+        "{text}"
+    );
+    assert_eq!(lines[2], "| condition | point | resilient |", "{text}");
+    // t_end varies: its values are separate rows, never pooled into one cell
+    let rows: Vec<&str> = lines
+        .iter()
+        .copied()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| condition"))
+        .collect();
+    assert_eq!(
+        rows.iter()
+            .map(|r| r.split(" | ").next().unwrap())
+            .collect::<Vec<_>>(),
+        [
+            "| t_end=1.0",
+            "| t_end=2.0",
+            "| liar: constant, t_end=1.0",
+            "| liar: constant, t_end=2.0"
+        ],
+        "{text}"
+    );
+    assert!(
+        rows.iter().all(|r| r.matches("(n=2)").count() == 2),
+        "{text}"
+    );
+}
