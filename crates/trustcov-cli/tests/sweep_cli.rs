@@ -215,3 +215,153 @@ fn strict_inputs_exit_2_name_the_line_and_write_nothing() {
         None,
     );
 }
+
+#[test]
+fn huge_seed_ranges_and_grids_are_refused_at_once_naming_the_field_and_the_count() {
+    for (spec, needle, line) in [
+        // 1e9 runs: refused without listing the seeds
+        (
+            "base = \"paper-a\"\nseeds = { from = 1, to = 1000000000 }\n",
+            "1000000000 runs (1 configurations x 1000000000 seeds)",
+            Some(2),
+        ),
+        // the largest TOML integer: no overflow, no panic
+        (
+            "base = \"paper-a\"\nseeds = { from = 0, to = 9223372036854775807 }\n",
+            "9223372036854775808 runs",
+            Some(2),
+        ),
+        // 1,000,001 runs: one past the limit
+        (
+            "base = \"paper-a\"\nseeds = { from = 0, to = 1000000 }\n",
+            "1000001 runs",
+            Some(2),
+        ),
+        // configurations x seeds past the limit (2 x 3 x 200,000)
+        (
+            "base = \"paper-a\"\nseeds = { from = 1, to = 200000 }\n[grid]\nlaw = [\"point\", \"fixed\"]\nt_end = [1.0, 2.0, 3.0]\n",
+            "1200000 runs (6 configurations x 200000 seeds)",
+            Some(2),
+        ),
+        // a grid whose product overflows 64 bits
+        (
+            &format!(
+                "base = \"paper-a\"\nseeds = [1]\n[grid]\n{}",
+                (0..8)
+                    .map(|k| {
+                        let key = ["law", "sensor", "sigma", "adversary", "t_end", "resilient_f", "momentum", "scenario"][k];
+                        let vals: Vec<String> = (0..300).map(|i| format!("\"v{i}\"")).collect();
+                        format!("{key} = [{}]\n", vals.join(", "))
+                    })
+                    .collect::<String>()
+            ),
+            "more than 2^64 runs",
+            Some(2),
+        ),
+        // bad ranges
+        (
+            "base = \"paper-a\"\nseeds = { from = 5, to = 3 }\n",
+            "from = 5 is greater than to = 3",
+            Some(2),
+        ),
+        (
+            "base = \"paper-a\"\nseeds = { from = -3, to = 3 }\n",
+            "-3 is negative",
+            Some(2),
+        ),
+        ("base = \"paper-a\"\nseeds = [1, -1]\n", "-1 is negative", Some(2)),
+        ("base = \"paper-a\"\nseeds = [1, 2.5]\n", "`2.5` is not a seed", Some(2)),
+        ("base = \"paper-a\"\nseeds = { from = 1 }\n", "`seeds.to` is missing", Some(2)),
+        ("base = \"paper-a\"\nseeds = []\n", "`seeds` is empty", Some(2)),
+    ] {
+        let started = std::time::Instant::now();
+        refused(spec, needle, line);
+        assert!(started.elapsed().as_secs() < 10, "{needle}: too slow");
+    }
+}
+
+#[test]
+fn repeated_values_in_any_list_are_refused_naming_the_field_line_and_value() {
+    refused(
+        "base = \"paper-a\"\nseeds = [1, 1, 1]\n",
+        "`seeds` lists 1 twice",
+        Some(2),
+    );
+    refused(
+        "base = \"paper-a\"\nseeds = [1, 2]\n[grid]\nlaw = [\"point\", \"point\"]\n",
+        "`grid.law` lists `point` twice",
+        Some(4),
+    );
+    refused(
+        "base = \"paper-a\"\nseeds = [1, 2]\n[grid]\nsigma = [0.05, 0.050]\n",
+        "`grid.sigma` lists `0.05` twice",
+        Some(4),
+    );
+    refused(
+        "base = \"paper-a\"\nseeds = [1]\n[[case]]\nlaw = \"point\"\n[[case]]\nlaw = \"fixed\"\n[[case]]\nlaw = \"point\"\n",
+        "`case[2]` repeats `case[0]`",
+        Some(7),
+    );
+    // a case that overrides every value of a grid list makes equal configurations
+    refused(
+        "base = \"paper-a\"\nseeds = [1]\n[grid]\nlaw = [\"point\", \"fixed\"]\n[[case]]\nlaw = \"oracle\"\n",
+        "configurations 1 and 2 are the same (law=oracle): `case[0].law` overrides every value of `grid.law`",
+        Some(6),
+    );
+}
+
+#[test]
+fn sweep_table_script_heads_its_tables_with_the_scenario_and_keeps_conditions_apart() {
+    let Ok(probe) = std::process::Command::new("python3")
+        .arg("--version")
+        .output()
+    else {
+        return;
+    };
+    if !probe.status.success() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "base = \"paper-a\"\nseeds = [1, 2]\n[set]\nsigma = 0.05\n[grid]\nlaw = [\"point\", \"resilient\"]\nadversary = [\"none\", \"constant\"]\nt_end = [1.0, 2.0]\n",
+    );
+    let out = tmp.path().join("out");
+    sweep(&spec, &out, &["--quiet"]);
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/sweep_table.py");
+    let o = std::process::Command::new("python3")
+        .arg(&script)
+        .arg(out.join("results.csv"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(
+        lines[0].starts_with("paper-a (sigma = 0.05): mean final sensing_cost"),
+        "{text}"
+    );
+    assert_eq!(lines[2], "| condition | point | resilient |", "{text}");
+    // t_end varies: its values are separate rows, never pooled into one cell
+    let rows: Vec<&str> = lines
+        .iter()
+        .copied()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| condition"))
+        .collect();
+    assert_eq!(
+        rows.iter()
+            .map(|r| r.split(" | ").next().unwrap())
+            .collect::<Vec<_>>(),
+        [
+            "| t_end=1.0",
+            "| t_end=2.0",
+            "| liar: constant, t_end=1.0",
+            "| liar: constant, t_end=2.0"
+        ],
+        "{text}"
+    );
+    assert!(
+        rows.iter().all(|r| r.matches("(n=2)").count() == 2),
+        "{text}"
+    );
+}
