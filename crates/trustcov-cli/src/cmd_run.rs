@@ -2,9 +2,8 @@
 
 use crate::args;
 use crate::error::CliError;
+use crate::progress::progress_bar;
 use crate::source::{self, Source};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use trustcov::io::fmt_number;
 use trustcov::model::TrustLaw;
@@ -173,20 +172,6 @@ fn plot_options(o: &RunOptions, n: usize) -> Result<trustcov_viz::PlotOptions, C
     })
 }
 
-fn progress_bar(total: u64, quiet: bool, label: &str) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-    if quiet || !std::io::stderr().is_terminal() {
-        bar.set_draw_target(ProgressDrawTarget::hidden());
-    }
-    if let Ok(style) =
-        ProgressStyle::with_template("{prefix:>10} [{bar:40}] {pos}/{len} steps ({eta} left)")
-    {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar.set_prefix(label.to_string());
-    bar
-}
-
 fn plot_warning(what: &str, r: Result<Vec<PathBuf>, trustcov_viz::VizError>) {
     if let Err(e) = r {
         eprintln!("warning: the {what} figures could not be drawn: {e}");
@@ -234,7 +219,7 @@ fn print_summary(s: &Summary, dir: &Path) {
     println!(
         "  empty cells   {} step(s); converged: {}",
         m.empty_cell_steps,
-        if m.converged { "yes" } else { "no" }
+        m.convergence_text(s.law)
     );
     println!("  outputs       {}", dir.display());
     print_report_line(dir, "  report        ");

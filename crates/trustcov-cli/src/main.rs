@@ -9,6 +9,7 @@ mod cmd_run;
 mod cmd_swarm;
 mod cmd_sweep;
 mod error;
+mod progress;
 mod source;
 
 use clap::{Parser, Subcommand};

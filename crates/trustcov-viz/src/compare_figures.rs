@@ -153,11 +153,10 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
                     fmt(r.sensing_cost_final),
                     fmt(r.cost_W_final),
                     fmt(r.w_minus_h_spread_final),
-                    if sc.data.summary.metrics.converged {
-                        "yes".into()
-                    } else {
-                        "no".into()
-                    },
+                    sc.data
+                        .summary
+                        .metrics
+                        .convergence_text(sc.data.summary.law),
                 ]
             })
             .collect(),

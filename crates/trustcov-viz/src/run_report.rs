@@ -83,11 +83,7 @@ pub(crate) fn run_report(scene: &RunScene, figures: Vec<ReportFigure>) -> Report
             vec![
                 "converged".into(),
                 "".into(),
-                if mt.converged {
-                    "yes".into()
-                } else {
-                    "no".into()
-                },
+                mt.convergence_text(scene.data.summary.law),
             ],
         ],
         note: None,

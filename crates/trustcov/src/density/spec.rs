@@ -212,11 +212,54 @@ impl DensitySpec {
 }
 
 impl GaussianSpec {
+    /// The component's lengths must lie in the coordinates' range: a mean
+    /// within [`limits::MAX_COORDINATE`] of the origin, a sigma at most that
+    /// and covariance entries at most its square (past them the whitened
+    /// moments lose their digits). `field` names a key of this component.
+    fn check_lengths(&self, field: &dyn Fn(&str) -> String) -> Result<(), DensityError> {
+        let max = limits::MAX_COORDINATE;
+        if self.mean.iter().any(|c| c.is_finite() && c.abs() > max) {
+            return Err(DensityError::field(
+                field("mean"),
+                format!(
+                    "[{}, {}] must have coordinates between {} and {}",
+                    fmt_num(self.mean[0]),
+                    fmt_num(self.mean[1]),
+                    fmt_num(-max),
+                    fmt_num(max)
+                ),
+            ));
+        }
+        if let Some(sigma) = self.sigma.filter(|s| s.is_finite() && *s > max) {
+            return Err(DensityError::field(
+                field("sigma"),
+                format!("must be at most {}, got {}", fmt_num(max), fmt_num(sigma)),
+            ));
+        }
+        let entries = self.covariance.iter().flatten().flatten();
+        if let Some(x) = entries
+            .copied()
+            .find(|x| x.is_finite() && x.abs() > max * max)
+        {
+            return Err(DensityError::field(
+                field("covariance"),
+                format!(
+                    "entries must be between {} and {}, got {}",
+                    fmt_num(-max * max),
+                    fmt_num(max * max),
+                    fmt_num(x)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Validates this component (number `index` in the list, for messages)
     /// and builds it.
     pub fn build(&self, index: usize) -> Result<GaussianComponent, DensityError> {
         let field = |name: &str| format!("density.components[{index}].{name}");
         at_most_max_density(&field("amplitude"), self.amplitude)?;
+        self.check_lengths(&field)?;
         let mean = Vec2::from(self.mean);
         let built = match (self.sigma, self.covariance) {
             (Some(_), Some(_)) => {
@@ -239,10 +282,15 @@ impl GaussianSpec {
                 DensityError::field(field("mean"), format!("must be finite, got [{x}, {y}]"))
             }
             GaussianError::Sigma(s) => {
-                let msg = if s.is_finite() {
+                let msg = if !s.is_finite() {
+                    format!("must be finite, got {s}")
+                } else if s <= 0.0 {
                     format!("must be positive, got {s}")
                 } else {
-                    format!("must be finite, got {s}")
+                    format!(
+                        "must be at most {}, got {s}",
+                        fmt_num(limits::MAX_COORDINATE)
+                    )
                 };
                 DensityError::field(field("sigma"), msg)
             }

@@ -17,8 +17,8 @@
 //! kind = "inflate"         # inflate | constant | weight-grab
 //! offset = 0.5             # inflate: offset and/or factor (default 0 and 1)
 //! # factor = 2.0
-//! # value = 0.0            # constant
-//! # rate = 0.05            # weight-grab
+//! # value = 5.0            # constant: the reported value (required, no default)
+//! # rate = 0.05            # weight-grab: per second (required, no default)
 //! start = 10.0             # seconds (default 0)
 //! ```
 
@@ -66,7 +66,7 @@ pub struct AdversarySpec {
     /// `inflate`: multiplies every reported reading (default 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub factor: Option<f64>,
-    /// `constant`: the value reported.
+    /// `constant`: the value reported (required for that kind).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub value: Option<f64>,
     /// `weight-grab`: added to its own `w_dot`, per second.

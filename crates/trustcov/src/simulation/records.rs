@@ -216,6 +216,33 @@ pub struct SummaryMetrics {
     pub converged: bool,
 }
 
+impl SummaryMetrics {
+    /// What `converged` means for a run of `law`, in words: the adaptive laws
+    /// converge when the robots sit at their centroids and `w - h` agrees;
+    /// `fixed` and `oracle` never adapt the weights, so only the positions
+    /// can converge, and their `w - h` spread is whatever the weights were
+    /// given (the fixed law's never reaches a consensus).
+    pub fn convergence_text(&self, law: TrustLaw) -> String {
+        let positions = format!("max |p - C| = {:.2e}", self.max_centroid_distance_final);
+        let weights = match law {
+            TrustLaw::Fixed => Some("weights fixed: w - h never reaches a consensus"),
+            TrustLaw::Oracle => {
+                Some("weights set from the true health: w - h equal by construction")
+            }
+            _ => None,
+        };
+        match (weights, self.converged) {
+            (None, true) => "yes".into(),
+            (None, false) => format!(
+                "no ({positions}, w - h spread = {:.2e})",
+                self.w_minus_h_spread_final
+            ),
+            (Some(w), true) => format!("positions yes; {w}"),
+            (Some(w), false) => format!("positions no ({positions}); {w}"),
+        }
+    }
+}
+
 /// The whole of `summary.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {

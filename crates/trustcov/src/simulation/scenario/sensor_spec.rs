@@ -14,7 +14,7 @@
 //! ```
 
 use super::error::ScenarioError;
-use super::limits::MAX_WEIGHT;
+use super::limits::{fmt_num, MAX_WEIGHT};
 use super::lines::find_line;
 use super::schema::Scenario;
 use crate::model::sensors::{Drift, HealthSchedule, Noisy, Power};
@@ -107,6 +107,24 @@ pub struct CreepSpec {
     /// Floor of the health (default 0).
     #[serde(default)]
     pub min: f64,
+}
+
+/// A creep's health at the end of the run must stay within
+/// [`MAX_WEIGHT`], like every other health: a rising creep has no ceiling of
+/// its own, so the end value is checked against the run's `t_end`.
+fn creep_stays_in_range(robot: usize, h0: f64, c: CreepSpec, t_end: f64) -> Result<(), String> {
+    let end = (h0 + c.rate * (t_end - c.from).max(0.0)).max(c.min);
+    if end.is_finite() && end.abs() <= MAX_WEIGHT {
+        return Ok(());
+    }
+    Err(format!(
+        "takes robot {robot}'s health from {} to {} by t_end = {}; |h| must stay at most {} \
+         (lower `rate` or the run's t_end)",
+        fmt_num(h0),
+        fmt_num(end),
+        fmt_num(t_end),
+        fmt_num(MAX_WEIGHT)
+    ))
 }
 
 /// True when `alpha` is the default (1): `control.alpha` is then not written
@@ -305,6 +323,8 @@ pub fn check(
                         finite("creep", c.rate, false)?;
                         finite("creep", c.from, true)?;
                         finite("creep", c.min, true)?;
+                        creep_stays_in_range(d.robot, h[d.robot], c, s.integration.t_end)
+                            .map_err(|m| invalid(&table, "creep", m))?;
                         HealthSchedule::Creep {
                             rate: c.rate,
                             from: c.from,

@@ -166,6 +166,9 @@ pub(super) fn check(
     }
     let environment = environment(&ctx, s)?;
     control_and_integration(&ctx, s)?;
+    if source.is_some() {
+        parameters_of_other_laws(&ctx, s)?;
+    }
     let mut loaded = Loaded::default();
     let density = density(&ctx, s, &environment, &mut loaded)?;
     let (w0, h) = robot_values(&ctx, s)?;
@@ -296,6 +299,46 @@ fn control_and_integration(ctx: &Ctx, s: &Scenario) -> Result<(), ScenarioError>
     Ok(())
 }
 
+/// A file that sets a parameter its own law never reads (`momentum` without
+/// `law = "heavy-ball"`, `resilient_f` without `law = "resilient"`) is refused:
+/// the value would be silently ignored. Only files are checked, since a law
+/// chosen later (`--law`, `compare`, a sweep's `law`) may legitimately leave
+/// the file's parameters unused.
+fn parameters_of_other_laws(ctx: &Ctx, s: &Scenario) -> Result<(), ScenarioError> {
+    let c = &s.control;
+    let default = super::schema::ControlSpec::default();
+    let unused = [
+        (
+            "momentum",
+            TrustLaw::HeavyBall,
+            c.momentum != default.momentum,
+            fmt_num(c.momentum),
+        ),
+        (
+            "resilient_f",
+            TrustLaw::Resilient,
+            c.resilient_f != default.resilient_f,
+            c.resilient_f.to_string(),
+        ),
+    ];
+    for (key, owner, changed, value) in unused {
+        if c.law != owner && changed {
+            return Err(ctx.invalid(
+                "control",
+                key,
+                format!(
+                    "is {value}, but only law = \"{}\" uses it and this scenario's law is \"{}\" \
+                     (remove `{key}` or set law = \"{}\")",
+                    owner.name(),
+                    c.law.name(),
+                    owner.name()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The range checks of `[density]` that the density itself does not make
 /// (its own checks come after: positivity, covariances, files).
 fn density_ranges(ctx: &Ctx, spec: &DensitySpec) -> Result<(), ScenarioError> {
@@ -377,7 +420,8 @@ fn density(
             "density",
             "kind",
             format!(
-                "gives a mean density over Q of {}; it must be {bound} (rescale the density: only its shape matters to the controller)",
+                "gives a mean density over Q of {}; it must be {bound} (rescale the density; its scale matters: \
+                 the trust laws move w at k_w / mass (eqs. 9 and 14), so scale k_w by the same factor to keep the weights' rate)",
                 fmt_num(mean)
             ),
         ));

@@ -79,6 +79,36 @@ pub struct NormalSpec {
     pub max: Option<f64>,
 }
 
+/// A distribution as written: serde's tagged enums read only the first key
+/// of a table, so both keys are read and exactly one is required.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DistributionTable {
+    #[serde(default, deserialize_with = "range2_opt")]
+    uniform: Option<[f64; 2]>,
+    #[serde(default)]
+    normal: Option<NormalSpec>,
+}
+
+fn range2_opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+    de::range2(d).map(Some)
+}
+
+impl DistributionTable {
+    fn into_distribution(self) -> Result<Distribution, &'static str> {
+        match (self.uniform, self.normal) {
+            (Some(range), None) => Ok(Distribution::Uniform(range)),
+            (None, Some(normal)) => Ok(Distribution::Normal(normal)),
+            (Some(_), Some(_)) => Err(
+                "a distribution is one of `{ uniform = [low, high] }` and `{ normal = { mean, sd } }`, not both",
+            ),
+            (None, None) => {
+                Err("a distribution needs `uniform = [low, high]` or `normal = { mean, sd }`")
+            }
+        }
+    }
+}
+
 impl Distribution {
     /// Whether the parameters make sense; `Err` says which one does not.
     pub fn check(&self) -> Result<(), String> {
@@ -184,7 +214,10 @@ impl<'de> Deserialize<'de> for Values {
                 seq_items(seq).map(Values::Each)
             }
             fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Values, A::Error> {
-                map_table(map).map(Values::Drawn)
+                let t: DistributionTable = map_table(map)?;
+                t.into_distribution()
+                    .map(Values::Drawn)
+                    .map_err(A::Error::custom)
             }
         }
         d.deserialize_any(V)
