@@ -381,7 +381,10 @@ fn mutated_scenarios_are_refused_with_a_message_or_run_within_their_invariants()
     }
     let tally = std::cell::RefCell::new(Tally::default());
     let failures = std::cell::RefCell::new(Vec::<String>::new());
-    let mut runner = TestRunner::new(common::proptest_config(cases));
+    let mut config = common::proptest_config(cases);
+    // Failures are listed by the test itself; nothing is written beside it.
+    config.failure_persistence = None;
+    let mut runner = TestRunner::new(config);
     let result = runner.run(
         &(0..bases.len(), prop::collection::vec(mutation(), 1..=3)),
         |(b, mutations)| {

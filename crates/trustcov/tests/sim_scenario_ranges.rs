@@ -306,3 +306,28 @@ fn the_convergence_text_says_that_fixed_weights_never_reach_a_consensus() {
         "paper-a's fixed weights keep w - h apart"
     );
 }
+
+// --- per-robot overrides ---------------------------------------------------
+
+#[test]
+fn a_robot_listed_twice_in_an_override_is_refused_naming_it() {
+    let text = format!(
+        "{}\n[[robots.set]]\nrobots = [1, 1]\nh = 0.3\n",
+        Scenario::builtin_toml("paper-a").unwrap()
+    );
+    let (field, line, message) = refused(&text);
+    assert_eq!(field, "robots.set[0].robots");
+    assert_eq!(line, Some(line_of(&text, "robots = [1, 1]")));
+    assert!(message.contains("robot 1 twice"), "{message}");
+}
+
+#[test]
+fn an_override_that_sets_nothing_names_its_table_without_a_trailing_dot() {
+    let text = format!(
+        "{}\n[[robots.set]]\nrobot = 1\n",
+        Scenario::builtin_toml("paper-a").unwrap()
+    );
+    let (field, _, message) = refused(&text);
+    assert_eq!(field, "robots.set[0]");
+    assert!(message.contains("sets nothing"), "{message}");
+}

@@ -515,7 +515,12 @@ fn robot_values(ctx: &Ctx, s: &Scenario) -> Result<(Vec<f64>, Vec<f64>), Scenari
             .indices(r.n)
             .map_err(|(key, m)| ctx.invalid(&table, key, m))?;
         if set.w0.is_none() && set.h.is_none() {
-            return Err(ctx.invalid(&table, "", "sets nothing: give `w0` and/or `h`"));
+            return Err(ScenarioError::Invalid {
+                origin: ctx.origin.to_string(),
+                line: ctx.line(&table, ""),
+                field: table,
+                message: "sets nothing: give `w0` and/or `h`".into(),
+            });
         }
         for (key, value, target) in [("w0", set.w0, &mut w0), ("h", set.h, &mut h)] {
             if let Some(x) = value {

@@ -345,9 +345,16 @@ impl RobotSet {
         } else {
             "robots"
         };
-        match v.iter().find(|&&i| i >= n) {
-            Some(&i) => Err(out_of_range(key, i)),
-            None => Ok(v),
+        if let Some(&i) = v.iter().find(|&&i| i >= n) {
+            return Err(out_of_range(key, i));
         }
+        let mut seen = std::collections::BTreeSet::new();
+        if let Some(&i) = v.iter().find(|&&i| !seen.insert(i)) {
+            return Err((
+                key,
+                format!("lists robot {i} twice (a typo for another robot?)"),
+            ));
+        }
+        Ok(v)
     }
 }
