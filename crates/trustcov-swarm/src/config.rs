@@ -29,6 +29,7 @@
 use crate::{input, SwarmError};
 use serde::{Deserialize, Serialize};
 use trustcov::model::TrustLaw;
+use trustcov::simulation::scenario::sensor_spec::SensorKind;
 use trustcov::simulation::{Method, Scenario, Setup};
 
 /// Sync (lock-step rounds) or async (each robot on its own clock).
@@ -269,6 +270,7 @@ impl SwarmScenario {
                  to carry its momentum z_i from round to round); run it with `trustcov run`",
             ));
         }
+        refuse_what_the_robots_cannot_carry(&scenario)?;
         let setup = scenario.prepare().map_err(|e| input(e.to_string()))?;
         Ok(SwarmScenario {
             setup,
@@ -302,6 +304,38 @@ impl SwarmScenario {
 
 /// Replaces the lines of the named top-level tables (their header and every
 /// line up to the next header that is not a sub-table) by empty lines.
+/// The scenario tables a robot process does not carry yet: adversaries
+/// (their lies are applied by the simulator's neighbor reports, which no
+/// robot process runs) and the sensor models whose readings or health change
+/// with time or point in ways the robots' exchange does not reproduce (noise
+/// drawn at each robot's own copy of an edge, health schedules). Refused,
+/// naming the table, rather than run as if every robot were honest and
+/// healthy.
+fn refuse_what_the_robots_cannot_carry(scenario: &Scenario) -> Result<(), SwarmError> {
+    if let Some(a) = scenario.adversary.first() {
+        return Err(input(format!(
+            "[[adversary]] (robot {} is a \"{}\" liar): the swarm's robots do not carry \
+             adversaries yet and would run it as an honest robot; run it with `trustcov run`",
+            a.robot,
+            a.kind.name()
+        )));
+    }
+    let model = scenario.sensor.as_ref().map(|s| s.model);
+    if let Some(kind @ (SensorKind::Noisy | SensorKind::Drift)) = model {
+        return Err(input(format!(
+            "[sensor] model = \"{}\": the swarm's robots do not carry {} yet; \
+             run it with `trustcov run`",
+            kind.name(),
+            if kind == SensorKind::Noisy {
+                "reading noise (each robot would draw it at its own copy of an edge)"
+            } else {
+                "health schedules (every robot would keep its initial health)"
+            }
+        )));
+    }
+    Ok(())
+}
+
 fn blank_tables(text: &str, names: &[&str]) -> String {
     let mut out = String::with_capacity(text.len());
     let mut blanking = false;
