@@ -209,14 +209,11 @@ impl Robot {
         self.t = self.step_time(step);
     }
 
-    /// The time of step k (`t_end` at the last step, as [`Robot::finish_step`]).
+    /// The time of step k: the simulator's schedule ([`Setup::time_of_step`]).
+    ///
+    /// [`Setup::time_of_step`]: trustcov::simulation::Setup::time_of_step
     fn step_time(&self, k: u64) -> f64 {
-        let t_end = self.scenario.setup.scenario.integration.t_end;
-        if k >= self.scenario.setup.steps {
-            t_end
-        } else {
-            (k as f64 * self.scenario.setup.simulator.dt).min(t_end)
-        }
+        self.scenario.setup.time_of_step(k)
     }
 
     /// Robot `j` is back (its liveliness token reappeared after it was gone):
@@ -492,13 +489,7 @@ impl Robot {
             sim.dt,
         );
         self.last_update = u;
-        let total = self.scenario.setup.steps;
-        let t_end = self.scenario.setup.scenario.integration.t_end;
-        let t_next = if self.step + 1 == total {
-            t_end
-        } else {
-            ((self.step + 1) as f64 * sim.dt).min(t_end)
-        };
+        let t_next = self.step_time(self.step + 1);
         let h = t_next - self.t;
         self.position = project_into(&sim.environment, self.position + u.p_dot * h);
         self.weight += u.w_dot * h;

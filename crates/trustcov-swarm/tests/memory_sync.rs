@@ -27,15 +27,8 @@ fn sync_swarm_equals_the_simulator_at_every_step() {
     let mut worst = 0.0f64;
     for k in 0..setup.steps {
         // The time loop of `trustcov::simulation::run`.
-        let t_next = if k + 1 == setup.steps {
-            setup.scenario.integration.t_end
-        } else {
-            ((k + 1) as f64 * sim.dt).min(setup.scenario.integration.t_end)
-        };
         let e = sim.evaluate(&truth);
-        let h = t_next - truth.t;
-        sim.advance(&mut truth, &e, h);
-        truth.t = t_next;
+        setup.advance(&mut truth, &e);
         swarm.step();
         let got = swarm.state();
         assert_eq!(got.step, k + 1);

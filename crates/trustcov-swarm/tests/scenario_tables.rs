@@ -67,15 +67,8 @@ fn assert_equals_the_simulator(s: Scenario) {
     let sim = &setup.simulator;
     let mut truth = setup.initial.clone();
     for k in 0..setup.steps {
-        let t_next = if k + 1 == setup.steps {
-            setup.scenario.integration.t_end
-        } else {
-            ((k + 1) as f64 * sim.dt).min(setup.scenario.integration.t_end)
-        };
         let e = sim.evaluate(&truth);
-        let h = t_next - truth.t;
-        sim.advance(&mut truth, &e, h);
-        truth.t = t_next;
+        setup.advance(&mut truth, &e);
         swarm.step();
         let got = swarm.state();
         for i in 0..truth.len() {

@@ -161,14 +161,7 @@ pub fn run_into(
     let mut w_now = cost_w_initial;
     if !(stop_early && converged) {
         for k in 0..total {
-            let t_next = if k + 1 == total {
-                t_end
-            } else {
-                ((k + 1) as f64 * dt).min(t_end)
-            };
-            let dt = t_next - state.t;
-            sim.advance(&mut state, &eval, dt);
-            state.t = t_next;
+            setup.advance(&mut state, &eval);
             eval = sim.evaluate_warm(&state, &eval);
             w_now = eval.cost_w(&state.weights);
             max_increase = max_increase.max(w_now - w_prev);

@@ -6,7 +6,7 @@ use super::validate;
 use crate::density::{Density, DensitySpec};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::model::TrustLaw;
-use crate::simulation::engine::{Simulator, SwarmState};
+use crate::simulation::engine::{Evaluation, Simulator, SwarmState};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -77,6 +77,30 @@ pub struct Setup {
     pub steps: u64,
     /// Record every this many steps.
     pub record_stride: u64,
+}
+
+impl Setup {
+    /// The time of step `k`: `k dt`, except that the last step ends exactly at
+    /// `t_end` (so a `t_end` that is not a multiple of `dt` ends with a
+    /// shorter step). The one time schedule of every loop that steps a
+    /// scenario: the simulator's run and each robot process of the swarm.
+    pub fn time_of_step(&self, k: u64) -> f64 {
+        let t_end = self.scenario.integration.t_end;
+        if k >= self.steps {
+            t_end
+        } else {
+            (k as f64 * self.simulator.dt).min(t_end)
+        }
+    }
+
+    /// Advances `state` (evaluated in `eval`) by one step of the schedule
+    /// [`time_of_step`](Self::time_of_step): to the time of step
+    /// `state.step + 1`.
+    pub fn advance(&self, state: &mut SwarmState, eval: &Evaluation) {
+        let t_next = self.time_of_step(state.step + 1);
+        self.simulator.advance(state, eval, t_next - state.t);
+        state.t = t_next;
+    }
 }
 
 /// Validates `s` and builds its setup, reusing the files `s` has read.
