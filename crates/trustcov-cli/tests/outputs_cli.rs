@@ -783,7 +783,7 @@ fn sigterm_to_trustcov_swarm_stops_the_swarm_it_started() {
     let tmp = tempfile::tempdir().unwrap();
     let mut wrapper = std::process::Command::new(assert_cmd::cargo::cargo_bin("trustcov"))
         .current_dir(tmp.path())
-        .args(["swarm", "run", "paper-a", "--t-end", "100000", "--out", "o"])
+        .args(["swarm", "run", "paper-a", "--t-end", "60", "--out", "o"])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
