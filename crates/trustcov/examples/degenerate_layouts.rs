@@ -81,6 +81,36 @@ fn main() {
     for (name, sites) in &layouts {
         report(name, sites, &q);
     }
+    // The circle with sites inside it: one at its centre (whose cell is an
+    // n-gon), two near it, one heavy one, and a second circle of half the
+    // radius around it.
+    let circle = &layouts[1].1;
+    let centre = Site::new(Vec2::new(5.0, 5.0), 0.0);
+    let with = |extra: &[Site]| -> Vec<Site> { circle.iter().chain(extra).copied().collect() };
+    let inner: Vec<Site> = (0..n / 2)
+        .map(|k| {
+            let a = std::f64::consts::TAU * (k as f64 + 0.25) / (n / 2) as f64;
+            Site::new(Vec2::new(5.0 + 2.0 * a.cos(), 5.0 + 2.0 * a.sin()), 0.0)
+        })
+        .chain([centre])
+        .collect();
+    for (name, sites) in [
+        ("circle + centre", with(&[centre])),
+        (
+            "circle + 2 near",
+            with(&[
+                Site::new(Vec2::new(4.9, 5.0), 0.0),
+                Site::new(Vec2::new(5.1, 5.0), 0.0),
+            ]),
+        ),
+        (
+            "circle + heavy",
+            with(&[Site::new(Vec2::new(5.0, 5.0), 3.0)]),
+        ),
+        ("two circles + c", with(&inner)),
+    ] {
+        report(name, &sites, &q);
+    }
     // Controls in the unit square (seed 7).
     let unit = ConvexPolygon::rectangle(0.0, 0.0, 1.0, 1.0).unwrap();
     for (name, clustered, weighted) in [

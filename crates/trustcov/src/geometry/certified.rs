@@ -84,7 +84,9 @@ fn required_radius(cell: &PowerCell, site: Site, w_max: f64) -> f64 {
         .iter()
         .map(|v| v.distance(site.position))
         .fold(0.0, f64::max);
-    r + (r * r + w_max - site.weight).max(0.0).sqrt()
+    // The weights' difference first: at |w| = 1e18 the sum r^2 + w_max
+    // would keep no digit of r^2.
+    r + (r * r + (w_max - site.weight)).max(0.0).sqrt()
 }
 
 #[cfg(test)]

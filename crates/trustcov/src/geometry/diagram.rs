@@ -246,7 +246,8 @@ pub fn power_diagram_with_stats(
     sites: &[Site],
     environment: &ConvexPolygon,
 ) -> (PowerDiagram, DiagramStats) {
-    let (computed, stats) = match SiteIndex::choose(sites) {
+    let (relative, range) = relative_weights(sites, environment);
+    let (computed, stats) = match SiteIndex::choose(&relative, range) {
         SiteIndex::Grid(search) => compute_cells(&search, environment, &|_| ()),
         SiteIndex::Tree(search) => compute_cells(&search, environment, &|_| ()),
     };
@@ -279,7 +280,8 @@ pub fn power_diagram_with_cells<T: Send>(
     environment: &ConvexPolygon,
     f: impl Fn(CellRef<'_>) -> T + Sync,
 ) -> (PowerDiagram, Vec<T>) {
-    let (computed, _) = match SiteIndex::choose(sites) {
+    let (relative, range) = relative_weights(sites, environment);
+    let (computed, _) = match SiteIndex::choose(&relative, range) {
         SiteIndex::Grid(search) => compute_cells(&search, environment, &f),
         SiteIndex::Tree(search) => compute_cells(&search, environment, &f),
     };
@@ -526,7 +528,9 @@ fn warm_cells<V: Send>(
     previous: &PowerDiagram,
     value: &(impl Fn(CellRef<'_>) -> V + Sync),
 ) -> (Computed<V>, DiagramStats) {
-    match SiteIndex::choose(sites) {
+    let (relative, range) = relative_weights(sites, environment);
+    let sites = &relative[..];
+    match SiteIndex::choose(sites, range) {
         SiteIndex::Grid(search) => compute_blocks(
             search.len(),
             environment,
@@ -551,7 +555,9 @@ pub fn power_cell_values_warm<T: Send>(
     previous: &PowerDiagram,
     f: impl Fn(usize, &[Vec2]) -> T + Sync,
 ) -> Vec<T> {
-    let computed = match SiteIndex::choose(sites) {
+    let (relative, range) = relative_weights(sites, environment);
+    let sites = &relative[..];
+    let computed = match SiteIndex::choose(sites, range) {
         SiteIndex::Grid(search) => map_cells(
             search.len(),
             environment,
@@ -586,7 +592,8 @@ pub fn power_cell_values<T: Send>(
     environment: &ConvexPolygon,
     f: impl Fn(usize, &[Vec2]) -> T + Sync,
 ) -> Vec<T> {
-    let computed = match SiteIndex::choose(sites) {
+    let (relative, range) = relative_weights(sites, environment);
+    let computed = match SiteIndex::choose(&relative, range) {
         SiteIndex::Grid(search) => map_cells(
             search.len(),
             environment,
@@ -613,15 +620,15 @@ impl<'s> SiteIndex<'s> {
     /// The bucket grid when no bucket holds more than
     /// [`GRID_MAX_OCCUPANCY`] sites and the weights span at most
     /// [`GRID_MAX_WEIGHT_SPAN`] squared bucket sizes (or there are very few
-    /// sites), the k-d tree otherwise.
-    fn choose(sites: &'s [Site]) -> Self {
+    /// sites), the k-d tree otherwise; `(w_min, w_max)` is the weight range
+    /// of `sites` ([`weight_range`]).
+    fn choose(sites: &'s [Site], (w_min, w_max): (f64, f64)) -> Self {
         let positions: Vec<Vec2> = if sites.len() >= PARALLEL_MIN_SITES {
             sites.par_iter().map(|s| s.position).collect()
         } else {
             sites.iter().map(|s| s.position).collect()
         };
         let grid = SiteGrid::new(&positions);
-        let (w_min, w_max) = weight_range(sites);
         let even = grid.max_occupancy() <= GRID_MAX_OCCUPANCY
             && w_max - w_min <= GRID_MAX_WEIGHT_SPAN * grid.bucket_size().powi(2);
         if even || sites.len() <= LEAF_ONLY {
@@ -629,6 +636,54 @@ impl<'s> SiteIndex<'s> {
         } else {
             SiteIndex::Tree(TreeSearch::new(sites))
         }
+    }
+}
+
+/// `sites` with every weight less the common offset of [`weight_offset`]
+/// (borrowed as they are when it is 0, as for every ordinary input), and
+/// the weight range of the sites returned ([`weight_range`]). A power
+/// diagram depends only on the differences of the weights, so the cells
+/// are those of `sites`; the shift keeps the power distances that the
+/// search compares to their digits when the weights are far larger than
+/// any squared distance in Q.
+fn relative_weights<'s>(
+    sites: &'s [Site],
+    environment: &ConvexPolygon,
+) -> (std::borrow::Cow<'s, [Site]>, (f64, f64)) {
+    let range = weight_range(sites);
+    let offset = weight_offset(range, environment);
+    if offset == 0.0 {
+        return (std::borrow::Cow::Borrowed(sites), range);
+    }
+    let shift = |s: &Site| Site::new(s.position, s.weight - offset);
+    let shifted: Vec<Site> = if sites.len() >= PARALLEL_MIN_SITES {
+        sites.par_iter().map(shift).collect()
+    } else {
+        sites.iter().map(shift).collect()
+    };
+    let range = weight_range(&shifted);
+    (std::borrow::Cow::Owned(shifted), range)
+}
+
+/// The common offset subtracted from the weights (range `(w_min, w_max)`)
+/// before the cells of `environment` are computed: `w_max` when some `|w|`
+/// exceeds the squared diameter of Q, else 0 (the weights are then used as
+/// given).
+///
+/// Why `w_max`: the heaviest site's cell holds its own position, and a site
+/// i with a non-empty cell has, at a point q of it, `w_max - w_i <= |q -
+/// p_max|^2 - |q - p_i|^2 <= diam(Q)^2`. So every weight that matters lies
+/// within `diam(Q)^2` of `w_max`, and `w_i - w_max` is then computed to a
+/// relative `2^-53` of that, the round-off of a squared distance; lighter
+/// sites have empty cells however their shifted weight is rounded. Without
+/// the shift, `|v - p_i|^2 - w_i` at `|w| = 1e18` keeps no digit of a
+/// squared distance of 100.
+pub(crate) fn weight_offset((w_min, w_max): (f64, f64), environment: &ConvexPolygon) -> f64 {
+    let squared_diameter = environment.diameter().powi(2);
+    if w_max.is_finite() && w_min.abs().max(w_max.abs()) > squared_diameter {
+        w_max
+    } else {
+        0.0
     }
 }
 

@@ -135,6 +135,11 @@ impl CellRef<'_> {
 /// owns the common cell; with equal weights too, the lower index owns it and
 /// the other's cell is empty.
 ///
+/// Weights larger than the squared diameter of Q are taken relative to the
+/// largest of them (a common offset does not change the cell), so that the
+/// cell is exact to round-off for every `|w|` up to
+/// [`MAX_WEIGHT`](crate::limits::MAX_WEIGHT).
+///
 /// ```
 /// use trustcov::geometry::{power_cell, Site};
 /// use trustcov::{ConvexPolygon, Vec2};
@@ -152,10 +157,18 @@ pub fn power_cell(
     candidates: &[(usize, Site)],
     environment: &ConvexPolygon,
 ) -> PowerCell {
+    let range = candidates
+        .iter()
+        .fold((site.weight, site.weight), |(lo, hi), (_, s)| {
+            (lo.min(s.weight), hi.max(s.weight))
+        });
+    // Relative to the largest weight, as the whole diagram's cells are.
+    let offset = super::diagram::weight_offset(range, environment);
+    let relative = |s: Site| Site::new(s.position, s.weight - offset);
     let mut clipper = CellClipper::new(environment);
-    clipper.start(index, site);
+    clipper.start(index, relative(site));
     for &(j, other) in candidates {
-        if !clipper.clip(j, other) {
+        if !clipper.clip(j, relative(other)) {
             break;
         }
     }
@@ -264,6 +277,14 @@ impl<'a> CellClipper<'a> {
     /// The index of the site whose cell is being clipped.
     pub(crate) fn index(&self) -> usize {
         self.index
+    }
+
+    /// Empties the current cell: that of a site whose position another
+    /// site owns, which counts as meeting it (other cells' edges may carry
+    /// its label, to be given the owner's).
+    pub(crate) fn empty(&mut self) {
+        self.polygon.clear();
+        self.met_coincident = true;
     }
 
     /// True when the cell is empty.

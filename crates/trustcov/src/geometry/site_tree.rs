@@ -420,9 +420,14 @@ impl SiteTree {
     /// their order and the order of the slots) does not depend on the
     /// number of threads.
     pub(crate) fn new(sites: &[Site]) -> Self {
-        let mut slots: Vec<(usize, Site)> = sites.iter().copied().enumerate().collect();
+        Self::of_slots(sites.iter().copied().enumerate().collect(), sites.len())
+    }
+
+    /// [`new`](Self::new) of some of the sites: `slots` holds `(i, site i)`
+    /// for input indices `i` below `indices`.
+    fn of_slots(mut slots: Vec<(usize, Site)>, indices: usize) -> Self {
         let mut counts = std::collections::HashMap::new();
-        let total = node_count(sites.len(), &mut counts);
+        let total = node_count(slots.len(), &mut counts);
         let placeholder = Node {
             lo: Vec2::ZERO,
             hi: Vec2::ZERO,
@@ -439,11 +444,11 @@ impl SiteTree {
             end: 0,
             children: None,
         };
-        let mut nodes = vec![placeholder; if sites.is_empty() { 0 } else { total }];
-        if !sites.is_empty() {
+        let mut nodes = vec![placeholder; if slots.is_empty() { 0 } else { total }];
+        if !slots.is_empty() {
             build(&mut slots, &mut nodes, 0, 0, &counts);
         }
-        let mut slot_of = vec![0; slots.len()];
+        let mut slot_of = vec![0; indices];
         for (slot, &(i, _)) in slots.iter().enumerate() {
             slot_of[i] = slot as u32;
         }
@@ -452,6 +457,27 @@ impl SiteTree {
             slots,
             slot_of,
         }
+    }
+
+    /// Whether two sites may share a position: two in one leaf do, or the
+    /// closed boxes of two children of some node meet (two sites at one
+    /// position in different leaves put it in both children's boxes).
+    /// False for evenly spread or clustered random sites, at the cost of
+    /// one pass over the nodes.
+    fn may_hold_coincident_sites(&self) -> bool {
+        self.nodes.iter().any(|node| match node.children {
+            Some((left, right)) => {
+                let (a, b) = (&self.nodes[left], &self.nodes[right]);
+                a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y
+            }
+            None => {
+                let leaf = &self.slots[node.start..node.end];
+                (1..leaf.len()).any(|k| {
+                    let p = leaf[k].1.position;
+                    leaf[..k].iter().any(|(_, other)| other.position == p)
+                })
+            }
+        })
     }
 
     /// The site of input index `i`.
@@ -626,14 +652,47 @@ pub(crate) struct TreeSearch<'s> {
     tree: SiteTree,
     /// The sites the tree was built from, in index order.
     sites: &'s [Site],
+    /// The sites left out of the tree, each at the position of another
+    /// site that owns their common cell ([`hidden_coincident`]): their
+    /// cells are empty, in the slots after the tree's.
+    hidden: Vec<(usize, Site)>,
 }
 
 impl<'s> TreeSearch<'s> {
-    /// The search over `sites`.
+    /// The search over `sites`. Coincident sites are left out of the tree
+    /// but for the one that owns their cell (the heavier, then the lower
+    /// index), and the others get empty cells: the search of a cell could
+    /// otherwise rule out the node of a site at its own position (the
+    /// bound is then exactly the cell's own power distance, a tie) and
+    /// never meet it, and each of hundreds of copies of one site would
+    /// keep the whole cell. Positions are compared only when the tree may
+    /// hold coincident sites ([`SiteTree::may_hold_coincident_sites`]).
     pub(crate) fn new(sites: &'s [Site]) -> Self {
+        let tree = SiteTree::new(sites);
+        if !tree.may_hold_coincident_sites() {
+            return TreeSearch {
+                tree,
+                sites,
+                hidden: Vec::new(),
+            };
+        }
+        let hidden_flags = hidden_coincident(sites);
+        let split = |hide: bool| -> Vec<(usize, Site)> {
+            (0..sites.len())
+                .filter(|&i| hidden_flags[i] == hide)
+                .map(|i| (i, sites[i]))
+                .collect()
+        };
+        let hidden = split(true);
+        let tree = if hidden.is_empty() {
+            tree
+        } else {
+            SiteTree::of_slots(split(false), sites.len())
+        };
         TreeSearch {
-            tree: SiteTree::new(sites),
+            tree,
             sites,
+            hidden,
         }
     }
 
@@ -919,9 +978,38 @@ fn vertex_uncertainty(clipper: &CellClipper<'_>, tree: &SiteTree, site: Site, k:
     }
 }
 
+/// For each site, whether another site at the same position owns their
+/// common cell: a heavier one, or one of equal weight and lower index.
+fn hidden_coincident(sites: &[Site]) -> Vec<bool> {
+    // `+ 0.0` makes -0.0 into 0.0: equal positions, equal keys.
+    let key = |s: &Site| {
+        (
+            (s.position.x + 0.0).to_bits(),
+            (s.position.y + 0.0).to_bits(),
+        )
+    };
+    let mut owner: std::collections::HashMap<(u64, u64), usize> =
+        std::collections::HashMap::with_capacity(sites.len());
+    for (i, site) in sites.iter().enumerate() {
+        owner
+            .entry(key(site))
+            .and_modify(|o| {
+                if site.weight > sites[*o].weight {
+                    *o = i;
+                }
+            })
+            .or_insert(i);
+    }
+    sites
+        .iter()
+        .enumerate()
+        .map(|(i, site)| owner[&key(site)] != i)
+        .collect()
+}
+
 impl CellSearch for TreeSearch<'_> {
     fn len(&self) -> usize {
-        self.tree.len()
+        self.tree.len() + self.hidden.len()
     }
 
     /// First clipped by the heaviest sites of the nodes next to it that can
@@ -932,6 +1020,11 @@ impl CellSearch for TreeSearch<'_> {
     /// ([`TreeSearch::search_stacked`]).
     fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) {
         let tree = &self.tree;
+        if let Some(&(i, site)) = slot.checked_sub(tree.len()).map(|k| &self.hidden[k]) {
+            scratch.start(i, site);
+            scratch.clipper.empty();
+            return;
+        }
         let (i, site) = tree.slots[slot];
         prefetch_site(&self.sites[i]);
         scratch.start(i, site);
@@ -961,6 +1054,9 @@ impl CellSearch for TreeSearch<'_> {
         previous: &PowerDiagram,
         scratch: &mut SearchScratch<'_>,
     ) {
+        if slot >= self.tree.len() {
+            return self.cell(slot, scratch);
+        }
         let (i, site) = self.tree.slots[slot];
         match scratch.start_warm(i, site, sites, previous) {
             None => self.cell(slot, scratch),
