@@ -22,12 +22,13 @@ fn report(name: &str, sites: &[Site], q: &ConvexPolygon) {
     let start = Instant::now();
     let (d, stats) = power_diagram_with_stats(sites, q);
     println!(
-        "{name:>18} n={n}: {:.3} s, total area / |Q| - 1 = {:.1e}, candidates per cell {:.1} (max {}), regions per cell {:.1}, relaxed cells {}",
+        "{name:>18} n={n}: {:.3} s, total area / |Q| - 1 = {:.1e}, candidates per cell {:.1} (max {}), regions per cell {:.1}, vertices examined per cell {:.0}, relaxed cells {}",
         start.elapsed().as_secs_f64(),
         d.total_area() / q.area() - 1.0,
         stats.candidates_examined as f64 / n as f64,
         stats.max_candidates_per_cell,
         stats.regions_examined as f64 / n as f64,
+        stats.vertices_examined as f64 / n as f64,
         stats.relaxed_cells,
     );
 }

@@ -295,3 +295,139 @@ proptest! {
         check_against_brute_force(&sites, &q, &diagram, circle_depth(spacing_n, 10.0, &q))?;
     }
 }
+
+/// `n` sites on the circle of radius 4 about (5, 5) with `inside` added.
+fn circle_with(n: usize, inside: &[Site]) -> Vec<Site> {
+    let mut sites = layout(1, n, |_| 0.0);
+    sites.extend_from_slice(inside);
+    sites
+}
+
+/// The area of the regular `n`-gon of apothem `a`.
+fn regular_polygon_area(n: usize, a: f64) -> f64 {
+    n as f64 * a * a * (std::f64::consts::PI / n as f64).tan()
+}
+
+#[test]
+fn a_site_at_the_centre_of_a_circle_costs_work_linear_in_n_not_quadratic() {
+    // The centre's cell is an n-gon (its n neighbors are legitimate), and
+    // clipping it by them one by one, each clip and node test visiting all
+    // its vertices, cost O(n^2): 22.5 s at 40,000 + 1 sites. The vertices
+    // examined over all cells now grow about as n (x4.9 from 10,001 to
+    // 40,001 sites; x16 for O(n^2)). Each layout's cells are checked too:
+    // the areas sum to |Q|, a centre's cell is the closed-form n-gon.
+    let q = q();
+    let centre = Vec2::new(5.0, 5.0);
+    let siblings: [(&str, Vec<Site>); 3] = [
+        ("centre", vec![Site::new(centre, 0.0)]),
+        // Its cell's edges lie at 19/8 from the centre (2 d . x = 16 + 3).
+        ("heavy centre", vec![Site::new(centre, 3.0)]),
+        (
+            "two near the centre",
+            vec![
+                Site::new(Vec2::new(4.9, 5.0), 0.0),
+                Site::new(Vec2::new(5.1, 5.0), 0.0),
+            ],
+        ),
+    ];
+    for (name, inside) in &siblings {
+        let mut work = Vec::new();
+        for n in [10_000, 40_000] {
+            let sites = circle_with(n, inside);
+            let (d, stats) = power_diagram_with_stats(&sites, &q);
+            assert!(
+                (d.total_area() - 100.0).abs() < 1e-9 * 100.0,
+                "{name}, n = {n}: areas sum to {}",
+                d.total_area()
+            );
+            let centre_cells: f64 = (n..sites.len()).map(|i| d.cell(i).area()).sum();
+            let apothem = if *name == "heavy centre" {
+                19.0 / 8.0
+            } else {
+                2.0
+            };
+            let truth = regular_polygon_area(n, apothem);
+            if *name != "two near the centre" {
+                assert!(
+                    (centre_cells - truth).abs() < 1e-9 * 100.0,
+                    "{name}, n = {n}: the centre's cell {centre_cells}, the n-gon {truth}"
+                );
+                assert_eq!(d.cell(n).neighbors.len(), n, "{name}: one edge per site");
+            }
+            // (The two near the centre: against brute force below.)
+            work.push(stats.vertices_examined as f64);
+        }
+        let ratio = work[1] / work[0];
+        assert!(
+            ratio < 6.0,
+            "{name}: vertices examined x{ratio:.1} from n = 10,000 to 40,000 (quadratic: x16)"
+        );
+    }
+}
+
+#[test]
+fn two_near_the_centre_of_a_circle_match_brute_force() {
+    // The cells with thousands of neighbors, against every site a candidate.
+    let q = q();
+    let inside = [
+        Site::new(Vec2::new(4.9, 5.0), 0.0),
+        Site::new(Vec2::new(5.1, 5.0), 0.2),
+        Site::new(Vec2::new(5.0, 5.3), 0.1),
+    ];
+    let sites = circle_with(6_000, &inside);
+    let d = power_diagram(&sites, &q);
+    let all: Vec<(usize, Site)> = sites.iter().copied().enumerate().collect();
+    for i in 6_000..sites.len() {
+        let truth = power_cell(i, sites[i], &all, &q);
+        let cell = d.cell(i);
+        assert!(
+            cell.neighbors.len() > 1_000,
+            "cell {i}: {} neighbors",
+            cell.neighbors.len()
+        );
+        assert!(
+            (cell.area() - truth.area()).abs() < 1e-10 * q.area(),
+            "cell {i}: {} against {}",
+            cell.area(),
+            truth.area()
+        );
+        let mut a: Vec<usize> = cell.neighbors.sites().collect();
+        let mut b: Vec<usize> = truth.neighbors.iter().map(|e| e.site).collect();
+        a.sort_unstable();
+        b.sort_unstable();
+        assert_eq!(a, b, "cell {i}: neighbors");
+    }
+}
+
+#[test]
+fn concentric_circles_with_a_centre_tile_q_with_work_linear_in_n() {
+    // Circles of radius 4 and 2 (n and n / 2 sites) and a site at their
+    // centre: its cell is the (n / 2)-gon of apothem 1.
+    let q = q();
+    let mut work = Vec::new();
+    for n in [8_000, 32_000] {
+        let m = n / 2;
+        let inner: Vec<Site> = (0..m)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (k as f64 + 0.25) / m as f64;
+                Site::new(Vec2::new(5.0 + 2.0 * a.cos(), 5.0 + 2.0 * a.sin()), 0.0)
+            })
+            .chain([Site::new(Vec2::new(5.0, 5.0), 0.0)])
+            .collect();
+        let sites = circle_with(n, &inner);
+        let (d, stats) = power_diagram_with_stats(&sites, &q);
+        assert!((d.total_area() - 100.0).abs() < 1e-9 * 100.0, "n = {n}");
+        let centre = d.cell(sites.len() - 1).area();
+        let truth = regular_polygon_area(m, 1.0);
+        assert!(
+            (centre - truth).abs() < 1e-9 * 100.0,
+            "{centre} against {truth}"
+        );
+        work.push(stats.vertices_examined as f64);
+    }
+    let ratio = work[1] / work[0];
+    assert!(
+        ratio < 7.0,
+        "vertices examined x{ratio:.1} for 4x the sites"
+    );
+}

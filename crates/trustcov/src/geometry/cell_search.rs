@@ -151,6 +151,12 @@ impl<'a> SearchScratch<'a> {
             self.examined += self.candidates.len();
             return Some(!self.clipper.is_empty());
         }
+        if self.candidates.len() > LARGE_HINT {
+            // Clipping a cell of m vertices by m neighbors one by one costs
+            // O(m^2); the cold search completes large cells in O(m log m).
+            self.start(i, site);
+            return None;
+        }
         Some(self.offer_nearest_first(|j| (j, sites[j])))
     }
 
@@ -227,6 +233,10 @@ fn clip_by_each_nearest(
     clipper.update_radius();
     alive
 }
+
+/// The most neighbors a warm start clips a cell by one by one (when they
+/// no longer build it directly); a cell with more is searched cold.
+const LARGE_HINT: usize = 128;
 
 /// How many of the first candidates [`SearchScratch::offer_nearest_first`]
 /// offers in order, nearest first (about a cell's neighbors).

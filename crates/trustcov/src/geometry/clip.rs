@@ -157,7 +157,7 @@ impl Side {
 /// The point where segment a-b crosses the line, given the signed distances
 /// `sa` and `sb` of its ends, which have strictly opposite signs.
 #[inline]
-fn intersect(a: Vec2, b: Vec2, sa: f64, sb: f64) -> Vec2 {
+pub(crate) fn intersect(a: Vec2, b: Vec2, sa: f64, sb: f64) -> Vec2 {
     a.lerp(b, sa / (sa - sb))
 }
 

@@ -239,6 +239,11 @@ pub struct DiagramStats {
     /// docs/geometry.md, "Degenerate layouts"); 0 means every cell is exact
     /// to the clipping tolerance.
     pub relaxed_cells: usize,
+    /// Vertices of the cells examined by the clips and the index's node
+    /// tests, over all cells: the work that grows with the size of a cell
+    /// (a cell with many neighbors costs more per candidate), which the
+    /// candidate counts do not show.
+    pub vertices_examined: usize,
 }
 
 /// [`power_diagram`] with the work counts of its candidate search.
@@ -462,6 +467,7 @@ fn work_of(scratch: &SearchScratch<'_>) -> DiagramStats {
         max_candidates_per_cell: scratch.examined,
         regions_examined: scratch.regions,
         relaxed_cells: usize::from(scratch.relaxed),
+        vertices_examined: scratch.clipper.vertices_examined(),
     }
 }
 
@@ -476,6 +482,7 @@ impl DiagramStats {
                 .max(other.max_candidates_per_cell),
             regions_examined: self.regions_examined + other.regions_examined,
             relaxed_cells: self.relaxed_cells + other.relaxed_cells,
+            vertices_examined: self.vertices_examined + other.vertices_examined,
         }
     }
 }

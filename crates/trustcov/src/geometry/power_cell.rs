@@ -1,7 +1,7 @@
 //! One power cell (eq. 1), computed from its site and a set of candidate
 //! neighbors: the function every robot can call with what it knows.
 
-use super::clip::{clip_convex, EdgeLabel, HalfPlane};
+use super::clip::{clip_convex, intersect, EdgeLabel, HalfPlane};
 use super::neighbors::{Neighbors, PackedEdge};
 use super::polygon::{cyclic_next, cyclic_previous};
 use super::vec2::larger;
@@ -204,6 +204,9 @@ pub(crate) struct CellClipper<'a> {
     neighbor_edges: bool,
     /// Whether some cell clipped so far met a site at its own position.
     met_coincident: bool,
+    /// Vertices examined for the current cell
+    /// ([`vertices_examined`](Self::vertices_examined)).
+    vertices_examined: usize,
 }
 
 impl<'a> CellClipper<'a> {
@@ -224,6 +227,7 @@ impl<'a> CellClipper<'a> {
             reach_squared: 0.0,
             neighbor_edges: true,
             met_coincident: false,
+            vertices_examined: 0,
         }
     }
 
@@ -237,6 +241,7 @@ impl<'a> CellClipper<'a> {
     pub(crate) fn start(&mut self, index: usize, site: Site) {
         self.index = index;
         self.site = site;
+        self.vertices_examined = 0;
         self.polygon.clear();
         self.polygon.extend(
             self.environment
@@ -427,6 +432,7 @@ impl<'a> CellClipper<'a> {
     /// built. A cell left with fewer than three vertices is emptied.
     /// Returns whether it clipped; the radius is the caller's to update.
     fn cut_by(&mut self, half_plane: HalfPlane, label: EdgeLabel, tolerance: f64) -> bool {
+        self.vertices_examined += self.polygon.len();
         let cuts = self
             .polygon
             .iter()
@@ -498,6 +504,82 @@ impl<'a> CellClipper<'a> {
         self.cut_by(half_plane, EdgeLabel::Site(j), self.tolerance * distance)
     }
 
+    /// Vertices examined for the current cell (by the clips, and by the
+    /// node tests of the tree search, which add to it): the work that
+    /// grows with the number of its vertices, as the candidates offered
+    /// do not.
+    pub(crate) fn vertices_examined(&self) -> usize {
+        self.vertices_examined
+    }
+
+    /// Counts `count` vertices examined outside the clipper (node tests).
+    pub(crate) fn count_vertices(&mut self, count: usize) {
+        self.vertices_examined += count;
+    }
+
+    /// Clips the current cell by the bisector of every one of `candidates`
+    /// (`(j, site j)`), taken in the angular order of their normals, in
+    /// O(k log k + m) for k candidates and m vertices, where clipping by
+    /// each in turn costs O(k m): for a cell with very many neighbors (a
+    /// site at the centre of n sites on a circle has an n-gon). Each clip
+    /// is that of [`clip_at`](Self::clip_at) (the same tolerance, the same
+    /// crossings, the same labels); only the vertices beyond the line are
+    /// visited: they are a run of the polygon around its vertex farthest
+    /// along the normal, and that vertex moves forwards around the polygon
+    /// as the normal turns, so it is found by walking on from the last one.
+    pub(crate) fn clip_by_many(&mut self, candidates: &[(usize, Site)]) {
+        let mut lines: Vec<(f64, usize, HalfPlane, f64)> = Vec::with_capacity(candidates.len());
+        for &(j, other) in candidates {
+            if j == self.index || self.is_empty() {
+                continue;
+            }
+            let d = other.position - self.site.position;
+            let distance = d.norm();
+            if distance == 0.0 {
+                // The tie rule of coincident sites, as `clip_at` applies it.
+                self.clip_at(j, other, distance);
+                continue;
+            }
+            let half_plane = HalfPlane {
+                normal: d,
+                offset: 0.5 * (d.norm_squared() + self.site.weight - other.weight),
+            };
+            lines.push((d.y.atan2(d.x), j, half_plane, self.tolerance * distance));
+        }
+        if self.is_empty() || lines.is_empty() {
+            return;
+        }
+        lines.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut ring = Ring::of(&self.polygon);
+        let mut at = 0;
+        let mut last_angle = f64::NEG_INFINITY;
+        for &(angle, j, half_plane, tolerance) in &lines {
+            // The walk forwards finds the farthest vertex when the normal
+            // turned by less than half a turn; after a quarter turn or more
+            // (at most four times) it is looked for among all vertices.
+            if angle - last_angle >= std::f64::consts::FRAC_PI_2 {
+                at = ring.farthest_along(at, half_plane.normal);
+                self.vertices_examined += ring.alive;
+            }
+            last_angle = angle;
+            match ring.clip_around(at, half_plane, EdgeLabel::Site(j), tolerance) {
+                Some((next, visited)) => {
+                    at = next;
+                    self.vertices_examined += visited;
+                }
+                None => {
+                    self.polygon.clear();
+                    return;
+                }
+            }
+        }
+        ring.into_polygon(at, &mut self.polygon);
+        if self.polygon.len() < 3 {
+            self.polygon.clear();
+        }
+        self.update_radius();
+    }
+
     /// The finished cell in global coordinates, with its neighbor edges.
     pub(crate) fn finish(&mut self) -> PowerCell {
         let mut vertices = Vec::new();
@@ -543,6 +625,133 @@ impl<'a> CellClipper<'a> {
                     neighbors.push(PackedEdge::new(j, k));
                 }
             }
+        }
+    }
+}
+
+/// A convex polygon as a doubly linked ring of `(vertex, label of the edge
+/// leaving it)`, for [`CellClipper::clip_by_many`]: a clip removes a run of
+/// vertices and inserts at most two, in time proportional to the run.
+struct Ring {
+    nodes: Vec<(Vec2, EdgeLabel)>,
+    next: Vec<usize>,
+    prev: Vec<usize>,
+    alive: usize,
+}
+
+impl Ring {
+    /// The ring of `polygon` (at least three vertices).
+    fn of(polygon: &[(Vec2, EdgeLabel)]) -> Self {
+        let m = polygon.len();
+        Ring {
+            nodes: polygon.to_vec(),
+            next: (0..m).map(|k| cyclic_next(k, m)).collect(),
+            prev: (0..m).map(|k| cyclic_previous(k, m)).collect(),
+            alive: m,
+        }
+    }
+
+    /// The vertex with the largest `normal . v`, all of them looked at
+    /// (from `start`, a vertex of the ring).
+    fn farthest_along(&self, start: usize, normal: Vec2) -> usize {
+        let (mut best, mut k) = (start, start);
+        for _ in 0..self.alive {
+            if normal.dot(self.nodes[k].0) > normal.dot(self.nodes[best].0) {
+                best = k;
+            }
+            k = self.next[k];
+        }
+        best
+    }
+
+    /// Clips the ring by `half_plane` (the new edge labelled `label`,
+    /// vertices within `tolerance` of the line kept as on it), as
+    /// [`clip_convex`] does, starting from `at`, the vertex farthest along
+    /// a normal a little clockwise of this one: the farthest vertex along
+    /// this normal is found by walking forwards from it, and only the run of
+    /// vertices beyond the line around it is visited. Returns the vertex to
+    /// start the next clip from and the number of vertices visited, or
+    /// `None` when the ring is left with fewer than three vertices.
+    fn clip_around(
+        &mut self,
+        mut at: usize,
+        half_plane: HalfPlane,
+        label: EdgeLabel,
+        tolerance: f64,
+    ) -> Option<(usize, usize)> {
+        let side =
+            |ring: &Ring, k: usize| half_plane.normal.dot(ring.nodes[k].0) - half_plane.offset;
+        let mut visited = 1;
+        while self.alive > 1 && side(self, self.next[at]) > side(self, at) {
+            at = self.next[at];
+            visited += 1;
+        }
+        if side(self, at) <= tolerance {
+            return Some((at, visited));
+        }
+        // The run of vertices beyond the line: first..=last.
+        let (mut first, mut last) = (at, at);
+        let mut run = 1;
+        while run < self.alive && side(self, self.prev[first]) > tolerance {
+            first = self.prev[first];
+            run += 1;
+        }
+        while run < self.alive && side(self, self.next[last]) > tolerance {
+            last = self.next[last];
+            run += 1;
+        }
+        visited += run + 1;
+        if run >= self.alive {
+            return None;
+        }
+        let (before, after) = (self.prev[first], self.next[last]);
+        let (s_before, s_after) = (side(self, before), side(self, after));
+        let (s_first, s_last) = (side(self, first), side(self, last));
+        let mut chain = before;
+        if s_before < -tolerance {
+            // In, then out: the edge leaving `before` ends on the line,
+            // where the new edge starts.
+            let a = self.nodes[before].0;
+            let crossing = intersect(a, self.nodes[first].0, s_before, s_first);
+            chain = self.insert_after(chain, (crossing, label));
+        } else {
+            // On the line: the new edge leaves `before` itself.
+            self.nodes[before].1 = label;
+        }
+        let mut resume = after;
+        if s_after < -tolerance {
+            // Out, then in: the rest of the edge leaving `last`.
+            let b = self.nodes[after].0;
+            let crossing = intersect(self.nodes[last].0, b, s_last, s_after);
+            let kept = self.nodes[last].1;
+            chain = self.insert_after(chain, (crossing, kept));
+            resume = chain;
+        }
+        self.next[chain] = after;
+        self.prev[after] = chain;
+        self.alive -= run;
+        (self.alive >= 3).then_some((resume, visited))
+    }
+
+    /// Adds `node` after `k`, linked to it only (the caller links its
+    /// successor); returns its index.
+    fn insert_after(&mut self, k: usize, node: (Vec2, EdgeLabel)) -> usize {
+        let new = self.nodes.len();
+        self.nodes.push(node);
+        self.next.push(new);
+        self.prev.push(k);
+        self.next[k] = new;
+        self.alive += 1;
+        new
+    }
+
+    /// The ring's vertices in order from `start` into `polygon`.
+    fn into_polygon(self, start: usize, polygon: &mut Vec<(Vec2, EdgeLabel)>) {
+        polygon.clear();
+        let mut k = start;
+        for _ in 0..self.alive {
+            polygon.push(self.nodes[k]);
+            k = self.next[k];
         }
     }
 }
@@ -809,6 +1018,49 @@ mod tests {
                 let built = direct.finish();
                 proptest::prop_assert!(same_cell(&built, &cell, 1e-9), "{built:?}\n{cell:?}");
             }
+        }
+    }
+
+    proptest::proptest! {
+        /// Clipping by many sites at once, in angular order, gives the cell
+        /// that clipping by each in turn gives (the independent truth:
+        /// `clip_convex` on the whole polygon every time): sites on a
+        /// circle around the cell's site or scattered, some out of reach.
+        #[test]
+        fn clipping_by_many_sites_at_once_gives_the_cell_of_clipping_by_each(
+            scattered in proptest::collection::vec((-9.0f64..9.0, -9.0f64..9.0, 0.0f64..2.0), 0..60),
+            ring in 0usize..400,
+            radius in 0.5f64..8.0,
+            centre in (-2.0f64..2.0, -2.0f64..2.0, -1.0f64..3.0),
+        ) {
+            let q = q();
+            let own = Site::new(Vec2::new(centre.0, centre.1), centre.2);
+            let mut others: Vec<(usize, Site)> = (0..ring)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / ring as f64;
+                    let p = own.position + Vec2::new(a.cos(), a.sin()) * radius;
+                    (k + 1, Site::new(p, 0.0))
+                })
+                .collect();
+            others.extend(scattered.iter().enumerate().map(|(k, &(x, y, w))| {
+                (ring + k + 1, Site::new(Vec2::new(x, y), w))
+            }));
+            let each = power_cell(0, own, &others, &q);
+            let mut many = CellClipper::new(&q);
+            many.start(0, own);
+            many.clip_by_many(&others);
+            let many = many.finish();
+            let tol = 1e-9;
+            proptest::prop_assert!(
+                (many.area() - each.area()).abs() <= tol * q.area(),
+                "areas {} and {}", many.area(), each.area()
+            );
+            let sites = |c: &PowerCell| {
+                let mut s: Vec<usize> = c.neighbors.iter().map(|e| e.site).collect();
+                s.sort_unstable();
+                s
+            };
+            proptest::prop_assert_eq!(sites(&many), sites(&each));
         }
     }
 

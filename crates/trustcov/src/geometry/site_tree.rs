@@ -776,6 +776,9 @@ impl<'s> TreeSearch<'s> {
         let tree = &self.tree;
         let mut expensive = false;
         while let Some(n) = scratch.stack.pop() {
+            if scratch.clipper.edges().len() > LARGE_CELL && scratch.examined >= NEAREST_AFTER {
+                return self.finish_large_cell(site, scratch);
+            }
             if !expensive && scratch.examined >= NEAREST_AFTER {
                 // The first candidates were those of the node around the
                 // site; next to a split they lie on one side of it only,
@@ -826,6 +829,65 @@ impl<'s> TreeSearch<'s> {
         }
     }
 }
+
+impl TreeSearch<'_> {
+    /// Completes a cell of more than [`LARGE_CELL`] vertices: every site
+    /// whose distance from the cell's site does not rule it out (`d < R +
+    /// sqrt(R^2 + w_j - w_i)`, the coarse form of the stopping rule, with R
+    /// the cell's largest vertex distance now, which only shrinks) is
+    /// collected from the tree, and the cell clipped by all of them in
+    /// angular order ([`CellClipper::clip_by_many`]). The node tests and
+    /// clips of the search cost O(m) each for a cell of m vertices, which
+    /// made the cell of a site at the centre of n sites on a circle (an
+    /// n-gon) cost O(n^2); this costs O(k log k) for the k sites
+    /// collected. The cell is exact (nothing that can cut is left out).
+    fn finish_large_cell(&self, site: Site, scratch: &mut SearchScratch<'_>) {
+        let tree = &self.tree;
+        let clipper = &scratch.clipper;
+        let (radius, tolerance) = (clipper.radius(), clipper.tolerance());
+        let index = clipper.index();
+        let mut found: Vec<(usize, Site)> = Vec::new();
+        scratch.stack.clear();
+        scratch.stack.push(0);
+        while let Some(n) = scratch.stack.pop() {
+            let node = &tree.nodes[n];
+            scratch.regions += 1;
+            let coarse = radius * radius + (node.max_weight - site.weight);
+            if coarse < 0.0 {
+                continue;
+            }
+            let reach = radius + coarse.sqrt() + tolerance;
+            if node.distance_squared(site.position) > reach * reach {
+                continue;
+            }
+            match node.children {
+                Some((left, right)) => scratch.stack.extend([right, left]),
+                None => {
+                    for &(j, other) in &tree.slots[node.start..node.end] {
+                        let d2 = (other.position - site.position).norm_squared();
+                        if j != index
+                            && !clipper.out_of_reach(d2, other.weight)
+                            && clipper.may_cut(d2.sqrt(), other.weight)
+                        {
+                            found.push((j, other));
+                        }
+                    }
+                }
+            }
+        }
+        scratch.examined += found.len();
+        scratch.clipper.clip_by_many(&found);
+    }
+}
+
+/// The number of vertices from which a cell that has examined
+/// [`NEAREST_AFTER`] candidates is completed by
+/// [`TreeSearch::finish_large_cell`]: far more than any cell of a
+/// non-degenerate input has (about 6 on average, 20-odd at most), so only
+/// cells with very many neighbors take it (the candidate budget keeps out
+/// the few cells of sites in two rows that have that many vertices for a
+/// while, and whose searches stay short).
+const LARGE_CELL: usize = 128;
 
 /// The number of nearest sites a cell is clipped by once it has examined
 /// [`NEAREST_AFTER`] candidates.
@@ -906,12 +968,17 @@ fn may_cut(scratch: &mut SearchScratch<'_>, tree: &SiteTree, site: Site, node: &
         let (bound, scale) = node.lifted_bound(q);
         bound - round_off * (scale + own_power.abs()) < threshold
     };
-    if !clipper.vertices().any(|v| cuts_at(v, tol, ROUND_OFF)) {
+    let exact_cut = clipper.vertices().any(|v| cuts_at(v, tol, ROUND_OFF));
+    let m = clipper.edges().len();
+    scratch.clipper.count_vertices(m);
+    if !exact_cut {
         return false;
     }
     if scratch.examined < RELAX_AFTER {
         return true;
     }
+    scratch.clipper.count_vertices(m);
+    let clipper = &scratch.clipper;
     let edges = clipper.edges();
     let relaxed_cut = (0..edges.len()).any(|k| {
         let tol_v = larger(vertex_uncertainty(clipper, tree, site, k), tol);
