@@ -124,3 +124,78 @@ fn values_at_the_edge_of_the_range_still_work() {
     // mass = value * area of the box.
     assert!((mass / 1.6e117 - 1.0).abs() < 1e-12, "{mass}");
 }
+
+/// The areas of the cells in `diagram`'s JSON output.
+fn areas(out: &assert_cmd::assert::Assert) -> Vec<f64> {
+    let v: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    v["cells"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["area"].as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn equal_weights_of_1e18_give_the_voronoi_cells_and_1e18_plus_one_ulp_is_refused() {
+    // Closed form: the bisectors x = 5 and those of (2, 5)-(5, 9) and
+    // (8, 5)-(5, 9) meet at (5, 5.875): areas 38.75, 38.75, 22.5.
+    for w in ["1e18", "-1e18"] {
+        let sites = format!("x,y,w\n2,5,{w}\n8,5,{w}\n5,9,{w}\n");
+        let out = diagram(
+            &[("sites.csv", &sites)],
+            &["sites.csv", "--box", "0,0,10,10"],
+        )
+        .success();
+        let got = areas(&out);
+        for (a, truth) in got.iter().zip([38.75, 38.75, 22.5]) {
+            assert!((a - truth).abs() < 1e-10, "w = {w}: {got:?}");
+        }
+    }
+    let err = refused(
+        &[("sites.csv", "x,y,w\n2,5,1e18\n8,5,1.0000000000000002e18\n")],
+        &["sites.csv", "--box", "0,0,10,10"],
+    );
+    assert!(err.contains("line 3"), "{err}");
+    assert!(err.contains("1e18"), "{err}");
+}
+
+#[test]
+fn a_box_past_the_aspect_ratio_limit_is_refused_and_one_at_it_is_tiled() {
+    let sites = "x,y\n1,0.0000005\n500000,0.0000005\n";
+    let err = refused(
+        &[("sites.csv", sites)],
+        &["sites.csv", "--box", "0,0,1000000,0.000001"],
+    );
+    assert!(err.contains("aspect ratio"), "{err}");
+    assert!(err.contains("at most 1000000"), "{err}");
+    // 999.9 x 0.001 (aspect ratio 999,900): two cells split at x = 500.
+    let sites = "x,y\n250,0.0005\n750,0.0005\n";
+    let out = diagram(
+        &[("sites.csv", sites)],
+        &["sites.csv", "--box", "0,0,999.9,0.001"],
+    )
+    .success();
+    let got = areas(&out);
+    assert!(
+        (got[0] - 0.5).abs() < 1e-12 && (got[1] - 0.4999).abs() < 1e-12,
+        "{got:?}"
+    );
+}
+
+#[test]
+fn three_hundred_coincident_sites_give_one_full_cell() {
+    let sites = format!("x,y\n{}", "5,5\n".repeat(300));
+    let out = diagram(
+        &[("sites.csv", &sites)],
+        &["sites.csv", "--box", "0,0,10,10"],
+    )
+    .success();
+    let got = areas(&out);
+    assert_eq!(got[0], 100.0);
+    assert!(
+        got[1..].iter().all(|&a| a == 0.0),
+        "{} full cells",
+        got.iter().filter(|&&a| a > 0.0).count()
+    );
+}

@@ -13,6 +13,8 @@
 //! | [`MAX_COORDINATE`] | 1e9 | `L^4 * phi` stays below 1e137 with densities up to [`MAX_DENSITY`] |
 //! | [`MIN_DIAMETER`] | 1e-6 | `L^4` stays above 1e-24, far from underflow |
 //! | [`MIN_RELATIVE_DIAMETER`] | 1e-6 | Q's diameter over its largest `|coordinate|`: keeps 10 significant digits for positions inside Q |
+//! | [`MIN_RELATIVE_WIDTH`] | 1e-6 | Q's width (its narrowest extent) over its largest `|coordinate|`: the same across a thin Q |
+//! | [`MAX_ASPECT_RATIO`] | 1e6 | Q's diameter over its width: the clipping tolerance, `1e-12` of the diameter, stays below `1e-6` of the width |
 //! | [`MAX_DENSITY`], [`MIN_DENSITY`] | 1e100, 1e-100 | masses and costs (`phi * L^4`) stay finite and normal |
 //! | [`MAX_WEIGHT`] | 1e18 | weights and health are squared lengths: `MAX_COORDINATE^2` |
 //! | [`MAX_STEPS`] | 1e9 | the longest run `t_end / dt` accepted at all (the CLI asks before far fewer) |
@@ -25,6 +27,13 @@ pub const MIN_DIAMETER: f64 = 1e-6;
 /// Smallest ratio of Q's diameter to its largest `|coordinate|` (when that is
 /// above 1).
 pub const MIN_RELATIVE_DIAMETER: f64 = 1e-6;
+/// Smallest ratio of Q's width (the least distance between two parallel
+/// lines holding it) to its largest `|coordinate|`.
+pub const MIN_RELATIVE_WIDTH: f64 = 1e-6;
+/// Largest ratio of Q's diameter to its width: past about 1e12 the clipping
+/// tolerance (`1e-12` of the diameter) is the width itself and every cell
+/// has area 0.
+pub const MAX_ASPECT_RATIO: f64 = 1e6;
 /// Largest density value: a uniform `value`, a mixture's `floor` and
 /// `amplitude`s, a raster's `scale` and `floor`, and the mean of phi over Q.
 pub const MAX_DENSITY: f64 = 1e100;

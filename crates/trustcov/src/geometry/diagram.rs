@@ -185,7 +185,46 @@ fn validate_environment(environment: &ConvexPolygon) -> Result<(), SiteError> {
             fmt_num(largest)
         ));
     }
-    Ok(())
+    match thin_environment(environment) {
+        Some(reason) => out(reason),
+        None => Ok(()),
+    }
+}
+
+/// Why `environment` is too thin for its cells to be exact, or `None`: its
+/// width below [`MIN_RELATIVE_WIDTH`](limits::MIN_RELATIVE_WIDTH) times its
+/// largest `|coordinate|` (its points' coordinates then no longer tell
+/// them apart across it), or its diameter over its width above
+/// [`MAX_ASPECT_RATIO`](limits::MAX_ASPECT_RATIO) (the clipping tolerance,
+/// `1e-12` of the diameter, then grows towards the width). Used by
+/// [`validate_sites`] and by scenario validation.
+pub fn thin_environment(environment: &ConvexPolygon) -> Option<String> {
+    let width = environment.width();
+    let diameter = environment.diameter();
+    let largest = environment
+        .vertices()
+        .iter()
+        .map(|v| v.x.abs().max(v.y.abs()))
+        .fold(0.0, f64::max);
+    if diameter > limits::MAX_ASPECT_RATIO * width {
+        return Some(format!(
+            "its width {} is below 1/{} of its diameter {} (aspect ratio {}, at most {})",
+            fmt_num(width),
+            fmt_num(limits::MAX_ASPECT_RATIO),
+            fmt_num(diameter),
+            fmt_num(diameter / width),
+            fmt_num(limits::MAX_ASPECT_RATIO)
+        ));
+    }
+    if width < limits::MIN_RELATIVE_WIDTH * largest {
+        return Some(format!(
+            "its width {} is below {} times its largest coordinate {}",
+            fmt_num(width),
+            fmt_num(limits::MIN_RELATIVE_WIDTH),
+            fmt_num(largest)
+        ));
+    }
+    None
 }
 
 /// Computes the power diagram (eq. 1) of `sites` inside `environment`, one

@@ -20,7 +20,8 @@ pub use clip::{clip_convex, EdgeLabel, HalfPlane};
 pub use diagram::{
     power_cell_values, power_cell_values_warm, power_diagram, power_diagram_warm,
     power_diagram_warm_with_cells, power_diagram_warm_with_stats, power_diagram_with_cells,
-    power_diagram_with_stats, power_diagram_with_values, validate_sites, DiagramStats, SiteError,
+    power_diagram_with_stats, power_diagram_with_values, thin_environment, validate_sites,
+    DiagramStats, SiteError,
 };
 pub use hilbert::{hilbert_index, hilbert_sort, HILBERT_ORDER};
 pub use neighbors::{NeighborIter, Neighbors};

@@ -104,6 +104,31 @@ impl ConvexPolygon {
         (hi - lo).norm()
     }
 
+    /// The width: the least distance between two parallel lines that hold
+    /// the polygon between them (for a convex polygon, the least over its
+    /// edges of the distance from the edge's line to the farthest vertex),
+    /// by rotating calipers in O(n).
+    pub fn width(&self) -> f64 {
+        let v = &self.vertices;
+        let n = v.len();
+        let height = |k: usize, j: usize| {
+            let (a, b) = (v[k], v[(k + 1) % n]);
+            (b - a).cross(v[j] - a) / (b - a).norm()
+        };
+        let mut far = 1;
+        let mut least = f64::INFINITY;
+        for k in 0..n {
+            // The farthest vertex from edge k moves forwards with k.
+            let mut steps = 0;
+            while steps < n && height(k, (far + 1) % n) >= height(k, far) {
+                far = (far + 1) % n;
+                steps += 1;
+            }
+            least = least.min(height(k, far));
+        }
+        least
+    }
+
     /// True when `p` lies in the closed polygon, up to a tolerance of
     /// `1e-12` times the diameter.
     pub fn contains(&self, p: Vec2) -> bool {

@@ -222,7 +222,7 @@ pub fn uniform_in(env: &ConvexPolygon, n: usize, rng: &mut impl Rng) -> Sample {
             let x = lo.x + (hi.x - lo.x) * rng.gen::<f64>();
             let y = lo.y + (hi.y - lo.y) * rng.gen::<f64>();
             let p = Vec2::new(x, y);
-            if env.contains(p) {
+            if inside(env, p) {
                 points.push(p);
             }
         }
@@ -248,11 +248,18 @@ pub fn uniform_in(env: &ConvexPolygon, n: usize, rng: &mut impl Rng) -> Sample {
         }
         let p = v[0] + (v[k + 1] - v[0]) * a + (v[k + 2] - v[0]) * b;
         // Rounding can put a point a hair outside a sliver: draw again.
-        if env.contains(p) {
+        if inside(env, p) {
             points.push(p);
         }
     }
     Sample { points, attempts }
+}
+
+/// Whether `p` lies in the closed polygon `env` without the tolerance of
+/// [`ConvexPolygon::contains`] (`1e-12` of the diameter, which across a
+/// thin Q is a good part of its width): a drawn robot is inside Q.
+fn inside(env: &ConvexPolygon, p: Vec2) -> bool {
+    crate::geometry::convex_contains(env.vertices(), p, 0.0)
 }
 
 /// `n` points uniform in `env`, seeded with `seed` (stream 0).
@@ -318,7 +325,7 @@ pub fn cluster(
         let r = (-2.0 * u1.ln()).sqrt();
         let t = std::f64::consts::TAU * u2;
         let p = center + Vec2::new(r * t.cos(), r * t.sin()) * sigma;
-        if env.contains(p) {
+        if inside(env, p) {
             points.push(p);
         }
     }

@@ -226,6 +226,9 @@ fn environment(ctx: &Ctx, s: &Scenario) -> Result<ConvexPolygon, ScenarioError> 
             ),
         ));
     }
+    if let Some(reason) = crate::geometry::thin_environment(&q) {
+        return Err(ctx.invalid("environment", key, reason));
+    }
     Ok(q)
 }
 
