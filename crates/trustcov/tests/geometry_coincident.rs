@@ -132,13 +132,9 @@ fn coincident_groups_among_other_sites_follow_the_owner_rule_and_tile_q() {
         }
         let warm = power_diagram_warm(&sites, &q, &power_diagram(&shuffled, &q));
         for (d, what) in [(&cold, "cold"), (&warm, "warm")] {
-            for i in 0..sites.len() {
-                if owner[i] != i {
-                    assert!(
-                        d.cell(i).is_empty(),
-                        "{what}: site {i} owned by {}",
-                        owner[i]
-                    );
+            for (i, &o) in owner.iter().enumerate() {
+                if o != i {
+                    assert!(d.cell(i).is_empty(), "{what}: site {i} owned by {o}");
                 }
             }
             // No edge leads to an empty cell: the neighbor relation is that

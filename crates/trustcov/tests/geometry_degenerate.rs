@@ -377,8 +377,8 @@ fn two_near_the_centre_of_a_circle_match_brute_force() {
     let sites = circle_with(6_000, &inside);
     let d = power_diagram(&sites, &q);
     let all: Vec<(usize, Site)> = sites.iter().copied().enumerate().collect();
-    for i in 6_000..sites.len() {
-        let truth = power_cell(i, sites[i], &all, &q);
+    for (i, &site) in sites.iter().enumerate().skip(6_000) {
+        let truth = power_cell(i, site, &all, &q);
         let cell = d.cell(i);
         assert!(
             cell.neighbors.len() > 1_000,

@@ -90,11 +90,12 @@ fn random_placement_on_a_thin_sliver_takes_bounded_work() {
     assert_eq!(s.points.len(), n);
     assert!(s.points.iter().all(|&p| q.contains(p)));
     assert!(s.attempts <= 2 * n as u64, "attempts {}", s.attempts);
-    // And through a scenario file.
+    // And through a scenario file, 4e-6 thin (fill 2e-6): a scenario's Q
+    // may be at most 1e6 times longer than wide (`MAX_ASPECT_RATIO`).
     let text = scenario(
         200,
         "\"random\"",
-        "polygon = [[0.0, 0.0], [1.0, 1.0], [0.0, 0.000001]]",
+        "polygon = [[0.0, 0.0], [1.0, 1.0], [0.0, 0.000004]]",
     );
     assert_eq!(positions(&text).len(), 200);
 }
