@@ -227,7 +227,7 @@ fn environment(ctx: &Ctx, s: &Scenario) -> Result<ConvexPolygon, ScenarioError> 
         ));
     }
     if let Some(reason) = crate::geometry::thin_environment(&q) {
-        return Err(ctx.invalid("environment", key, reason));
+        return Err(ctx.invalid("environment", key, format!("is too thin: {reason}")));
     }
     Ok(q)
 }
