@@ -420,9 +420,14 @@ impl SiteTree {
     /// their order and the order of the slots) does not depend on the
     /// number of threads.
     pub(crate) fn new(sites: &[Site]) -> Self {
-        let mut slots: Vec<(usize, Site)> = sites.iter().copied().enumerate().collect();
+        Self::of_slots(sites.iter().copied().enumerate().collect(), sites.len())
+    }
+
+    /// [`new`](Self::new) of some of the sites: `slots` holds `(i, site i)`
+    /// for input indices `i` below `indices`.
+    fn of_slots(mut slots: Vec<(usize, Site)>, indices: usize) -> Self {
         let mut counts = std::collections::HashMap::new();
-        let total = node_count(sites.len(), &mut counts);
+        let total = node_count(slots.len(), &mut counts);
         let placeholder = Node {
             lo: Vec2::ZERO,
             hi: Vec2::ZERO,
@@ -439,11 +444,11 @@ impl SiteTree {
             end: 0,
             children: None,
         };
-        let mut nodes = vec![placeholder; if sites.is_empty() { 0 } else { total }];
-        if !sites.is_empty() {
+        let mut nodes = vec![placeholder; if slots.is_empty() { 0 } else { total }];
+        if !slots.is_empty() {
             build(&mut slots, &mut nodes, 0, 0, &counts);
         }
-        let mut slot_of = vec![0; slots.len()];
+        let mut slot_of = vec![0; indices];
         for (slot, &(i, _)) in slots.iter().enumerate() {
             slot_of[i] = slot as u32;
         }
@@ -452,6 +457,27 @@ impl SiteTree {
             slots,
             slot_of,
         }
+    }
+
+    /// Whether two sites may share a position: two in one leaf do, or the
+    /// closed boxes of two children of some node meet (two sites at one
+    /// position in different leaves put it in both children's boxes).
+    /// False for evenly spread or clustered random sites, at the cost of
+    /// one pass over the nodes.
+    fn may_hold_coincident_sites(&self) -> bool {
+        self.nodes.iter().any(|node| match node.children {
+            Some((left, right)) => {
+                let (a, b) = (&self.nodes[left], &self.nodes[right]);
+                a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y
+            }
+            None => {
+                let leaf = &self.slots[node.start..node.end];
+                (1..leaf.len()).any(|k| {
+                    let p = leaf[k].1.position;
+                    leaf[..k].iter().any(|(_, other)| other.position == p)
+                })
+            }
+        })
     }
 
     /// The site of input index `i`.
@@ -626,14 +652,47 @@ pub(crate) struct TreeSearch<'s> {
     tree: SiteTree,
     /// The sites the tree was built from, in index order.
     sites: &'s [Site],
+    /// The sites left out of the tree, each at the position of another
+    /// site that owns their common cell ([`hidden_coincident`]): their
+    /// cells are empty, in the slots after the tree's.
+    hidden: Vec<(usize, Site)>,
 }
 
 impl<'s> TreeSearch<'s> {
-    /// The search over `sites`.
+    /// The search over `sites`. Coincident sites are left out of the tree
+    /// but for the one that owns their cell (the heavier, then the lower
+    /// index), and the others get empty cells: the search of a cell could
+    /// otherwise rule out the node of a site at its own position (the
+    /// bound is then exactly the cell's own power distance, a tie) and
+    /// never meet it, and each of hundreds of copies of one site would
+    /// keep the whole cell. Positions are compared only when the tree may
+    /// hold coincident sites ([`SiteTree::may_hold_coincident_sites`]).
     pub(crate) fn new(sites: &'s [Site]) -> Self {
+        let tree = SiteTree::new(sites);
+        if !tree.may_hold_coincident_sites() {
+            return TreeSearch {
+                tree,
+                sites,
+                hidden: Vec::new(),
+            };
+        }
+        let hidden_flags = hidden_coincident(sites);
+        let split = |hide: bool| -> Vec<(usize, Site)> {
+            (0..sites.len())
+                .filter(|&i| hidden_flags[i] == hide)
+                .map(|i| (i, sites[i]))
+                .collect()
+        };
+        let hidden = split(true);
+        let tree = if hidden.is_empty() {
+            tree
+        } else {
+            SiteTree::of_slots(split(false), sites.len())
+        };
         TreeSearch {
-            tree: SiteTree::new(sites),
+            tree,
             sites,
+            hidden,
         }
     }
 
@@ -717,6 +776,9 @@ impl<'s> TreeSearch<'s> {
         let tree = &self.tree;
         let mut expensive = false;
         while let Some(n) = scratch.stack.pop() {
+            if scratch.clipper.edges().len() > LARGE_CELL && scratch.examined >= NEAREST_AFTER {
+                return self.finish_large_cell(site, scratch);
+            }
             if !expensive && scratch.examined >= NEAREST_AFTER {
                 // The first candidates were those of the node around the
                 // site; next to a split they lie on one side of it only,
@@ -767,6 +829,65 @@ impl<'s> TreeSearch<'s> {
         }
     }
 }
+
+impl TreeSearch<'_> {
+    /// Completes a cell of more than [`LARGE_CELL`] vertices: every site
+    /// whose distance from the cell's site does not rule it out (`d < R +
+    /// sqrt(R^2 + w_j - w_i)`, the coarse form of the stopping rule, with R
+    /// the cell's largest vertex distance now, which only shrinks) is
+    /// collected from the tree, and the cell clipped by all of them in
+    /// angular order ([`CellClipper::clip_by_many`]). The node tests and
+    /// clips of the search cost O(m) each for a cell of m vertices, which
+    /// made the cell of a site at the centre of n sites on a circle (an
+    /// n-gon) cost O(n^2); this costs O(k log k) for the k sites
+    /// collected. The cell is exact (nothing that can cut is left out).
+    fn finish_large_cell(&self, site: Site, scratch: &mut SearchScratch<'_>) {
+        let tree = &self.tree;
+        let clipper = &scratch.clipper;
+        let (radius, tolerance) = (clipper.radius(), clipper.tolerance());
+        let index = clipper.index();
+        let mut found: Vec<(usize, Site)> = Vec::new();
+        scratch.stack.clear();
+        scratch.stack.push(0);
+        while let Some(n) = scratch.stack.pop() {
+            let node = &tree.nodes[n];
+            scratch.regions += 1;
+            let coarse = radius * radius + (node.max_weight - site.weight);
+            if coarse < 0.0 {
+                continue;
+            }
+            let reach = radius + coarse.sqrt() + tolerance;
+            if node.distance_squared(site.position) > reach * reach {
+                continue;
+            }
+            match node.children {
+                Some((left, right)) => scratch.stack.extend([right, left]),
+                None => {
+                    for &(j, other) in &tree.slots[node.start..node.end] {
+                        let d2 = (other.position - site.position).norm_squared();
+                        if j != index
+                            && !clipper.out_of_reach(d2, other.weight)
+                            && clipper.may_cut(d2.sqrt(), other.weight)
+                        {
+                            found.push((j, other));
+                        }
+                    }
+                }
+            }
+        }
+        scratch.examined += found.len();
+        scratch.clipper.clip_by_many(&found);
+    }
+}
+
+/// The number of vertices from which a cell that has examined
+/// [`NEAREST_AFTER`] candidates is completed by
+/// [`TreeSearch::finish_large_cell`]: far more than any cell of a
+/// non-degenerate input has (about 6 on average, 20-odd at most), so only
+/// cells with very many neighbors take it (the candidate budget keeps out
+/// the few cells of sites in two rows that have that many vertices for a
+/// while, and whose searches stay short).
+const LARGE_CELL: usize = 128;
 
 /// The number of nearest sites a cell is clipped by once it has examined
 /// [`NEAREST_AFTER`] candidates.
@@ -847,12 +968,17 @@ fn may_cut(scratch: &mut SearchScratch<'_>, tree: &SiteTree, site: Site, node: &
         let (bound, scale) = node.lifted_bound(q);
         bound - round_off * (scale + own_power.abs()) < threshold
     };
-    if !clipper.vertices().any(|v| cuts_at(v, tol, ROUND_OFF)) {
+    let exact_cut = clipper.vertices().any(|v| cuts_at(v, tol, ROUND_OFF));
+    let m = clipper.edges().len();
+    scratch.clipper.count_vertices(m);
+    if !exact_cut {
         return false;
     }
     if scratch.examined < RELAX_AFTER {
         return true;
     }
+    scratch.clipper.count_vertices(m);
+    let clipper = &scratch.clipper;
     let edges = clipper.edges();
     let relaxed_cut = (0..edges.len()).any(|k| {
         let tol_v = larger(vertex_uncertainty(clipper, tree, site, k), tol);
@@ -919,9 +1045,38 @@ fn vertex_uncertainty(clipper: &CellClipper<'_>, tree: &SiteTree, site: Site, k:
     }
 }
 
+/// For each site, whether another site at the same position owns their
+/// common cell: a heavier one, or one of equal weight and lower index.
+fn hidden_coincident(sites: &[Site]) -> Vec<bool> {
+    // `+ 0.0` makes -0.0 into 0.0: equal positions, equal keys.
+    let key = |s: &Site| {
+        (
+            (s.position.x + 0.0).to_bits(),
+            (s.position.y + 0.0).to_bits(),
+        )
+    };
+    let mut owner: std::collections::HashMap<(u64, u64), usize> =
+        std::collections::HashMap::with_capacity(sites.len());
+    for (i, site) in sites.iter().enumerate() {
+        owner
+            .entry(key(site))
+            .and_modify(|o| {
+                if site.weight > sites[*o].weight {
+                    *o = i;
+                }
+            })
+            .or_insert(i);
+    }
+    sites
+        .iter()
+        .enumerate()
+        .map(|(i, site)| owner[&key(site)] != i)
+        .collect()
+}
+
 impl CellSearch for TreeSearch<'_> {
     fn len(&self) -> usize {
-        self.tree.len()
+        self.tree.len() + self.hidden.len()
     }
 
     /// First clipped by the heaviest sites of the nodes next to it that can
@@ -932,6 +1087,11 @@ impl CellSearch for TreeSearch<'_> {
     /// ([`TreeSearch::search_stacked`]).
     fn cell(&self, slot: usize, scratch: &mut SearchScratch<'_>) {
         let tree = &self.tree;
+        if let Some(&(i, site)) = slot.checked_sub(tree.len()).map(|k| &self.hidden[k]) {
+            scratch.start(i, site);
+            scratch.clipper.empty();
+            return;
+        }
         let (i, site) = tree.slots[slot];
         prefetch_site(&self.sites[i]);
         scratch.start(i, site);
@@ -961,6 +1121,9 @@ impl CellSearch for TreeSearch<'_> {
         previous: &PowerDiagram,
         scratch: &mut SearchScratch<'_>,
     ) {
+        if slot >= self.tree.len() {
+            return self.cell(slot, scratch);
+        }
         let (i, site) = self.tree.slots[slot];
         match scratch.start_warm(i, site, sites, previous) {
             None => self.cell(slot, scratch),
