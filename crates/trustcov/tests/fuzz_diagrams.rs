@@ -77,14 +77,14 @@ fn family() -> impl Strategy<Value = Family> {
 
 fn magnitude() -> impl Strategy<Value = f64> {
     prop_oneof![
-        Just(0.0),
-        Just(1.0),
-        Just(1e6),
-        Just(1e10),
-        Just(1e15),
-        Just(1e18),
-        Just(-1e18),
-        Just(2e18),
+        3 => Just(0.0),
+        3 => Just(1.0),
+        1 => Just(1e6),
+        1 => Just(1e10),
+        1 => Just(1e15),
+        1 => Just(1e18),
+        1 => Just(-1e18),
+        1 => Just(2e18),
     ]
 }
 
@@ -92,11 +92,11 @@ fn layout() -> impl Strategy<Value = Layout> {
     (
         prop::collection::vec(family(), 1..=3),
         magnitude(),
-        prop_oneof![Just(0.0), Just(0.01), Just(1.0), Just(1e17)],
-        prop_oneof![Just(0.0), Just(-5.0), Just(1e6), Just(-1e8)],
-        prop_oneof![Just(0.0), Just(3.0), Just(1e6)],
-        prop_oneof![Just(1.0), Just(10.0), Just(1e-6), Just(1e-7), Just(1e4)],
-        prop_oneof![Just(1.0), Just(10.0), Just(1e-6), Just(1e-7), Just(1e-9)],
+        prop_oneof![2 => Just(0.0), 2 => Just(0.01), 2 => Just(1.0), 1 => Just(1e17)],
+        prop_oneof![3 => Just(0.0), 2 => Just(-5.0), 1 => Just(1e6), 1 => Just(-1e8)],
+        prop_oneof![3 => Just(0.0), 2 => Just(3.0), 1 => Just(1e6)],
+        prop_oneof![4 => Just(1.0), 2 => Just(10.0), 1 => Just(1e-6), 1 => Just(1e-7), 1 => Just(1e4)],
+        prop_oneof![4 => Just(1.0), 2 => Just(10.0), 1 => Just(1e-6), 1 => Just(1e-7), 1 => Just(1e-9)],
         any::<u64>(),
     )
         .prop_map(
