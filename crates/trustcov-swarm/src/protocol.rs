@@ -412,6 +412,137 @@ mod tests {
         assert_eq!(one.counts.rejected_bad_signature, 1);
     }
 
+    /// A message of robot `sender` whose signature is made with another
+    /// key (`Forgery::WrongKey`) or is a valid one with a flipped bit
+    /// (`Forgery::FlippedBit`): both must fail the signature check.
+    #[derive(Clone, Copy, Debug)]
+    enum Forgery {
+        WrongKey,
+        FlippedBit,
+    }
+
+    fn forged(kind: Forgery, keys: &[SigningKey], sender: u32, seq: u64, body: Body) -> Vec<u8> {
+        match kind {
+            Forgery::WrongKey => {
+                let other = keys[(sender as usize + 1) % keys.len()].clone();
+                Sealer::new("t", sender, other, seq).seal(body)
+            }
+            Forgery::FlippedBit => {
+                let good = Sealer::new("t", sender, keys[sender as usize].clone(), seq).seal(body);
+                let mut e: Envelope = postcard::from_bytes(&good).unwrap();
+                e.signature[17] ^= 0x10;
+                encode(&e)
+            }
+        }
+    }
+
+    /// Batches of 1, 2 and 7 messages with exactly one forged message, at
+    /// every position and of both kinds: that message and only that one is
+    /// rejected as a bad signature, and every other one comes back as sent.
+    #[test]
+    fn batch_check_rejects_exactly_the_one_forged_message_at_any_position() {
+        let (team, keys) = generate_team("t", 4, 11);
+        let body = |k: u64| Body::State {
+            step: k,
+            t: 0.1 * k as f64,
+            position: [k as f64, 2.0],
+            weight: 1.0,
+        };
+        for len in [1usize, 2, 7] {
+            for bad in 0..len {
+                for kind in [Forgery::WrongKey, Forgery::FlippedBit] {
+                    // Distinct senders and sequence numbers: no replay in play.
+                    let mut sent = Vec::new();
+                    let batch: Vec<Vec<u8>> = (0..len)
+                        .map(|k| {
+                            let sender = (k % 4) as u32;
+                            let seq = 1000 + k as u64;
+                            if k == bad {
+                                forged(kind, &keys, sender, seq, body(k as u64))
+                            } else {
+                                let m = Sealer::new("t", sender, keys[sender as usize].clone(), seq)
+                                    .seal(body(k as u64));
+                                sent.push((k, postcard::from_bytes::<Envelope>(&m).unwrap()));
+                                m
+                            }
+                        })
+                        .collect();
+                    let mut v = Verifier::new(team.clone());
+                    let got = v.check_batch(&batch);
+                    let case = format!("batch of {len}, forged ({kind:?}) at {bad}");
+                    assert_eq!(got.len(), len, "{case}");
+                    assert_eq!(got[bad], Err(Rejection::BadSignature), "{case}");
+                    for (k, e) in &sent {
+                        assert_eq!(got[*k].as_ref(), Ok(e), "{case}: message {k}");
+                    }
+                    assert_eq!(v.counts.rejected_bad_signature, 1, "{case}");
+                    assert_eq!(v.counts.accepted, len as u64 - 1, "{case}");
+                }
+            }
+        }
+        // And a batch of one good message passes.
+        let mut v = Verifier::new(team);
+        let m = Sealer::new("t", 2, keys[2].clone(), 5).seal(body(0));
+        assert!(v.check_batch(&[m])[0].is_ok());
+    }
+
+    /// A replay filter written the obvious way: every number seen is kept,
+    /// and a number is fresh when it was never seen and lies less than
+    /// [`REPLAY_WINDOW`] below the highest one seen.
+    #[derive(Default)]
+    struct ReferenceWindow {
+        seen: std::collections::BTreeSet<u64>,
+        highest: Option<u64>,
+    }
+
+    impl ReferenceWindow {
+        fn accept(&mut self, seq: u64) -> bool {
+            let in_window = self.highest.map_or(true, |h| seq + REPLAY_WINDOW > h);
+            let fresh = in_window && !self.seen.contains(&seq);
+            if fresh {
+                self.seen.insert(seq);
+                self.highest = Some(self.highest.map_or(seq, |h| h.max(seq)));
+            }
+            fresh
+        }
+    }
+
+    /// A jump of exactly the window's width forgets every earlier bit: the
+    /// numbers just below the new top were never seen and are accepted, the
+    /// one a whole window below is not.
+    #[test]
+    fn window_jump_of_exactly_its_width_clears_the_old_bits() {
+        let mut w = ReplayWindow::default();
+        for seq in [100, 99, 98] {
+            assert!(w.accept(seq));
+        }
+        assert!(w.accept(100 + REPLAY_WINDOW));
+        assert!(w.accept(99 + REPLAY_WINDOW), "fresh, one below the top");
+        assert!(w.accept(98 + REPLAY_WINDOW), "fresh, two below the top");
+        assert!(!w.accept(100), "a whole window below the top");
+        assert!(w.accept(101), "fresh, 63 below the top");
+        assert!(!w.accept(99 + REPLAY_WINDOW), "now a repeat");
+    }
+
+    /// For every jump from 1 to past twice the window, after a history with
+    /// gaps, the window decides every nearby number as the reference does.
+    #[test]
+    fn window_agrees_with_a_set_of_every_number_seen_for_every_jump() {
+        for jump in 1..=2 * REPLAY_WINDOW + 3 {
+            let mut w = ReplayWindow::default();
+            let mut r = ReferenceWindow::default();
+            let history = [500u64, 498, 497, 470, 440, 437];
+            for s in history {
+                assert_eq!(w.accept(s), r.accept(s), "history {s}");
+            }
+            let top = 500 + jump;
+            assert!(w.accept(top) && r.accept(top));
+            for s in (top - REPLAY_WINDOW - 3..=top + 1).rev() {
+                assert_eq!(w.accept(s), r.accept(s), "jump {jump}, then {s}");
+            }
+        }
+    }
+
     #[test]
     fn window_accepts_reordered_but_not_repeated() {
         let mut w = ReplayWindow::default();

@@ -207,3 +207,168 @@ fn the_sensor_table_is_strict() {
     assert_eq!(field, "sensor.drift[0].robot");
     assert_eq!(line, Some(base_lines + 5));
 }
+
+fn noisy_model() -> Noisy {
+    Noisy {
+        base: Quadratic { alpha: 1.5 },
+        sigma: 0.3,
+        seed: 17,
+    }
+}
+
+fn ctx_at(robot: usize, step: u64) -> SensorContext {
+    SensorContext {
+        robot,
+        position: Vec2::new(1.0, 2.0),
+        health: 0.5,
+        time: 0.25,
+        step,
+    }
+}
+
+/// Through `Noisy::reading`: the same robot at the same place looking at the
+/// same point gets a fresh draw in every step (one measurement per step, not
+/// one for the whole run), and the same draw when asked again in a step.
+#[test]
+fn noisy_reading_changes_from_step_to_step_for_the_same_robot_and_point() {
+    let m = noisy_model();
+    let q = Vec2::new(0.75, 3.5);
+    let noise: Vec<f64> = (0..40)
+        .map(|step| {
+            let c = ctx_at(3, step);
+            m.reading(&c, q) - m.base.reading(&c, q)
+        })
+        .collect();
+    for (a, x) in noise.iter().enumerate() {
+        for (b, y) in noise.iter().enumerate().skip(a + 1) {
+            assert_ne!(x, y, "steps {a} and {b} share their noise");
+        }
+    }
+    let c = ctx_at(3, 7);
+    assert_eq!(m.reading(&c, q), m.reading(&c, q));
+    // the boundary law's integrals too
+    let (a, b) = (Vec2::new(0.0, 0.0), Vec2::new(1.0, 1.0));
+    assert_ne!(
+        m.edge_integral(&ctx_at(3, 1), a, b),
+        m.edge_integral(&ctx_at(3, 2), a, b)
+    );
+}
+
+/// The readings of a grid of (robot, step, point), asked in order, in
+/// reverse order of a fresh model and shuffled twice over, are the same
+/// numbers: the draw is a function of (robot, step, point), not of how many
+/// readings came before. And it does depend on each of the three.
+#[test]
+fn noisy_reading_depends_on_robot_step_and_point_not_on_call_order() {
+    let points = [
+        Vec2::new(0.5, 0.5),
+        Vec2::new(0.5, 0.500_000_000_1),
+        Vec2::new(9.0, 1.0),
+    ];
+    let mut keys = Vec::new();
+    for robot in 0..4 {
+        for step in 0..5u64 {
+            for (k, _) in points.iter().enumerate() {
+                keys.push((robot, step, k));
+            }
+        }
+    }
+    let read = |m: &Noisy, &(robot, step, k): &(usize, u64, usize)| {
+        m.reading(&ctx_at(robot, step), points[k])
+    };
+    let first = noisy_model();
+    let forward: Vec<f64> = keys.iter().map(|key| read(&first, key)).collect();
+    let fresh = noisy_model();
+    let mut backward: Vec<f64> = keys.iter().rev().map(|key| read(&fresh, key)).collect();
+    backward.reverse();
+    assert_eq!(forward, backward);
+    // a fixed shuffle (a stride coprime with the length), asked twice of
+    // the first model
+    let len = keys.len();
+    for _ in 0..2 {
+        for j in 0..len {
+            let at = (j * 37 + 11) % len;
+            assert_eq!(read(&first, &keys[at]), forward[at], "{:?}", keys[at]);
+        }
+    }
+    // all 60 draws differ: none of robot, step and point is ignored
+    let mut sorted = forward.clone();
+    sorted.sort_by(f64::total_cmp);
+    sorted.dedup();
+    assert_eq!(sorted.len(), len);
+}
+
+/// A swarm of 120 robots (the per-robot work runs on rayon) with the noisy
+/// sensor: the same bytes on pools of 1 and 2 threads.
+#[test]
+fn noisy_runs_give_the_same_bytes_on_one_and_two_threads() {
+    let bytes = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let n = 120;
+            let h: Vec<String> = (0..n).map(|i| format!("{}", (i % 5) as f64 / 5.0)).collect();
+            let s = common::box_scenario(
+                "noisy-threads",
+                5,
+                [0.0, 0.0, 40.0, 40.0],
+                &format!("n = {n}\nw0 = 1.0\nh = [{}]", h.join(", ")),
+                "[integration]\ndt = 0.02\nt_end = 0.3\nrecord_interval = 0.1\n[sensor]\nmodel = \"noisy\"\nsigma = 0.05\n",
+            );
+            let out = run(&s.prepare().unwrap(), &mut |_, _| {});
+            let mut csv = csv::Writer::from_writer(Vec::new());
+            for r in &out.trajectory {
+                csv.serialize(r).unwrap();
+            }
+            (
+                serde_json::to_string(&out.summary).unwrap(),
+                csv.into_inner().unwrap(),
+            )
+        })
+    };
+    let one = bytes(1);
+    let two = bytes(2);
+    assert!(one.0 == two.0, "summary.json differs between 1 and 2 threads");
+    assert!(one.1 == two.1, "trajectory.csv differs between 1 and 2 threads");
+    assert!(!one.0.contains("NaN"));
+}
+
+/// The recorded health of a robot whose health steps from 1 to 0.25 at
+/// `t_switch`, at every step of a run with `dt`: `(t, h)` of robot 0.
+fn drift_health(dt: f64, t_switch: f64, t_end: f64) -> Vec<(f64, f64)> {
+    let s = common::box_scenario(
+        "drift-step",
+        3,
+        [0.0, 0.0, 10.0, 10.0],
+        "n = 4\nw0 = 1.0\nh = 1.0",
+        &format!(
+            "[integration]\ndt = {dt:?}\nt_end = {t_end:?}\nrecord_interval = {dt:?}\n[sensor]\nmodel = \"drift\"\n[[sensor.drift]]\nrobot = 0\nstep = {{ t = {t_switch:?}, h = 0.25 }}\n"
+        ),
+    );
+    run(&s.prepare().unwrap(), &mut |_, _| {})
+        .trajectory
+        .iter()
+        .filter(|r| r.robot == 0)
+        .map(|r| (r.t, r.h))
+        .collect()
+}
+
+/// The health of a step schedule in a run: the old value one dt before the
+/// switch time, the new one exactly at it (the recorded time equal to
+/// `t_switch`) and one dt after. With dt = 0.125 the times are exact; with
+/// dt = 0.3 the step's time `3 * 0.3` is 0.8999999999999999 in floating
+/// point, which the records write as 0.9, so the switch must happen there.
+#[test]
+fn a_health_step_takes_effect_exactly_at_its_time() {
+    for (dt, t_switch, k) in [(0.125, 1.0, 8usize), (0.3, 0.9, 3), (0.1, 3.0, 30), (0.3, 2.7, 9)] {
+        let rows = drift_health(dt, t_switch, t_switch + 1.0);
+        assert_eq!(rows[k].0, t_switch, "dt {dt}: row {k} is not at the switch");
+        assert_eq!(rows[k - 1].1, 1.0, "dt {dt}: h one dt before the switch");
+        assert_eq!(rows[k].1, 0.25, "dt {dt}: h at the switch time {t_switch}");
+        assert_eq!(rows[k + 1].1, 0.25, "dt {dt}: h one dt after the switch");
+        assert!(rows[..k].iter().all(|r| r.1 == 1.0), "dt {dt}");
+        assert!(rows[k..].iter().all(|r| r.1 == 0.25), "dt {dt}");
+    }
+}

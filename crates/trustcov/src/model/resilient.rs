@@ -59,4 +59,57 @@ mod tests {
         let k = wmsr_sum(vec![1.0, -1.0, 4.0], 0);
         assert_eq!((k.sum, k.count), (4.0, 3));
     }
+
+    /// A zero (a neighbor that agrees) is on neither side: it is kept
+    /// whatever `f`, also when a side has fewer values than `f` (the count,
+    /// unlike the sum, sees the difference: it sizes the mass floor).
+    #[test]
+    fn zeros_are_always_kept() {
+        assert_eq!(wmsr_sum(vec![0.0], 1).count, 1);
+        assert_eq!(wmsr_sum(vec![0.0, 0.0, 0.0], 5).count, 3);
+        // one negative, dropped; both zeros kept
+        let k = wmsr_sum(vec![0.0, -1.0, 0.0], 2);
+        assert_eq!((k.sum, k.count), (0.0, 2));
+        // one positive, dropped; the zero kept
+        let k = wmsr_sum(vec![3.0, 0.0], 3);
+        assert_eq!((k.sum, k.count), (0.0, 1));
+        // a negative zero is a zero too
+        let k = wmsr_sum(vec![-0.0, 0.0, 2.0, -3.0], 1);
+        assert_eq!((k.sum, k.count), (0.0, 2));
+    }
+
+    /// W-MSR written out by sides: the negatives without their `f` smallest,
+    /// the positives without their `f` largest, and every zero.
+    fn by_sides(diffs: &[f64], f: usize) -> (f64, usize) {
+        let mut neg: Vec<f64> = diffs.iter().copied().filter(|&d| d < 0.0).collect();
+        let mut pos: Vec<f64> = diffs.iter().copied().filter(|&d| d > 0.0).collect();
+        let zeros = diffs.iter().filter(|&&d| d == 0.0).count();
+        neg.sort_by(f64::total_cmp);
+        pos.sort_by(|a, b| b.total_cmp(a));
+        let neg = &neg[f.min(neg.len())..];
+        let pos = &pos[f.min(pos.len())..];
+        (
+            neg.iter().chain(pos).sum(),
+            neg.len() + pos.len() + zeros,
+        )
+    }
+
+    /// Every vector of up to 4 values from {-2, -1, 0, 1, 2}, with `f` from
+    /// 0 to 3: the sum and the count agree with the side-by-side trimming
+    /// (small integers: every sum is exact in any order).
+    #[test]
+    fn trimming_agrees_with_trimming_each_side_on_every_small_vector() {
+        let values = [-2.0, -1.0, 0.0, 1.0, 2.0];
+        for len in 0..=4u32 {
+            for code in 0..5usize.pow(len) {
+                let diffs: Vec<f64> = (0..len)
+                    .map(|k| values[code / 5usize.pow(k) % 5])
+                    .collect();
+                for f in 0..=3 {
+                    let k = wmsr_sum(diffs.clone(), f);
+                    assert_eq!((k.sum, k.count), by_sides(&diffs, f), "{diffs:?}, f = {f}");
+                }
+            }
+        }
+    }
 }

@@ -8,6 +8,7 @@
 //! trust weights must track it through the readings alone.
 
 use crate::geometry::Vec2;
+use crate::io::round_time;
 use crate::model::sensor::{Quadratic, SensorContext, SensorModel};
 
 /// How one robot's health changes with time.
@@ -35,10 +36,14 @@ pub enum HealthSchedule {
 
 impl HealthSchedule {
     /// The health at time `t` of a robot whose health was `h0` at the start.
+    /// A step takes effect at the first time that is `ts` as the records
+    /// write it ([`round_time`]), so that a time `k dt` which floating point
+    /// puts just below `ts` (`3 * 0.3 = 0.8999999999999999`) does not switch
+    /// one step late.
     pub fn at(&self, h0: f64, t: f64) -> f64 {
         match *self {
             HealthSchedule::Step { t: ts, h } => {
-                if t >= ts {
+                if t >= ts || round_time(t) >= ts {
                     h
                 } else {
                     h0
