@@ -459,11 +459,28 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
         let r: Option<NodeReport> = std::fs::read_to_string(tmp.0.join(format!("report-{i}.json")))
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok());
+        let crashed = faults.down_since[i].is_some();
+        let mut stats = r.as_ref().map(|r| r.stats).unwrap_or_default();
+        let mut crashed_at = None;
+        // A killed process writes no report: its steps and the time of its
+        // last state are read off what it published.
+        if let Some((steps, last)) = crashed.then(|| last_process_span(absent)).flatten() {
+            if r.is_none() {
+                stats.steps = steps;
+            }
+            let t = states[i]
+                .get(last as usize)
+                .copied()
+                .flatten()
+                .map_or(last as f64 * dt, |s| s.0);
+            crashed_at = Some(trustcov::io::round_time(t));
+        }
         report.robots.push(RobotReport {
             robot: i,
             counts: r.as_ref().map(|r| r.counts).unwrap_or_default(),
-            stats: r.as_ref().map(|r| r.stats).unwrap_or_default(),
-            crashed: faults.down_since[i].is_some(),
+            stats,
+            crashed,
+            crashed_at,
             restarts: faults.restarts[i],
             absent: absent.clone(),
             seconds: r.as_ref().map_or(0.0, |r| r.seconds),
@@ -473,6 +490,17 @@ pub fn launch(o: &LaunchOptions) -> Result<PathBuf, SwarmError> {
     let out = run_output(&sc.setup, &collected);
     write_run_folder(&o.out, &out, &report).map_err(|e| SwarmError::Runtime(e.to_string()))?;
     Ok(o.out.clone())
+}
+
+/// For a robot that is down at the end, from its absences (the last one
+/// open, starting the step after its last state; the one before it ending
+/// where its last process started): the steps that process took and the
+/// step of its last state.
+fn last_process_span(absent: &[[u64; 2]]) -> Option<(u64, u64)> {
+    let (open, earlier) = absent.split_last()?;
+    let last = open[0].checked_sub(1)?;
+    let start = earlier.last().map_or(0, |r| r[1]);
+    Some((last.saturating_sub(start), last))
 }
 
 /// Where one injected crash stands.
@@ -690,4 +718,20 @@ pub fn default_out(scenario: &str) -> PathBuf {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "run".into());
     PathBuf::from("runs").join(format!("{stem}-swarm"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::last_process_span;
+
+    #[test]
+    fn a_crashed_robots_steps_and_last_step_come_from_its_absences() {
+        // Killed after its state of step 200, never back (run of 300 steps).
+        assert_eq!(last_process_span(&[[201, 301]]), Some((200, 200)));
+        // Down from step 101 to 150, restarted there, killed after step 250.
+        assert_eq!(last_process_span(&[[101, 150], [251, 301]]), Some((100, 250)));
+        // Killed after its very first state.
+        assert_eq!(last_process_span(&[[1, 301]]), Some((0, 0)));
+        assert_eq!(last_process_span(&[]), None);
+    }
 }

@@ -124,6 +124,7 @@ impl MemorySwarm {
                     counts: r.verifier.counts,
                     stats: r.stats,
                     crashed: false,
+                    crashed_at: None,
                     restarts: 0,
                     absent: Vec::new(),
                     seconds: 0.0,

@@ -39,6 +39,9 @@ pub struct RobotReport {
     /// True when the robot's process was killed and not running at the end
     /// (never restarted, or killed again after its last restart).
     pub crashed: bool,
+    /// When `crashed`: the time of the last state its killed process
+    /// published (from then on the robot has no cell); `null` otherwise.
+    pub crashed_at: Option<f64>,
     /// How many times the robot's process was started again after a crash
     /// (its counters are those of its last process).
     pub restarts: usize,

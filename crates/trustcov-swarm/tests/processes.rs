@@ -241,6 +241,42 @@ fn a_crashed_robot_is_dropped_and_its_area_covered() {
         .sum();
     assert!((final_area - 100.0).abs() < 1e-9);
     assert_eq!(s["final"]["area"][3], 0.0);
+    // It ran 200 steps (dt = 0.1 up to its crash at t = 20) and then no more.
+    assert_eq!(robots[3]["steps"], 200, "{}", robots[3]);
+    assert_eq!(robots[3]["crashed_at"], 20.0, "{}", robots[3]);
+    assert_eq!(robots[3]["absent"], serde_json::json!([[201, 301]]));
+    for r in robots.iter().filter(|r| r["crashed"] == false) {
+        assert_eq!(r["steps"], 300, "{r}");
+        assert!(r["crashed_at"].is_null(), "{r}");
+    }
+    a_crashed_robot_is_drawn_as_the_summary_says(&out, &s);
+}
+
+/// `trustcov plot` of that folder: the configuration figure has one cell
+/// polygon per robot with a non-zero area in the summary's initial and final
+/// states (so none for the dead robot at the end), and the legend and the
+/// report say when it crashed.
+fn a_crashed_robot_is_drawn_as_the_summary_says(out: &Path, s: &serde_json::Value) {
+    let options = trustcov_viz::PlotOptions {
+        animation: false,
+        ..trustcov_viz::PlotOptions::default()
+    };
+    trustcov_viz::plot_run_with(out, &options).unwrap();
+    let with_area = |state: &str| {
+        s[state]["area"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|a| a.as_f64().unwrap() > 0.0)
+            .count()
+    };
+    assert_eq!((with_area("initial"), with_area("final")), (10, 9));
+    let svg = std::fs::read_to_string(out.join("configuration.svg")).unwrap();
+    assert_eq!(svg.matches("<polygon").count(), 10 + 9);
+    let label = "robot 4 crashed at t = 20 s";
+    assert!(svg.contains(label), "the legend does not say {label:?}");
+    let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(report.contains(label), "the report does not say {label:?}");
 }
 
 /// A forger (a key not in the team file) and a replayer publish on the

@@ -4,8 +4,7 @@
 
 use crate::figures::{ConfigurationFigure, Panel};
 use crate::gif_encode::encode_gif;
-use crate::run_scene::RunScene;
-use crate::scene::power_cells;
+use crate::run_scene::{cells_of_the_living, RunScene};
 use crate::{render, ColorScale, VizError, MAX_DETAILED_ROBOTS};
 
 /// Size of a frame in pixels.
@@ -29,16 +28,18 @@ pub(crate) fn animate(
         .par_iter()
         .map(|&k| {
             let f = &frames[k];
+            let down = scene.down_at(f.t, f.p.len());
             let panel = Panel {
                 title: format!("{}  ·  t = {:.1} s", scene.data.summary.scenario, f.t),
                 p: f.p.clone(),
                 w: f.w.clone(),
                 centroid: f.centroid.clone(),
-                cells: power_cells(&f.p, &f.w, &scene.data.environment),
+                cells: cells_of_the_living(&f.p, &f.w, &scene.data.environment, &down),
                 voronoi: None,
                 trails: (scene.data.summary.n <= MAX_DETAILED_ROBOTS).then(|| scene.trails(k, 200)),
                 raster: false,
                 view: None,
+                down,
             };
             let fig = ConfigurationFigure {
                 env: &scene.data.environment,
@@ -48,6 +49,7 @@ pub(crate) fn animate(
                 size: FRAME_SIZE,
                 text: 0.75,
                 legend: false,
+                down_label: None,
             };
             render::render_rgb(&fig, 1).map_err(|m| VizError::Render(format!("animation: {m}")))
         })

@@ -61,6 +61,7 @@ pub fn plot_compare_with(dir: &Path, options: &PlotOptions) -> Result<Vec<PathBu
         size: (1600, 860),
         text: 1.0,
         legend: true,
+        down_label: None,
     };
     let (files, png) = save_figure(&fig, dir, "compare_configuration")?;
     written.extend(files);

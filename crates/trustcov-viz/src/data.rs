@@ -46,6 +46,115 @@ pub struct RunData {
     pub frames: Vec<Frame>,
     /// `metrics.csv`, in time order.
     pub metrics: Vec<MetricsRow>,
+    /// When each robot was down (a swarm run's crashes); nobody for a run
+    /// of the simulator.
+    pub downtime: Downtime,
+}
+
+/// The robots of a swarm run that were down, from the `swarm.robots` array
+/// that `trustcov-swarm` adds to `summary.json` (absent for other runs).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Downtime {
+    /// Per robot, the steps at which it was down, as half-open ranges
+    /// `[from, to)` (`swarm.robots[i].absent`).
+    pub absent: Vec<Vec<[u64; 2]>>,
+    /// Per robot, the time of the crash it did not come back from
+    /// (`swarm.robots[i].crashed_at`).
+    pub crashed_at: Vec<Option<f64>>,
+}
+
+impl Downtime {
+    /// Whether robot `i` was down at step `step`.
+    pub fn is_down(&self, i: usize, step: u64) -> bool {
+        self.absent
+            .get(i)
+            .is_some_and(|a| a.iter().any(|r| (r[0]..r[1]).contains(&step)))
+    }
+
+    /// Which of the `n` robots were down at step `step`.
+    pub fn down_at(&self, n: usize, step: u64) -> Vec<bool> {
+        (0..n).map(|i| self.is_down(i, step)).collect()
+    }
+
+    /// The robots that crashed for good, with the time: `(robot, t)`.
+    pub fn crashes(&self) -> Vec<(usize, f64)> {
+        self.crashed_at
+            .iter()
+            .enumerate()
+            .filter_map(|(i, t)| t.map(|t| (i, t)))
+            .collect()
+    }
+}
+
+/// The step of a recorded time `t` of a run with time step `dt`.
+pub fn step_of(t: f64, dt: f64) -> u64 {
+    if dt > 0.0 && t > 0.0 {
+        (t / dt).round() as u64
+    } else {
+        0
+    }
+}
+
+/// Reads the `swarm.robots` array of `summary.json`, if any, into a
+/// [`Downtime`] for `n` robots; errors name the entry at fault.
+pub fn read_downtime(dir: &Path, n: usize) -> Result<Downtime, VizError> {
+    let path = dir.join("summary.json");
+    let text = read_text(&path)?;
+    let doc: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| input(&path, format!("malformed JSON: {e}")))?;
+    let Some(robots) = doc.get("swarm").and_then(|s| s.get("robots")) else {
+        return Ok(Downtime::default());
+    };
+    let robots = robots
+        .as_array()
+        .ok_or_else(|| input(&path, "swarm.robots is not an array"))?;
+    let mut d = Downtime {
+        absent: vec![Vec::new(); n],
+        crashed_at: vec![None; n],
+    };
+    for (k, r) in robots.iter().enumerate() {
+        let at = |what: &str| input(&path, format!("swarm.robots[{k}].{what}"));
+        let i = r
+            .get("robot")
+            .and_then(|v| v.as_u64())
+            .map(|i| i as usize)
+            .filter(|&i| i < n)
+            .ok_or_else(|| at(&format!("robot: expected a robot index below n = {n}")))?;
+        if let Some(list) = r.get("absent") {
+            let ranges = list
+                .as_array()
+                .ok_or_else(|| at("absent: expected a list of [from, to] step ranges"))?;
+            for range in ranges {
+                let pair: Option<[u64; 2]> = range
+                    .as_array()
+                    .filter(|a| a.len() == 2)
+                    .and_then(|a| Some([a[0].as_u64()?, a[1].as_u64()?]))
+                    .filter(|[a, b]| a <= b);
+                let pair = pair.ok_or_else(|| {
+                    at(&format!("absent: {range} is not a step range [from, to] with from <= to"))
+                })?;
+                d.absent[i].push(pair);
+            }
+        }
+        if r.get("crashed").and_then(|v| v.as_bool()) == Some(true) {
+            // Folders of earlier versions record no time: the step before
+            // the last absence, at the summary's dt.
+            let t = match r.get("crashed_at") {
+                Some(v) if !v.is_null() => Some(
+                    v.as_f64()
+                        .filter(|t| t.is_finite())
+                        .ok_or_else(|| at("crashed_at: expected a finite time in seconds"))?,
+                ),
+                _ => None,
+            };
+            let dt = doc.get("dt").and_then(|v| v.as_f64()).unwrap_or(0.0);
+            let fallback = d.absent[i]
+                .last()
+                .map(|r| r[0].saturating_sub(1) as f64 * dt);
+            d.crashed_at[i] = t.or(fallback).or(Some(0.0));
+        }
+    }
+    Ok(d)
 }
 
 fn input(path: &Path, message: impl Into<String>) -> VizError {
@@ -539,6 +648,7 @@ pub fn read_run(dir: &Path) -> Result<RunData, VizError> {
     let robots = recorded_robots(&dir.join("summary.json"), &summary.scenario_toml, summary.n)?;
     let frames = read_trajectory(&dir.join("trajectory.csv"), summary.n, &robots)?;
     let metrics = read_metrics(&dir.join("metrics.csv"))?;
+    let downtime = read_downtime(dir, summary.n)?;
     Ok(RunData {
         dir: dir.to_path_buf(),
         summary,
@@ -546,6 +656,7 @@ pub fn read_run(dir: &Path) -> Result<RunData, VizError> {
         robots,
         frames,
         metrics,
+        downtime,
     })
 }
 

@@ -55,7 +55,7 @@ pub use animation::frame_indices;
 pub use colormap::{viridis, ColorScale};
 pub use compare_figures::plot_compare_with;
 pub use curves::{MAX_DISTINCT_CURVES, ROBOT_COLORS};
-pub use data::{check_folder, read_run, Frame, RunData};
+pub use data::{check_folder, read_run, Downtime, Frame, RunData};
 pub use error::VizError;
 pub use options::{default_highlight, PlotOptions, MAX_DETAILED_ROBOTS, MAX_VECTOR_CELLS};
 pub use run_figures::plot_run_with;

@@ -129,6 +129,7 @@ fn configuration(
         size: (1600, 860),
         text: 1.0,
         legend: true,
+        down_label: scene.crash_label(),
     };
     let (files, png) = save_figure(&fig, dir, "configuration")?;
     written.extend(files);
@@ -142,6 +143,7 @@ fn configuration(
     if options.voronoi_overlay && detailed {
         cap.push_str(" Dashed red: the ordinary Voronoi cells of the final positions (equal weights), as in Fig. 1.");
     }
+    cap.push_str(&crash_caption(scene));
     if let Some(grid) = &scene.density {
         cap.push_str(&format!(
             " Grey lines with a white edge are contours of the density phi at {} levels evenly spaced between its smallest and largest value (darker = higher); the cells are not tinted by it, so their colours read on the colour bar.",
@@ -195,6 +197,7 @@ fn raster_configuration(
         scale,
         text: 1.0,
         legend: true,
+        down_label: scene.crash_label(),
     };
     let (file, png) = save_png(&fig, dir, "configuration")?;
     written.push(file);
@@ -212,6 +215,7 @@ fn raster_configuration(
         figures::tick(&lo.y),
         figures::tick(&hi.y),
     );
+    cap.push_str(&crash_caption(scene));
     if let Some(grid) = &scene.density {
         cap.push_str(&format!(
             " Grey lines with a white edge are contours of the density phi at {} levels (darker = higher).",
@@ -225,6 +229,23 @@ fn raster_configuration(
         bytes: png,
         files: vec!["configuration.png".into()],
     })
+}
+
+/// The caption's sentence on a swarm run's crashed robots (empty when none
+/// crashed for good): when, and how the figure shows them.
+fn crash_caption(scene: &RunScene) -> String {
+    let crashes = scene.data.downtime.crashes();
+    if crashes.is_empty() {
+        return String::new();
+    }
+    let each: Vec<String> = crashes
+        .iter()
+        .map(|&(i, t)| format!("robot {} crashed at t = {} s", i + 1, figures::tick(&t)))
+        .collect();
+    format!(
+        " In this swarm run {} (summary.json, swarm.robots): from then on a crashed robot has no cell, a black cross marks its last position, and the cells are those of the robots still running.",
+        each.join(", ")
+    )
 }
 
 /// The colour scale of a large swarm's weights: their 1 % and 99 %

@@ -3,7 +3,7 @@
 
 use crate::animation::frame_indices;
 use crate::figures::{DensityGrid, Panel};
-use crate::scene::{density_field, power_cells, voronoi_cells};
+use crate::scene::{density_field, power_cells};
 use crate::{read_run, RunData, VizError};
 use std::path::Path;
 use trustcov::simulation::records::Snapshot;
@@ -16,6 +16,28 @@ pub(crate) fn thin<T: Clone>(v: &[T], max: usize) -> Vec<T> {
         .into_iter()
         .map(|i| v[i].clone())
         .collect()
+}
+
+/// The power cells of the robots at `p` with weights `w` that are not
+/// `down`, computed without the down ones (whose cells are empty): the
+/// partition the living robots had.
+pub(crate) fn cells_of_the_living(
+    p: &[Vec2],
+    w: &[f64],
+    env: &trustcov::ConvexPolygon,
+    down: &[bool],
+) -> Vec<Vec<Vec2>> {
+    if !down.contains(&true) {
+        return power_cells(p, w, env);
+    }
+    let up: Vec<usize> = (0..p.len()).filter(|&i| !down[i]).collect();
+    let sub_p: Vec<Vec2> = up.iter().map(|&i| p[i]).collect();
+    let sub_w: Vec<f64> = up.iter().map(|&i| w[i]).collect();
+    let mut cells = vec![Vec::new(); p.len()];
+    for (cell, &i) in power_cells(&sub_p, &sub_w, env).into_iter().zip(&up) {
+        cells[i] = cell;
+    }
+    cells
 }
 
 /// How many cells the zoom panel of a large swarm's configuration shows.
@@ -59,18 +81,47 @@ impl RunScene {
     ) -> Panel {
         let env = &self.data.environment;
         let p: Vec<Vec2> = s.p.iter().map(|&v| Vec2::from(v)).collect();
-        let cells = power_cells(&p, &s.w, env);
+        let down = self.down_at(s.t, p.len());
+        let cells = cells_of_the_living(&p, &s.w, env, &down);
+        let zeros = vec![0.0; p.len()];
         Panel {
             title,
-            centroid: s.centroid.iter().map(|c| c.map(Vec2::from)).collect(),
-            voronoi: voronoi.then(|| voronoi_cells(&p, env)),
+            centroid: s
+                .centroid
+                .iter()
+                .zip(&down)
+                .map(|(c, &d)| c.filter(|_| !d).map(Vec2::from))
+                .collect(),
+            voronoi: voronoi.then(|| cells_of_the_living(&p, &zeros, env, &down)),
             cells,
             p,
             w: s.w.clone(),
             trails,
             raster: false,
             view: None,
+            down,
         }
+    }
+
+    /// Which of the `n` robots were down at the recorded time `t` (a swarm
+    /// run's crashes, from `summary.json`); all false for other runs.
+    pub(crate) fn down_at(&self, t: f64, n: usize) -> Vec<bool> {
+        let step = crate::data::step_of(t, self.data.summary.dt);
+        self.data.downtime.down_at(n, step)
+    }
+
+    /// The legend's words for the robots that crashed for good, e.g.
+    /// "robot 4 crashed at t = 20 s: no cell after"; `None` when none did.
+    pub(crate) fn crash_label(&self) -> Option<String> {
+        let crashes = self.data.downtime.crashes();
+        if crashes.is_empty() {
+            return None;
+        }
+        let each: Vec<String> = crashes
+            .iter()
+            .map(|&(i, t)| format!("robot {} crashed at t = {} s", i + 1, crate::figures::tick(&t)))
+            .collect();
+        Some(format!("{}: no cell after", each.join(", ")))
     }
 
     /// The panels of a large swarm's snapshot `s`: the whole environment
@@ -81,7 +132,8 @@ impl RunScene {
     pub(crate) fn raster_panels(&self, title: &str, s: &Snapshot) -> (Panel, Panel, (Vec2, Vec2)) {
         let env = &self.data.environment;
         let p: Vec<Vec2> = s.p.iter().map(|&v| Vec2::from(v)).collect();
-        let cells = power_cells(&p, &s.w, env);
+        let down = self.down_at(s.t, p.len());
+        let cells = cells_of_the_living(&p, &s.w, env, &down);
         let (lo, hi) = env.bounding_box();
         let centre = (lo + hi) * 0.5;
         let mut near: Vec<usize> = (0..p.len()).collect();
@@ -111,6 +163,7 @@ impl RunScene {
             trails: None,
             raster: false,
             view: Some((zlo, zhi)),
+            down: near.iter().map(|&i| down[i]).collect(),
         };
         let whole = Panel {
             title: title.to_string(),
@@ -122,6 +175,7 @@ impl RunScene {
             trails: None,
             raster: true,
             view: None,
+            down,
         };
         (whole, zoom, (zlo, zhi))
     }

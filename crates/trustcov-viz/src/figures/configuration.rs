@@ -117,6 +117,17 @@ pub struct Panel {
     /// zoom; `None` shows the environment whole (with its outline and the
     /// density contours).
     pub view: Option<(Vec2, Vec2)>,
+    /// Robots that are down at this instant (a swarm run's crashes): drawn
+    /// as a black cross at their last position, with no cell (the caller
+    /// leaves their cells empty). Empty when nobody is down.
+    pub down: Vec<bool>,
+}
+
+impl Panel {
+    /// Whether robot `i` is down in this panel.
+    pub fn is_down(&self, i: usize) -> bool {
+        self.down.get(i).copied().unwrap_or(false)
+    }
 }
 
 /// Side-by-side configuration panels with one colour bar for w.
@@ -135,6 +146,9 @@ pub struct ConfigurationFigure<'a> {
     pub text: f64,
     /// Draw the marker legend under the panels.
     pub legend: bool,
+    /// The legend's words for the crossed-out robots (e.g. "robot 4
+    /// crashed at t = 20 s: no cell"), shown when a panel has one down.
+    pub down_label: Option<String>,
 }
 
 impl Figure for ConfigurationFigure<'_> {
@@ -363,7 +377,24 @@ impl ConfigurationFigure<'_> {
                     panel
                         .p
                         .iter()
-                        .map(|p| Circle::new((p.x, p.y), r, BLACK.filled())),
+                        .enumerate()
+                        .filter(|(i, _)| !panel.is_down(*i))
+                        .map(|(_, p)| Circle::new((p.x, p.y), r, BLACK.filled())),
+                )
+                .map_err(de)?;
+        }
+        // A crashed robot: a black cross on a white casing at its last
+        // position, drawn at any crowd size so that it cannot be missed.
+        for (casing, style) in [(true, WHITE), (false, BLACK)] {
+            let width = lw(if casing { 7.0 } else { 3.5 }, k);
+            chart
+                .draw_series(
+                    panel
+                        .p
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, _)| panel.is_down(*i))
+                        .map(|(_, p)| Cross::new((p.x, p.y), px(11.0, k), style.stroke_width(width))),
                 )
                 .map_err(de)?;
         }
@@ -434,6 +465,10 @@ impl ConfigurationFigure<'_> {
         };
         let mut items: Vec<(&str, u8)> =
             vec![(robot, 0), ("centroid C_Wi", 1), ("power cell W_i", 2)];
+        let any_down = self.panels.iter().any(|p| p.down.contains(&true));
+        if let Some(label) = self.down_label.as_deref().filter(|_| any_down) {
+            items.push((label, 6));
+        }
         if has_vor {
             items.push(("ordinary Voronoi cell", 3));
         }
@@ -498,6 +533,9 @@ impl ConfigurationFigure<'_> {
                         vec![(x, y), (x + swatch, y)],
                         TRAIL.stroke_width(s),
                     ))
+                    .map_err(de)?,
+                6 => area
+                    .draw(&Cross::new(mid, px(11.0, k), BLACK.stroke_width(lw(3.5, k))))
                     .map_err(de)?,
                 _ => {
                     // A light (low) and a dark (high) contour.
