@@ -729,7 +729,10 @@ mod tests {
         // Killed after its state of step 200, never back (run of 300 steps).
         assert_eq!(last_process_span(&[[201, 301]]), Some((200, 200)));
         // Down from step 101 to 150, restarted there, killed after step 250.
-        assert_eq!(last_process_span(&[[101, 150], [251, 301]]), Some((100, 250)));
+        assert_eq!(
+            last_process_span(&[[101, 150], [251, 301]]),
+            Some((100, 250))
+        );
         // Killed after its very first state.
         assert_eq!(last_process_span(&[[1, 301]]), Some((0, 0)));
         assert_eq!(last_process_span(&[]), None);

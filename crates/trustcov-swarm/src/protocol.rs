@@ -460,8 +460,9 @@ mod tests {
                             if k == bad {
                                 forged(kind, &keys, sender, seq, body(k as u64))
                             } else {
-                                let m = Sealer::new("t", sender, keys[sender as usize].clone(), seq)
-                                    .seal(body(k as u64));
+                                let m =
+                                    Sealer::new("t", sender, keys[sender as usize].clone(), seq)
+                                        .seal(body(k as u64));
                                 sent.push((k, postcard::from_bytes::<Envelope>(&m).unwrap()));
                                 m
                             }

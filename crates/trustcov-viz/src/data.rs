@@ -131,7 +131,9 @@ pub fn read_downtime(dir: &Path, n: usize) -> Result<Downtime, VizError> {
                     .and_then(|a| Some([a[0].as_u64()?, a[1].as_u64()?]))
                     .filter(|[a, b]| a <= b);
                 let pair = pair.ok_or_else(|| {
-                    at(&format!("absent: {range} is not a step range [from, to] with from <= to"))
+                    at(&format!(
+                        "absent: {range} is not a step range [from, to] with from <= to"
+                    ))
                 })?;
                 d.absent[i].push(pair);
             }

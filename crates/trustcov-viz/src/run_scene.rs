@@ -119,7 +119,13 @@ impl RunScene {
         }
         let each: Vec<String> = crashes
             .iter()
-            .map(|&(i, t)| format!("robot {} crashed at t = {} s", i + 1, crate::figures::tick(&t)))
+            .map(|&(i, t)| {
+                format!(
+                    "robot {} crashed at t = {} s",
+                    i + 1,
+                    crate::figures::tick(&t)
+                )
+            })
             .collect();
         Some(format!("{}: no cell after", each.join(", ")))
     }

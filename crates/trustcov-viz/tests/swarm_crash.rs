@@ -49,7 +49,11 @@ fn a_crashed_robot_has_no_cell_in_the_final_configuration_and_is_named_in_the_le
     // five robots still running.
     let initial = owners_by_sampling(&s.initial.p, &s.initial.w, 10.0, 400);
     let alive = |v: &[[f64; 2]]| -> Vec<[f64; 2]> {
-        v.iter().enumerate().filter(|(i, _)| *i != 2).map(|(_, x)| *x).collect()
+        v.iter()
+            .enumerate()
+            .filter(|(i, _)| *i != 2)
+            .map(|(_, x)| *x)
+            .collect()
     };
     let alive_w: Vec<f64> = s
         .final_state
@@ -60,7 +64,11 @@ fn a_crashed_robot_has_no_cell_in_the_final_configuration_and_is_named_in_the_le
         .map(|(_, w)| *w)
         .collect();
     let last = owners_by_sampling(&alive(&s.final_state.p), &alive_w, 10.0, 400);
-    assert_eq!((initial, last), (6, 5), "every cell of this fixture is non-empty");
+    assert_eq!(
+        (initial, last),
+        (6, 5),
+        "every cell of this fixture is non-empty"
+    );
     let el = svg_elements(dir, "configuration.svg");
     assert_eq!(count(&el, "polygon"), initial + last);
     let text = std::fs::read_to_string(dir.join("configuration.svg")).unwrap();

@@ -330,8 +330,14 @@ fn noisy_runs_give_the_same_bytes_on_one_and_two_threads() {
     };
     let one = bytes(1);
     let two = bytes(2);
-    assert!(one.0 == two.0, "summary.json differs between 1 and 2 threads");
-    assert!(one.1 == two.1, "trajectory.csv differs between 1 and 2 threads");
+    assert!(
+        one.0 == two.0,
+        "summary.json differs between 1 and 2 threads"
+    );
+    assert!(
+        one.1 == two.1,
+        "trajectory.csv differs between 1 and 2 threads"
+    );
     assert!(!one.0.contains("NaN"));
 }
 
@@ -362,7 +368,12 @@ fn drift_health(dt: f64, t_switch: f64, t_end: f64) -> Vec<(f64, f64)> {
 /// point, which the records write as 0.9, so the switch must happen there.
 #[test]
 fn a_health_step_takes_effect_exactly_at_its_time() {
-    for (dt, t_switch, k) in [(0.125, 1.0, 8usize), (0.3, 0.9, 3), (0.1, 3.0, 30), (0.3, 2.7, 9)] {
+    for (dt, t_switch, k) in [
+        (0.125, 1.0, 8usize),
+        (0.3, 0.9, 3),
+        (0.1, 3.0, 30),
+        (0.3, 2.7, 9),
+    ] {
         let rows = drift_health(dt, t_switch, t_switch + 1.0);
         assert_eq!(rows[k].0, t_switch, "dt {dt}: row {k} is not at the switch");
         assert_eq!(rows[k - 1].1, 1.0, "dt {dt}: h one dt before the switch");

@@ -394,7 +394,9 @@ impl ConfigurationFigure<'_> {
                         .iter()
                         .enumerate()
                         .filter(|(i, _)| panel.is_down(*i))
-                        .map(|(_, p)| Cross::new((p.x, p.y), px(11.0, k), style.stroke_width(width))),
+                        .map(|(_, p)| {
+                            Cross::new((p.x, p.y), px(11.0, k), style.stroke_width(width))
+                        }),
                 )
                 .map_err(de)?;
         }
@@ -535,7 +537,11 @@ impl ConfigurationFigure<'_> {
                     ))
                     .map_err(de)?,
                 6 => area
-                    .draw(&Cross::new(mid, px(11.0, k), BLACK.stroke_width(lw(3.5, k))))
+                    .draw(&Cross::new(
+                        mid,
+                        px(11.0, k),
+                        BLACK.stroke_width(lw(3.5, k)),
+                    ))
                     .map_err(de)?,
                 _ => {
                     // A light (low) and a dark (high) contour.

@@ -88,10 +88,7 @@ mod tests {
         pos.sort_by(|a, b| b.total_cmp(a));
         let neg = &neg[f.min(neg.len())..];
         let pos = &pos[f.min(pos.len())..];
-        (
-            neg.iter().chain(pos).sum(),
-            neg.len() + pos.len() + zeros,
-        )
+        (neg.iter().chain(pos).sum(), neg.len() + pos.len() + zeros)
     }
 
     /// Every vector of up to 4 values from {-2, -1, 0, 1, 2}, with `f` from
@@ -102,9 +99,7 @@ mod tests {
         let values = [-2.0, -1.0, 0.0, 1.0, 2.0];
         for len in 0..=4u32 {
             for code in 0..5usize.pow(len) {
-                let diffs: Vec<f64> = (0..len)
-                    .map(|k| values[code / 5usize.pow(k) % 5])
-                    .collect();
+                let diffs: Vec<f64> = (0..len).map(|k| values[code / 5usize.pow(k) % 5]).collect();
                 for f in 0..=3 {
                     let k = wmsr_sum(diffs.clone(), f);
                     assert_eq!((k.sum, k.count), by_sides(&diffs, f), "{diffs:?}, f = {f}");
