@@ -120,7 +120,7 @@ pub fn diagram_dict<'py>(
 
 /// The native `power_diagram`; the Python wrapper normalises the arguments.
 #[pyfunction]
-#[pyo3(signature = (points, weights=None, bbox=None, polygon=None, density=None, order=crate::py_density::DEFAULT_ORDER))]
+#[pyo3(signature = (points, weights=None, bbox=None, polygon=None, density=None, order=None))]
 pub fn power_diagram<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
@@ -128,11 +128,12 @@ pub fn power_diagram<'py>(
     bbox: Option<(f64, f64, f64, f64)>,
     polygon: Option<PyReadonlyArray2<'py, f64>>,
     density: Option<Bound<'py, PyAny>>,
-    order: usize,
+    order: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let env = environment(bbox, polygon)?;
     let sites = sites_from_arrays(&points, weights.as_ref())?;
     validate_sites(&sites, &env).map_err(|e| GeometryError::new_err(e.to_string()))?;
+    let order = crate::args::order_arg(order.as_ref())?;
     let choice = density_from_py(density.as_ref(), &env, order)?;
     let density = choice.density.clone();
     let sequential = choice.errors.is_some();

@@ -65,6 +65,17 @@ pub fn scenario_error_with(py: Python<'_>, e: &CoreScenarioError, keep_line: boo
     err
 }
 
+/// A `ScenarioError` with `message` and no key or line (`field` and `line`
+/// None).
+pub fn scenario_error_plain(py: Python<'_>, message: String) -> PyErr {
+    let err = ScenarioError::new_err(message);
+    let value = err.value(py);
+    // Setting attributes on a fresh exception instance cannot fail.
+    let _ = value.setattr("field", py.None());
+    let _ = value.setattr("line", py.None());
+    err
+}
+
 /// Registers the exception types on the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();

@@ -5,6 +5,7 @@
 //! | module | holds |
 //! |---|---|
 //! | [`errors`] | the exception types (`ValueError` subclasses) |
+//! | [`args`] | keyword arguments checked, and errors worded for them |
 //! | [`convert`] | Python objects <-> TOML values |
 //! | [`callback`] | errors from Python callables, stopping a run, the sequential fallback |
 //! | [`environment`] | Q from `box` or `polygon` |
@@ -20,6 +21,7 @@
 
 use pyo3::prelude::*;
 
+pub mod args;
 pub mod callback;
 pub mod convert;
 pub mod diagram;

@@ -11,6 +11,7 @@ use pyo3::types::PyDict;
 use trustcov::simulation::output::{write_run_files, Marker, OutputError, PendingFolder};
 use trustcov::simulation::{run as core_run, RunOutput};
 
+use crate::args::{order_arg, python_advice, seed_arg};
 use crate::callback::{abort, guarded, with_threads};
 use crate::scenario::PyScenario;
 use crate::setup::{prepare, RunOptions};
@@ -25,19 +26,24 @@ pub struct NativeRun {
 }
 
 fn os_error(e: OutputError) -> PyErr {
-    PyOSError::new_err(e.to_string())
+    PyOSError::new_err(python_advice(&e.to_string()))
 }
 
 /// Writes the run's files into `dir` under the same rules as `trustcov run`:
 /// built in a temporary folder and moved into place, and a folder that holds
-/// files trustcov did not write (or another scenario's outputs) is refused.
-fn write_run_folder(out: &RunOutput, dir: &std::path::Path) -> Result<(), OutputError> {
+/// files trustcov did not write (or another scenario's outputs) is refused
+/// unless `force` (as `--force`).
+fn write_run_folder(
+    out: &RunOutput,
+    dir: &std::path::Path,
+    force: bool,
+) -> Result<(), OutputError> {
     let owner = Marker {
         scenario: out.summary.scenario.clone(),
         source: format!("python:{}", out.summary.scenario),
         kind: "run".into(),
     };
-    let pending = PendingFolder::begin(dir, &owner, false)?;
+    let pending = PendingFolder::begin(dir, &owner, force)?;
     write_run_files(pending.path(), out)?;
     pending.commit()
 }
@@ -103,17 +109,21 @@ impl NativeRun {
     }
 
     /// Writes `summary.json`, `trajectory.csv` and `metrics.csv` into the
-    /// folder `dir` (replaced atomically, as `trustcov run --no-plots`).
-    fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
-        py.detach(|| write_run_folder(&self.out, &dir))
+    /// folder `dir` (replaced atomically, as `trustcov run --no-plots`;
+    /// `force` as `--force`).
+    #[pyo3(signature = (dir, force=false))]
+    fn write(&self, py: Python<'_>, dir: PathBuf, force: bool) -> PyResult<()> {
+        py.detach(|| write_run_folder(&self.out, &dir, force))
             .map_err(os_error)
     }
 
     /// Writes the run folder and its figures, animation and report (as
-    /// `trustcov run`); returns the paths of the files drawn.
-    fn plot(&self, py: Python<'_>, dir: PathBuf) -> PyResult<Vec<PathBuf>> {
+    /// `trustcov run`; `force` as `--force`); returns the paths of the files
+    /// drawn.
+    #[pyo3(signature = (dir, force=false))]
+    fn plot(&self, py: Python<'_>, dir: PathBuf, force: bool) -> PyResult<Vec<PathBuf>> {
         py.detach(|| {
-            write_run_folder(&self.out, &dir).map_err(|e| e.to_string())?;
+            write_run_folder(&self.out, &dir, force).map_err(|e| python_advice(&e.to_string()))?;
             trustcov_viz::plot_run(&dir).map_err(|e| e.to_string())
         })
         .map_err(PyOSError::new_err)
@@ -122,7 +132,7 @@ impl NativeRun {
 
 /// The native `run`; see `trustcov.run` for the arguments.
 #[pyfunction]
-#[pyo3(signature = (scenario, law=None, t_end=None, dt=None, seed=None, progress=None, sensor=None, sensor_gain=None, density=None, order=crate::py_density::DEFAULT_ORDER))]
+#[pyo3(signature = (scenario, law=None, t_end=None, dt=None, seed=None, progress=None, sensor=None, sensor_gain=None, density=None, order=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     py: Python<'_>,
@@ -130,12 +140,12 @@ pub fn run(
     law: Option<String>,
     t_end: Option<f64>,
     dt: Option<f64>,
-    seed: Option<u64>,
+    seed: Option<Bound<'_, PyAny>>,
     progress: Option<Py<PyAny>>,
     sensor: Option<Bound<'_, PyAny>>,
     sensor_gain: Option<f64>,
     density: Option<Bound<'_, PyAny>>,
-    order: usize,
+    order: Option<Bound<'_, PyAny>>,
 ) -> PyResult<NativeRun> {
     let prepared = prepare(
         py,
@@ -144,11 +154,11 @@ pub fn run(
             law,
             t_end,
             dt,
-            seed,
+            seed: seed_arg(seed.as_ref())?,
             sensor,
             sensor_gain,
             density,
-            order,
+            order: order_arg(order.as_ref())?,
         },
     )?;
     let progress = progress.filter(|p| !p.is_none(py));

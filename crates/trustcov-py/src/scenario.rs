@@ -8,8 +8,9 @@ use pyo3::types::{PyDict, PyTuple};
 use trustcov::model::TrustLaw;
 use trustcov::simulation::{Overrides, Scenario};
 
+use crate::args::{keyword_error, seed_arg};
 use crate::convert::{from_toml, to_toml};
-use crate::errors::{scenario_error, scenario_error_with, ScenarioError};
+use crate::errors::{scenario_error, scenario_error_plain, scenario_error_with, ScenarioError};
 
 /// A validated scenario: environment, density, robots, controller and
 /// integrator, as in a scenario TOML file.
@@ -18,6 +19,73 @@ use crate::errors::{scenario_error, scenario_error_with, ScenarioError};
 pub struct PyScenario {
     /// The core scenario.
     pub inner: Scenario,
+}
+
+/// A name with no folder and no extension: a built-in's or an example's.
+fn is_plain_name(name: &str) -> bool {
+    let path = Path::new(name);
+    !name.is_empty()
+        && path.components().count() == 1
+        && !name.contains(std::path::MAIN_SEPARATOR)
+        && path.extension().is_none()
+}
+
+/// The folders searched for example scenarios by name, as the CLI searches
+/// them: `./scenarios`, then the repository's `scenarios/` (recorded at
+/// build time), without duplicates.
+fn example_dirs() -> Vec<PathBuf> {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let mut dirs: Vec<PathBuf> = Vec::new();
+    for d in [PathBuf::from("scenarios"), repo] {
+        if let Ok(c) = std::fs::canonicalize(&d) {
+            if c.is_dir() && !dirs.contains(&c) {
+                dirs.push(c);
+            }
+        }
+    }
+    dirs
+}
+
+/// The example files (`*.toml`) of [`example_dirs`] by name, sorted; a name
+/// in several folders is the first folder's.
+fn examples() -> Vec<(String, PathBuf)> {
+    let mut out: Vec<(String, PathBuf)> = Vec::new();
+    for dir in example_dirs() {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        let mut files: Vec<PathBuf> = entries
+            .filter_map(Result::ok)
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
+            .collect();
+        files.sort();
+        for f in files {
+            let stem = f
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            if !out.iter().any(|(n, _)| *n == stem) {
+                out.push((stem, f));
+            }
+        }
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out
+}
+
+/// The error for a name that is neither a built-in nor an example file.
+fn unknown_name(name: &str) -> String {
+    let examples: Vec<String> = examples().into_iter().map(|(n, _)| n).collect();
+    let listed = if examples.is_empty() {
+        "none found (they are the *.toml files of ./scenarios)".to_string()
+    } else {
+        examples.join(", ")
+    };
+    format!(
+        "unknown scenario `{name}`: the built-in scenarios are {}; example files: {listed}; or give a TOML file's path, TOML text or a dict",
+        Scenario::builtin_names().join(", ")
+    )
 }
 
 /// A law name as a [`TrustLaw`], with the CLI's error.
@@ -40,6 +108,45 @@ impl PyScenario {
     #[staticmethod]
     fn builtin_names() -> Vec<&'static str> {
         Scenario::builtin_names()
+    }
+
+    /// The names of the example files that `load` finds by name (`*.toml`
+    /// under `./scenarios` and the trustcov repository's `scenarios/`).
+    #[staticmethod]
+    fn example_names() -> Vec<String> {
+        examples().into_iter().map(|(n, _)| n).collect()
+    }
+
+    /// A scenario by name, as `trustcov run NAME` finds it: a built-in
+    /// ("paper-a"), an existing TOML file, or the name of an example file
+    /// ("swarm-100" for `scenarios/swarm-100.toml`, in the current folder or
+    /// in the trustcov repository). An unknown name is a `ScenarioError`
+    /// listing the known ones.
+    #[staticmethod]
+    fn load(py: Python<'_>, name: &str) -> PyResult<Self> {
+        if Scenario::builtin_toml(name).is_some() {
+            return Self::builtin(py, name);
+        }
+        let path = Path::new(name);
+        let file = if path.exists() {
+            Some(path.to_path_buf())
+        } else if is_plain_name(name) {
+            examples()
+                .into_iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, p)| p)
+        } else {
+            None
+        };
+        match file {
+            Some(f) => Scenario::from_file(&f)
+                .map(|inner| PyScenario { inner })
+                .map_err(|e| scenario_error(py, &e)),
+            None if is_plain_name(name) => Err(scenario_error_plain(py, unknown_name(name))),
+            None => Scenario::from_file(path)
+                .map(|inner| PyScenario { inner })
+                .map_err(|e| scenario_error(py, &e)),
+        }
     }
 
     /// A scenario from TOML text, or from a file when given a path
@@ -96,18 +203,18 @@ impl PyScenario {
         law: Option<&str>,
         t_end: Option<f64>,
         dt: Option<f64>,
-        seed: Option<u64>,
+        seed: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let mut inner = self.inner.clone();
         let overrides = Overrides {
             law: law.map(parse_law).transpose()?,
             t_end,
             dt,
-            seed,
+            seed: seed_arg(seed.as_ref())?,
         };
         inner
             .apply_overrides(&overrides)
-            .map_err(|e| scenario_error(py, &e))?;
+            .map_err(|e| keyword_error(py, &e, &overrides))?;
         Ok(PyScenario { inner })
     }
 

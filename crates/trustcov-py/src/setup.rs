@@ -7,6 +7,7 @@ use std::sync::Arc;
 use pyo3::prelude::*;
 use trustcov::simulation::{Overrides, Setup};
 
+use crate::args::keyword_error;
 use crate::callback::ErrorSlot;
 use crate::errors::scenario_error;
 use crate::py_density::density_from_py;
@@ -69,7 +70,7 @@ pub fn prepare(py: Python<'_>, scenario: &PyScenario, o: RunOptions<'_>) -> PyRe
         seed: o.seed,
     };
     s.apply_overrides(&overrides)
-        .map_err(|e| scenario_error(py, &e))?;
+        .map_err(|e| keyword_error(py, &e, &overrides))?;
     let mut setup = s.prepare().map_err(|e| scenario_error(py, &e))?;
     let mut slots = Vec::new();
     if let Some(f) = o.sensor.filter(|f| !f.is_none()) {

@@ -61,18 +61,18 @@ impl PySimulator {
 #[pymethods]
 impl PySimulator {
     #[new]
-    #[pyo3(signature = (scenario, law=None, dt=None, seed=None, sensor=None, sensor_gain=None, density=None, order=crate::py_density::DEFAULT_ORDER))]
+    #[pyo3(signature = (scenario, law=None, dt=None, seed=None, sensor=None, sensor_gain=None, density=None, order=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         scenario: PyRef<'_, PyScenario>,
         law: Option<String>,
         dt: Option<f64>,
-        seed: Option<u64>,
+        seed: Option<Bound<'_, PyAny>>,
         sensor: Option<Bound<'_, PyAny>>,
         sensor_gain: Option<f64>,
         density: Option<Bound<'_, PyAny>>,
-        order: usize,
+        order: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let prepared = prepare(
             py,
@@ -81,11 +81,11 @@ impl PySimulator {
                 law,
                 t_end: None,
                 dt,
-                seed,
+                seed: crate::args::seed_arg(seed.as_ref())?,
                 sensor,
                 sensor_gain,
                 density,
-                order,
+                order: crate::args::order_arg(order.as_ref())?,
             },
         )?;
         let state = prepared.setup.initial.clone();

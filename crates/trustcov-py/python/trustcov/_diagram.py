@@ -194,7 +194,7 @@ def power_diagram(
     bbox = None if box is None else tuple(float(v) for v in box)
     if bbox is not None and len(bbox) != 4:
         raise GeometryError(f"box: expected 4 numbers (x0, y0, x1, y1), got {len(bbox)}")
-    arrays = _native.power_diagram(pts, w, bbox, poly, wrap_density(density), int(order))
+    arrays = _native.power_diagram(pts, w, bbox, poly, wrap_density(density), order)
     return Diagram(arrays)
 
 

@@ -19,15 +19,22 @@ Progress = Union[bool, None, Callable[[int, int], Any]]
 Sensor = Callable[[int, tuple, float, tuple], float]
 
 
+def _is_toml_text(text: str) -> bool:
+    """Whether a str is TOML text rather than a name or a path (a TOML
+    document has a key = value or a table header)."""
+    return "\n" in text or "=" in text or text.lstrip().startswith("[")
+
+
 def as_scenario(scenario: ScenarioArg) -> Scenario:
-    """A ``Scenario`` from a Scenario, a built-in name, a TOML path or text,
-    or a dict."""
+    """A ``Scenario`` from a Scenario, a name (as ``trustcov run NAME``: a
+    built-in, a TOML file, or an example file under ``scenarios/``), TOML
+    text, or a dict."""
     if isinstance(scenario, Scenario):
         return scenario
     if isinstance(scenario, dict):
         return Scenario.from_dict(scenario)
-    if isinstance(scenario, str) and scenario in Scenario.builtin_names():
-        return Scenario.builtin(scenario)
+    if isinstance(scenario, str) and not _is_toml_text(scenario):
+        return Scenario.load(scenario)
     if isinstance(scenario, (str, os.PathLike)):
         return Scenario.from_toml(scenario)
     raise TypeError(f"scenario: expected a Scenario, name, path, TOML text or dict, got {type(scenario).__name__}")
@@ -121,15 +128,21 @@ class RunResult:
             "metrics": pd.DataFrame(self.metrics),
         }
 
-    def write(self, directory: Union[str, "os.PathLike[str]"]) -> None:
+    def write(self, directory: Union[str, "os.PathLike[str]"], force: bool = False) -> None:
         """Writes ``summary.json``, ``trajectory.csv``, ``metrics.csv`` into
-        ``directory`` (replaced atomically)."""
-        self._native.write(os.fspath(directory))
+        ``directory`` (replaced atomically).
 
-    def plot(self, directory: Union[str, "os.PathLike[str]"]) -> List[str]:
+        A directory that holds files trustcov did not write, or another
+        scenario's output, is refused with an OSError unless ``force=True``
+        (as ``trustcov run --force``)."""
+        self._native.write(os.fspath(directory), bool(force))
+
+    def plot(self, directory: Union[str, "os.PathLike[str]"], force: bool = False) -> List[str]:
         """Writes the run folder with its figures (SVG + PNG), animation and
-        ``report.html``, as ``trustcov run`` does; returns the files drawn."""
-        return [os.fspath(p) for p in self._native.plot(os.fspath(directory))]
+        ``report.html``, as ``trustcov run`` does; returns the files drawn.
+
+        ``force`` as for ``write``."""
+        return [os.fspath(p) for p in self._native.plot(os.fspath(directory), bool(force))]
 
 
 def run(
@@ -150,11 +163,19 @@ def run(
     Parameters
     ----------
     scenario : Scenario, str, path or dict
-        A Scenario, a built-in name (``"paper-a"``), a TOML file or text, or a
-        dict of the TOML tables.
+        A Scenario; a name as ``trustcov run NAME`` takes it: a built-in
+        (``"paper-a"``), a TOML file, or an example file under
+        ``scenarios/`` (``"swarm-100"``); TOML text; or a dict of the TOML
+        tables. An unknown name is a ``ScenarioError`` (a ValueError) that
+        lists the known ones.
     law, t_end, seed, dt : optional
-        Overrides, as ``--law point|boundary|fixed|oracle``, ``--t-end``,
-        ``--seed``, ``--dt``.
+        Overrides, as ``--law``, ``--t-end``, ``--seed``, ``--dt``. The laws:
+        ``point`` (eq. 14), ``boundary`` (eq. 9), ``fixed`` (weights kept at
+        w0), ``oracle`` (weights equal to the true health), ``resilient``
+        (eq. 14 with W-MSR trimming, ``control.resilient_f``) and
+        ``heavy-ball`` (eq. 14 with momentum, ``control.momentum``; Euler
+        only). ``seed`` is a whole number from 0 to 2**63 - 1; a bad value is
+        a ValueError naming the argument.
     progress : bool or callable
         True shows a progress line on standard error when it is a terminal;
         a callable ``progress(step, total)`` is called about every 50 ms.
@@ -169,7 +190,7 @@ def run(
     density : dict or callable, optional
         A density in place of the scenario's: a ``[density]`` dict, or
         ``density(x, y)`` on numpy arrays with Gauss-Legendre moments of
-        ``order`` points per direction (slower; one thread).
+        ``order`` points per direction (1 to 64; slower; one thread).
 
     Ctrl-C stops the run within about 50 ms and raises KeyboardInterrupt.
     The GIL is released while the core runs.
@@ -185,7 +206,7 @@ def run(
         sensor,
         sensor_gain,
         wrap_density(density),
-        int(order),
+        order,
     )
     return RunResult(native)
 
@@ -220,7 +241,7 @@ class Simulator:
     ) -> None:
         self.scenario = as_scenario(scenario)
         self._sim = _native.Simulator(
-            self.scenario, law, dt, seed, sensor, sensor_gain, wrap_density(density), int(order)
+            self.scenario, law, dt, seed, sensor, sensor_gain, wrap_density(density), order
         )
 
     def __repr__(self) -> str:
