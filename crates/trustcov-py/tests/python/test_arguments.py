@@ -84,7 +84,7 @@ def test_a_seed_out_of_range_is_a_value_error_naming_seed(seed):
             call()
 
 
-def test_seed_accepts_the_whole_u64_range_and_refuses_other_types():
+def test_seed_accepts_0_to_2_63_minus_1_and_refuses_other_types():
     s = Scenario.builtin("paper-a")
     assert s.with_overrides(seed=0).seed == 0
     assert s.with_overrides(seed=2**63 - 1).seed == 2**63 - 1
