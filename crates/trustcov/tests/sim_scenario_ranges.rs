@@ -331,3 +331,18 @@ fn an_override_that_sets_nothing_names_its_table_without_a_trailing_dot() {
     assert_eq!(field, "robots.set[0]");
     assert!(message.contains("sets nothing"), "{message}");
 }
+
+#[test]
+fn a_health_step_at_t_zero_holds_from_the_initial_state_on() {
+    let text = paper_a_with(
+        "[integration]",
+        "[sensor]\nmodel = \"drift\"\n[[sensor.drift]]\nrobot = 1\nstep = { t = 0.0, h = 0.7 }\n\n[integration]",
+    )
+    .replace("t_end = 100.0", "t_end = 0.05");
+    let s = Scenario::from_toml_str(&text, "test.toml", None).unwrap();
+    let setup = s.prepare().unwrap();
+    assert_eq!(setup.initial.health[1], 0.7);
+    let out = run(&setup, &mut |_, _| {});
+    assert_eq!(out.summary.initial.h[1], 0.7);
+    assert_eq!(out.summary.final_state.h[1], 0.7);
+}

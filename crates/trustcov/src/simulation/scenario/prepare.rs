@@ -107,8 +107,12 @@ impl Setup {
 pub(super) fn prepare(s: &Scenario) -> Result<Setup, ScenarioError> {
     let c = validate::check(s, &s.name, None)?;
     let robust = super::sensor_spec::check(s, &c.h, &s.name, None)?;
+    // A health schedule may already act at t = 0 (a step at t = 0).
+    let health: Vec<f64> = (0..c.h.len())
+        .map(|i| robust.sensor.health(i, 0.0).unwrap_or(c.h[i]))
+        .collect();
     let weights = if s.control.law == TrustLaw::Oracle {
-        c.h.clone()
+        health.clone()
     } else {
         c.w0
     };
@@ -117,7 +121,7 @@ pub(super) fn prepare(s: &Scenario) -> Result<Setup, ScenarioError> {
         step: 0,
         positions: c.positions,
         weights,
-        health: c.h,
+        health,
         flow: None,
     };
     let i = &s.integration;
