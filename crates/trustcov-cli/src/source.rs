@@ -24,48 +24,7 @@ pub enum Origin {
     File(PathBuf),
 }
 
-/// The folders searched for example scenarios by name: `./scenarios` and the
-/// repository's `scenarios/` (recorded at build time), without duplicates.
-pub fn example_dirs() -> Vec<PathBuf> {
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
-    let mut dirs: Vec<PathBuf> = Vec::new();
-    for d in [PathBuf::from("scenarios"), repo] {
-        if let Ok(c) = std::fs::canonicalize(&d) {
-            if c.is_dir() && !dirs.contains(&c) {
-                dirs.push(c);
-            }
-        }
-    }
-    dirs
-}
-
-/// The example files (`*.toml`) of [`example_dirs`], sorted by name; a name
-/// found in several folders is listed once (the first folder wins).
-pub fn examples() -> Vec<(String, PathBuf)> {
-    let mut out: Vec<(String, PathBuf)> = Vec::new();
-    for dir in example_dirs() {
-        let Ok(entries) = std::fs::read_dir(&dir) else {
-            continue;
-        };
-        let mut files: Vec<PathBuf> = entries
-            .filter_map(Result::ok)
-            .map(|e| e.path())
-            .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
-            .collect();
-        files.sort();
-        for f in files {
-            let stem = f
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            if !out.iter().any(|(n, _)| *n == stem) {
-                out.push((stem, f));
-            }
-        }
-    }
-    out.sort_by(|a, b| a.0.cmp(&b.0));
-    out
-}
+pub use trustcov::simulation::scenario::examples::examples;
 
 fn input(e: impl std::fmt::Display) -> CliError {
     CliError::Input(e.to_string())
@@ -81,10 +40,7 @@ pub fn load(arg: &str) -> Result<Source, CliError> {
         });
     }
     let path = Path::new(arg);
-    let plain_name = !arg.is_empty()
-        && path.components().count() == 1
-        && !arg.contains(std::path::MAIN_SEPARATOR)
-        && path.extension().is_none();
+    let plain_name = trustcov::simulation::scenario::examples::is_plain_name(arg);
     let file = if path.exists() {
         Some(path.to_path_buf())
     } else if plain_name {

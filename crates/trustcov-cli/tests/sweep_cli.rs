@@ -365,3 +365,17 @@ fn sweep_table_script_heads_its_tables_with_the_scenario_and_keeps_conditions_ap
         "{text}"
     );
 }
+
+#[test]
+fn a_swept_parameter_that_the_law_never_reads_is_refused_naming_it() {
+    refused(
+        "base = \"paper-a\"\nseeds = [1]\n[grid]\nlaw = [\"point\", \"heavy-ball\"]\nmomentum = [0.5, 0.8]\n",
+        "only law = \"heavy-ball\" uses it",
+        Some(5),
+    );
+    refused(
+        "base = \"paper-a\"\nseeds = [1]\n[grid]\nresilient_f = [1, 2]\n",
+        "only law = \"resilient\" uses it",
+        Some(4),
+    );
+}

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use trustcov::model::TrustLaw;
+use trustcov::simulation::scenario::examples::{examples, is_plain_name};
 use trustcov::simulation::{Overrides, Scenario};
 
 use crate::args::{keyword_error, seed_arg};
@@ -19,59 +20,6 @@ use crate::errors::{scenario_error, scenario_error_plain, scenario_error_with, S
 pub struct PyScenario {
     /// The core scenario.
     pub inner: Scenario,
-}
-
-/// A name with no folder and no extension: a built-in's or an example's.
-fn is_plain_name(name: &str) -> bool {
-    let path = Path::new(name);
-    !name.is_empty()
-        && path.components().count() == 1
-        && !name.contains(std::path::MAIN_SEPARATOR)
-        && path.extension().is_none()
-}
-
-/// The folders searched for example scenarios by name, as the CLI searches
-/// them: `./scenarios`, then the repository's `scenarios/` (recorded at
-/// build time), without duplicates.
-fn example_dirs() -> Vec<PathBuf> {
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
-    let mut dirs: Vec<PathBuf> = Vec::new();
-    for d in [PathBuf::from("scenarios"), repo] {
-        if let Ok(c) = std::fs::canonicalize(&d) {
-            if c.is_dir() && !dirs.contains(&c) {
-                dirs.push(c);
-            }
-        }
-    }
-    dirs
-}
-
-/// The example files (`*.toml`) of [`example_dirs`] by name, sorted; a name
-/// in several folders is the first folder's.
-fn examples() -> Vec<(String, PathBuf)> {
-    let mut out: Vec<(String, PathBuf)> = Vec::new();
-    for dir in example_dirs() {
-        let Ok(entries) = std::fs::read_dir(&dir) else {
-            continue;
-        };
-        let mut files: Vec<PathBuf> = entries
-            .filter_map(Result::ok)
-            .map(|e| e.path())
-            .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
-            .collect();
-        files.sort();
-        for f in files {
-            let stem = f
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            if !out.iter().any(|(n, _)| *n == stem) {
-                out.push((stem, f));
-            }
-        }
-    }
-    out.sort_by(|a, b| a.0.cmp(&b.0));
-    out
 }
 
 /// The error for a name that is neither a built-in nor an example file.

@@ -10,6 +10,7 @@
 //! Exit codes: 0 success, 1 failure at run time, 2 bad input.
 
 use clap::{Parser, Subcommand};
+use std::io::Write;
 use std::path::PathBuf;
 use std::time::Duration;
 use trustcov_swarm::config::Mode;
@@ -191,7 +192,7 @@ fn main() {
                 robots_per_process,
                 timeout,
             })
-            .map(|dir| println!("{}", dir.display()))
+            .map(|dir| print_line(&dir.display().to_string()))
         }
         Cmd::Robot {
             scenario,
@@ -245,10 +246,10 @@ fn main() {
         })(),
         Cmd::Keygen { team, n, dir } => {
             trustcov_swarm::keys::keygen(&team, n, &dir, None).map(|_| {
-                println!(
+                print_line(&format!(
                     "wrote {n} keys and {}",
                     trustcov_swarm::keys::team_path(&dir).display()
-                )
+                ))
             })
         }
         Cmd::Attack {
@@ -260,7 +261,24 @@ fn main() {
         } => trustcov_swarm::attack::attack(&mode, &team_name, n, &endpoint, report),
     };
     if let Err(e) = result {
-        eprintln!("error: {e}");
+        let _ = writeln!(std::io::stderr(), "error: {e}");
         std::process::exit(e.exit_code());
+    }
+}
+
+/// Prints one line on standard output. A closed pipe ends the program
+/// silently with exit code 141, as a tool killed by SIGPIPE; another write
+/// error is one line on standard error and exit code 1, never a panic.
+fn print_line(line: &str) {
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = writeln!(out, "{line}").and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(141);
+        }
+        let _ = writeln!(
+            std::io::stderr(),
+            "error: cannot write standard output: {e}"
+        );
+        std::process::exit(1);
     }
 }

@@ -137,7 +137,7 @@ fn sites_of(l: &Layout) -> Vec<Site> {
                 }
             }
             Family::Coincident { copies, at } => {
-                unit_points.extend(std::iter::repeat_n((at, None), copies));
+                unit_points.extend(std::iter::repeat((at, None)).take(copies));
             }
             Family::Row { n, y } => {
                 for k in 0..n {

@@ -299,11 +299,10 @@ fn check_mutant(text: &str, tally: &mut Tally) -> Result<(), String> {
         ..Overrides::default()
     }) {
         tally.refused += 1;
-        return e
-            .to_string()
-            .is_empty()
-            .then(|| Err("an override was refused without a message".to_string()))
-            .unwrap_or(Ok(()));
+        if e.to_string().is_empty() {
+            return Err("an override was refused without a message".to_string());
+        }
+        return Ok(());
     }
     let setup = match scenario.prepare() {
         Ok(s) => s,

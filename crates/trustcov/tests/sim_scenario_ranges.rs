@@ -261,7 +261,7 @@ fn a_gaussian_sigma_at_the_coordinate_limit_is_exact_and_past_it_is_refused_as_t
     assert!(rel(mass, 250.0) < 1e-12, "mass {mass}");
     for sigma in ["1.01e9", "1e200"] {
         let spec: DensitySpec = toml::from_str(&gaussian_density(sigma)).unwrap();
-        let e = spec.build(&q, None).err().expect("refused").to_string();
+        let e = spec.build(&q, None).expect_err("refused").to_string();
         assert!(
             e.contains("at most 1e9") && !e.contains("positive"),
             "{sigma}: {e}"

@@ -63,6 +63,7 @@
 pub mod builtin;
 mod de;
 pub mod error;
+pub mod examples;
 pub mod lines;
 pub mod output_spec;
 pub mod placement;

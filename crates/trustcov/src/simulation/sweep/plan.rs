@@ -6,6 +6,7 @@
 
 use super::spec::{value_text, LoadedSpec};
 use super::SweepError;
+use crate::model::TrustLaw;
 use crate::simulation::adversary::AdversaryKind;
 use crate::simulation::adversary::AdversarySpec;
 use crate::simulation::scenario::sensor_spec::{DriftSpec, SensorKind, SensorSpec, StepSpec};
@@ -219,6 +220,23 @@ impl Plan {
                     })?
                 }
                 _ => return Err(err(k, "is not a sweep parameter".into())),
+            }
+        }
+        // A swept parameter that this configuration's law never reads would
+        // give runs that differ in name only.
+        for (key, owner) in [
+            ("momentum", TrustLaw::HeavyBall),
+            ("resilient_f", TrustLaw::Resilient),
+        ] {
+            if run.config.contains_key(key) && s.control.law != owner {
+                return Err(err(
+                    key,
+                    format!(
+                        "is swept, but only law = \"{}\" uses it and this configuration's law is \"{}\"",
+                        owner.name(),
+                        s.control.law.name()
+                    ),
+                ));
             }
         }
         s.seed = run.seed;
