@@ -89,9 +89,11 @@ pub const COMPARE_FOLDER_FILES: [&str; 7] = [
 ];
 
 /// Every name `trustcov sweep merge` writes into its folder (marker kind
-/// `sweep-merge`): the merged table, its figures and report.
-pub const MERGE_FOLDER_FILES: [&str; 7] = [
+/// `sweep-merge`): the plan, the merged table, its figures and report; a
+/// sweep folder holds the same names besides `runs/`.
+pub const MERGE_FOLDER_FILES: [&str; 8] = [
     MARKER,
+    "plan.json",
     "results.csv",
     "report.html",
     "sweep_sensing_cost.svg",

@@ -24,7 +24,7 @@ use super::SweepError;
 use crate::io::{cleanup, write_atomically};
 use crate::simulation::output::{
     check_location, folder_owner, lock_destination, remove_stale_temporaries, DestinationLock,
-    Marker, OutputError, MARKER,
+    Marker, OutputError, MARKER, MERGE_FOLDER_FILES,
 };
 use std::path::{Path, PathBuf};
 
@@ -35,16 +35,7 @@ pub const KIND: &str = "sweep";
 pub const MERGE_KIND: &str = "sweep-merge";
 
 /// The files a sweep writes at the top of its folder (besides `runs/`).
-pub const SWEEP_FILES: [&str; 8] = [
-    MARKER,
-    "plan.json",
-    "results.csv",
-    "report.html",
-    "sweep_sensing_cost.svg",
-    "sweep_sensing_cost.png",
-    "sweep_spread.svg",
-    "sweep_spread.png",
-];
+pub const SWEEP_FILES: [&str; 8] = MERGE_FOLDER_FILES;
 
 /// The staging folder's name stem: `.results.tmp-PID-NANOS`.
 const STAGING: &str = "results";
