@@ -159,9 +159,13 @@ def test_plot_into_a_foreign_folder_advises_force_and_force_writes_it(tmp_path):
     assert (out / "summary.json").is_file()
     assert json.loads((out / "summary.json").read_text())["scenario"] == "paper-a"
     assert any(f.endswith("configuration.png") for f in files)
-    # and the folder is now the run's own: plotting again needs no force
-    r.plot(out)
-    r.write(out)
+    # force keeps the user's file, so the folder still holds a foreign one:
+    # writing again needs force again, and keeps it again
+    assert (out / "notes.txt").read_text() == "mine"
+    with pytest.raises(OSError):
+        r.write(out)
+    r.write(out, force=True)
+    assert (out / "notes.txt").read_text() == "mine"
 
 
 def test_the_run_docstring_names_every_law_the_parser_accepts():
