@@ -604,20 +604,11 @@ fn check_replaceable(
             ));
         }
     }
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::MetadataExt;
-        let parent = canonical.parent().map(std::fs::metadata);
-        let is_mount = match parent {
-            Some(Ok(p)) => p.dev() != meta.dev() || p.ino() == meta.ino(),
-            _ => true,
-        };
-        if is_mount {
-            return Err(OutputError::refused(
-                dest,
-                "is a mount point (or the root) and cannot be replaced; give a folder inside it",
-            ));
-        }
+    if is_mount_point(&canonical, &meta) {
+        return Err(OutputError::refused(
+            dest,
+            "is a mount point (or the root) and cannot be replaced; give a folder inside it",
+        ));
     }
     let previous = folder_owner(dest);
     if let Some(previous) = &previous {
@@ -1241,21 +1232,32 @@ pub fn check_location(dest: &Path) -> Result<(), OutputError> {
             ));
         }
     }
+    if is_mount_point(&canonical, &meta) {
+        return Err(OutputError::refused(
+            dest,
+            "is a mount point (or the root); give a folder inside it",
+        ));
+    }
+    Ok(())
+}
+
+/// Whether the folder `canonical` (whose metadata is `meta`) is a mount point
+/// or the root: on another device than its parent, or its own parent. Never
+/// on systems without device numbers.
+fn is_mount_point(canonical: &Path, meta: &std::fs::Metadata) -> bool {
     #[cfg(unix)]
     {
         use std::os::unix::fs::MetadataExt;
-        let is_mount = match canonical.parent().map(std::fs::metadata) {
+        match canonical.parent().map(std::fs::metadata) {
             Some(Ok(p)) => p.dev() != meta.dev() || p.ino() == meta.ino(),
             _ => true,
-        };
-        if is_mount {
-            return Err(OutputError::refused(
-                dest,
-                "is a mount point (or the root); give a folder inside it",
-            ));
         }
     }
-    Ok(())
+    #[cfg(not(unix))]
+    {
+        let _ = (canonical, meta);
+        false
+    }
 }
 
 #[cfg(test)]
